@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.18)
+project(mocap VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(MOCAP_WERROR "Treat warnings as errors (CI turns this on)" OFF)
+option(MOCAP_ASAN "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(MOCAP_TSAN "Build with ThreadSanitizer" OFF)
+option(MOCAP_BUILD_BENCH "Build the Google Benchmark binaries in bench/" ON)
+option(MOCAP_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+include(cmake/Warnings.cmake)
+include(cmake/Sanitizers.cmake)
+include(cmake/Dependencies.cmake)
+
+enable_testing()
+
+add_subdirectory(common)
+add_subdirectory(client)
+add_subdirectory(server)
+add_subdirectory(calib)
+add_subdirectory(tests)
+if(MOCAP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

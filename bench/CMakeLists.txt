@@ -1,0 +1,1 @@
+# Google Benchmark binaries (see bench/README.md once they exist).

@@ -1,0 +1,8 @@
+# mocap_client: frame sources, thresholding, marker tracking, streaming to the server.
+add_library(mocap_client
+  client_command.cc
+)
+target_link_libraries(mocap_client PUBLIC mocap_common)
+
+add_executable(mocap-client main.cpp)
+target_link_libraries(mocap-client PRIVATE mocap_client)

@@ -1,0 +1,12 @@
+# Sanitizer builds: -DMOCAP_ASAN=ON (ASan + UBSan) or -DMOCAP_TSAN=ON. They cannot be combined.
+if(MOCAP_ASAN AND MOCAP_TSAN)
+  message(FATAL_ERROR "MOCAP_ASAN and MOCAP_TSAN cannot be enabled together")
+endif()
+if(MOCAP_ASAN)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(MOCAP_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()

@@ -1,0 +1,67 @@
+#include "common/geometry/triangulation.h"
+
+#include <Eigen/SVD>
+#include <cmath>
+
+namespace mocap {
+
+double MaxRayAngleDeg(const std::vector<const Camera*>& cameras,
+                      const Eigen::Vector3d& point_in_world) {
+  double max_angle = 0;
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    const Eigen::Vector3d ray_i = (point_in_world - cameras[i]->CenterInWorld()).normalized();
+    for (size_t j = i + 1; j < cameras.size(); ++j) {
+      const Eigen::Vector3d ray_j = (point_in_world - cameras[j]->CenterInWorld()).normalized();
+      const double angle = std::atan2(ray_i.cross(ray_j).norm(), ray_i.dot(ray_j));
+      max_angle = std::max(max_angle, angle);
+    }
+  }
+  return max_angle * 180.0 / M_PI;
+}
+
+std::optional<TriangulatedPoint> TriangulateDlt(const std::vector<Observation>& observations,
+                                                const TriangulationOptions& options) {
+  const int n = static_cast<int>(observations.size());
+  if (n < 2) return std::nullopt;
+  Eigen::MatrixXd a(2 * n, 4);
+  std::vector<const Camera*> cameras;
+  cameras.reserve(n);
+  for (int i = 0; i < n; ++i) {
+    const Observation& obs = observations[i];
+    if (obs.camera == nullptr) return std::nullopt;
+    const auto normalized = obs.camera->NormalizedFromPixel(obs.pixel);
+    if (!normalized) return std::nullopt;
+    const Matrix34d rt = obs.camera->CamFromWorld();
+    a.row(2 * i) = normalized->x() * rt.row(2) - rt.row(0);
+    a.row(2 * i + 1) = normalized->y() * rt.row(2) - rt.row(1);
+    cameras.push_back(obs.camera);
+  }
+  for (int r = 0; r < a.rows(); ++r) {
+    const double norm = a.row(r).norm();
+    if (!(norm > 0)) return std::nullopt;
+    a.row(r) /= norm;
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeFullV);
+  const Eigen::Vector4d x = svd.matrixV().col(3);
+  // A point at (or numerically near) infinity: w negligible against the scene's scale.
+  if (!x.allFinite() || std::abs(x[3]) < 1e-12 * x.head<3>().norm()) return std::nullopt;
+  const Eigen::Vector3d point = x.head<3>() / x[3];
+
+  if (MaxRayAngleDeg(cameras, point) < options.min_angle_deg) return std::nullopt;
+
+  TriangulatedPoint out;
+  out.point_in_world = point;
+  out.reprojection_error_px.reserve(n);
+  double sum_sq = 0;
+  for (const Observation& obs : observations) {
+    const auto projected = obs.camera->ProjectToPixel(point);
+    if (!projected) return std::nullopt;  // behind this camera
+    const double err = (*projected - obs.pixel).norm();
+    out.reprojection_error_px.push_back(err);
+    sum_sq += err * err;
+  }
+  out.rms_reprojection_error_px = std::sqrt(sum_sq / n);
+  return out;
+}
+
+}  // namespace mocap

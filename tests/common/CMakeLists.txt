@@ -1,0 +1,6 @@
+mocap_add_test(common camera SOURCES camera_test.cc LIBS mocap_common)
+mocap_add_test(common camera_io SOURCES camera_io_test.cc LIBS mocap_common)
+mocap_add_test(common matlab_extrinsic SOURCES matlab_extrinsic_test.cc LIBS mocap_common)
+mocap_add_test(common triangulation SOURCES triangulation_test.cc LIBS mocap_common)
+mocap_add_test(common cli SOURCES cli_test.cc LIBS mocap_common)
+add_dependencies(test_common_cli mocap-server mocap-client mocap-calib)

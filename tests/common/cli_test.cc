@@ -1,0 +1,45 @@
+// The command-line contract of every executable: --help exits 0 with a usage text, an unknown
+// flag exits 2 with a one-line error.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <string>
+
+namespace {
+
+struct CommandResult {
+  int exit_code;
+  std::string output;
+};
+
+CommandResult RunCommand(const std::string& command) {
+  std::array<char, 4096> buffer;
+  std::string output;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return {-1, ""};
+  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+class CommandLine : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(CommandLine, HelpExitsZero) {
+  const CommandResult run = RunCommand(std::string(MOCAP_BIN_DIR) + "/" + GetParam() + " --help");
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("sage"), std::string::npos) << run.output;
+}
+
+TEST_P(CommandLine, UnknownFlagExitsTwoWithOneLine) {
+  const CommandResult run = RunCommand(std::string(MOCAP_BIN_DIR) + "/" + GetParam() + " --no-such-flag");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1) << run.output;
+}
+
+INSTANTIATE_TEST_SUITE_P(Executables, CommandLine,
+                         ::testing::Values("mocap-server", "mocap-client", "mocap-calib"));
+
+}  // namespace

@@ -1,0 +1,32 @@
+// Test helpers: synthetic cameras looking at a point, for geometry tests.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include "common/camera/camera.h"
+
+namespace mocap::testing {
+
+// A camera at `center_in_world` looking at `target_in_world`, with world Z up appearing as
+// image up (camera -Y). 640x480, fx = fy = 500 unless given.
+inline Camera LookAtCamera(const Eigen::Vector3d& center_in_world,
+                           const Eigen::Vector3d& target_in_world, double focal_px = 500,
+                           Distortion distortion = {}) {
+  Camera cam;
+  cam.image_width = 640;
+  cam.image_height = 480;
+  cam.intrinsics = {focal_px, focal_px, 319.5, 239.5, 0};
+  cam.distortion = distortion;
+  const Eigen::Vector3d z = (target_in_world - center_in_world).normalized();
+  Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ());
+  if (x.norm() < 1e-9) x = Eigen::Vector3d::UnitX();
+  x.normalize();
+  const Eigen::Vector3d y = z.cross(x);
+  cam.rotation_cam_from_world.row(0) = x;
+  cam.rotation_cam_from_world.row(1) = y;
+  cam.rotation_cam_from_world.row(2) = z;
+  cam.translation_cam_from_world = -cam.rotation_cam_from_world * center_in_world;
+  return cam;
+}
+
+}  // namespace mocap::testing

@@ -23,3 +23,8 @@ function(mocap_add_test folder name)
 endfunction()
 
 add_subdirectory(common)
+add_subdirectory(formats)
+add_subdirectory(protocol)
+add_subdirectory(client)
+add_subdirectory(server)
+add_subdirectory(calib)

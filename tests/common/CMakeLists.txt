@@ -4,3 +4,4 @@ mocap_add_test(common matlab_extrinsic SOURCES matlab_extrinsic_test.cc LIBS moc
 mocap_add_test(common triangulation SOURCES triangulation_test.cc LIBS mocap_common)
 mocap_add_test(common cli SOURCES cli_test.cc LIBS mocap_common)
 add_dependencies(test_common_cli mocap-server mocap-client mocap-calib)
+mocap_add_test(common marker_set SOURCES marker_set_test.cc LIBS mocap_common)

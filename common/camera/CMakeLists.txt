@@ -1,0 +1,1 @@
+target_sources(mocap_common PRIVATE camera.cc camera_io.cc matlab_extrinsic.cc)

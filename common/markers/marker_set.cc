@@ -1,0 +1,119 @@
+#include "common/markers/marker_set.h"
+
+#include <opencv2/core.hpp>
+#include <set>
+
+#include "common/util/atomic_file.h"
+
+namespace mocap {
+
+int MarkerSet::IndexOf(const std::string& name) const {
+  for (size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+std::string StripSubjectPrefix(const std::string& label) {
+  const auto colon = label.rfind(':');
+  std::string name = colon == std::string::npos ? label : label.substr(colon + 1);
+  const auto end = name.find_last_not_of(' ');
+  return end == std::string::npos ? "" : name.substr(0, end + 1);
+}
+
+Status ValidateMarkerSet(const MarkerSet& set, const std::string& source) {
+  if (set.names.empty()) return Error{source + ": marker set has no markers"};
+  if (set.size() > kMaxMarkers)
+    return Error{source + ": " + std::to_string(set.size()) + " markers, more than the limit of " +
+                 std::to_string(kMaxMarkers)};
+  std::set<std::string> seen;
+  for (const std::string& name : set.names) {
+    if (name.empty() || static_cast<int>(name.size()) > kMaxMarkerNameLength)
+      return Error{source + ": marker name '" + name + "' is empty or longer than " +
+                   std::to_string(kMaxMarkerNameLength)};
+    if (!seen.insert(name).second) return Error{source + ": duplicate marker name '" + name + "'"};
+  }
+  for (const Bone& b : set.bones) {
+    if (b.from < 0 || b.to < 0 || b.from >= set.size() || b.to >= set.size() || b.from == b.to)
+      return Error{source + ": bone (" + std::to_string(b.from) + ", " + std::to_string(b.to) +
+                   ") does not join two different markers"};
+  }
+  if (set.reference && (*set.reference < 0 || *set.reference >= set.size()))
+    return Error{source + ": reference marker index out of range"};
+  return OkStatus();
+}
+
+namespace {
+
+StatusOr<MarkerSet> ParseMarkerSet(const cv::FileStorage& fs, const std::string& source) {
+  MarkerSet set;
+  const cv::FileNode markers = fs["markers"];
+  if (markers.empty() || !markers.isSeq()) return Error{source + ": key 'markers': missing or not a list"};
+  if (markers.size() > static_cast<size_t>(kMaxMarkers))
+    return Error{source + ": key 'markers': more than " + std::to_string(kMaxMarkers) + " markers"};
+  for (const cv::FileNode& m : markers) {
+    // Either a plain name or a map with a `name` key (the face/init files use maps).
+    const cv::FileNode name_node = m.isMap() ? m["name"] : m;
+    if (!name_node.isString()) return Error{source + ": key 'markers': every entry needs a name"};
+    set.names.push_back(static_cast<std::string>(name_node));
+  }
+  const cv::FileNode bones = fs["bones"];
+  if (!bones.empty()) {
+    if (!bones.isSeq()) return Error{source + ": key 'bones': expected a list of name pairs"};
+    for (const cv::FileNode& b : bones) {
+      if (!b.isSeq() || b.size() != 2 || !b[0].isString() || !b[1].isString())
+        return Error{source + ": key 'bones': expected pairs of marker names"};
+      const int from = set.IndexOf(static_cast<std::string>(b[0]));
+      const int to = set.IndexOf(static_cast<std::string>(b[1]));
+      if (from < 0 || to < 0)
+        return Error{source + ": key 'bones': unknown marker in [" +
+                     static_cast<std::string>(b[0]) + ", " + static_cast<std::string>(b[1]) + "]"};
+      set.bones.push_back({from, to});
+    }
+  }
+  const cv::FileNode reference = fs["reference"];
+  if (!reference.empty()) {
+    const int index = reference.isString() ? set.IndexOf(static_cast<std::string>(reference)) : -1;
+    if (index < 0) return Error{source + ": key 'reference': not one of the markers"};
+    set.reference = index;
+  }
+  Status valid = ValidateMarkerSet(set, source);
+  if (!valid) return Error{valid.error()};
+  return set;
+}
+
+StatusOr<MarkerSet> ReadWithFlags(const std::string& text_or_path, int flags,
+                                  const std::string& source) {
+  try {
+    cv::FileStorage fs(text_or_path, flags | cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);
+    if (!fs.isOpened()) return Error{source + ": cannot open as a YAML file"};
+    return ParseMarkerSet(fs, source);
+  } catch (const cv::Exception& e) {
+    return Error{source + ": malformed YAML (" + e.err + ")"};
+  }
+}
+
+}  // namespace
+
+StatusOr<MarkerSet> ReadMarkerSetFile(const std::string& path) {
+  return ReadWithFlags(path, 0, path);
+}
+
+StatusOr<MarkerSet> ReadMarkerSetFromString(const std::string& yaml, const std::string& source) {
+  std::string text = yaml;
+  if (text.rfind("%YAML", 0) != 0) text = "%YAML:1.0\n" + text;
+  return ReadWithFlags(text, cv::FileStorage::MEMORY, source);
+}
+
+Status WriteMarkerSetFile(const std::string& path, const MarkerSet& set) {
+  cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+  fs << "markers" << "[";
+  for (const std::string& n : set.names) fs << n;
+  fs << "]";
+  fs << "bones" << "[";
+  for (const Bone& b : set.bones) fs << "[" << set.names[b.from] << set.names[b.to] << "]";
+  fs << "]";
+  if (set.reference) fs << "reference" << set.names[*set.reference];
+  return WriteFileAtomically(path, fs.releaseAndGetString());
+}
+
+}  // namespace mocap

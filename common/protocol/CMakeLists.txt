@@ -1,0 +1,3 @@
+# Wire protocol: message structs, pure codec (docs/protocol.md).
+target_sources(mocap_common PRIVATE
+)

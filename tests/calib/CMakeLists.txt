@@ -1,0 +1,1 @@
+# Tests of calib/ (see tests/CMakeLists.txt for mocap_add_test).

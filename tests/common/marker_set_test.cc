@@ -1,0 +1,56 @@
+#include "common/markers/marker_set.h"
+
+#include <gtest/gtest.h>
+
+namespace mocap {
+namespace {
+
+TEST(MarkerSet, ReadsNamesBonesReference) {
+  const auto set = ReadMarkerSetFromString(
+      "markers: [LFHD, RFHD, C7]\nbones: [[LFHD, RFHD], [RFHD, C7]]\nreference: C7\n", "set.yaml");
+  ASSERT_TRUE(set) << set.error();
+  EXPECT_EQ(set->size(), 3);
+  ASSERT_EQ(set->bones.size(), 2u);
+  EXPECT_EQ(set->bones[1], (Bone{1, 2}));
+  EXPECT_EQ(set->reference, 2);
+}
+
+TEST(MarkerSet, ReadsMapEntries) {
+  const auto set = ReadMarkerSetFromString(
+      "%YAML:1.0\nmarkers: [{name: nose, x: 320, y: 240}, {name: chin, x: 322, y: 330}]\n",
+      "face.yaml");
+  ASSERT_TRUE(set) << set.error();
+  EXPECT_EQ(set->names, (std::vector<std::string>{"nose", "chin"}));
+}
+
+TEST(MarkerSet, RoundTrip) {
+  MarkerSet set;
+  set.names = {"A", "B", "C"};
+  set.bones = {{0, 1}, {1, 2}};
+  set.reference = 0;
+  const std::string path = ::testing::TempDir() + "/markers_roundtrip.yaml";
+  ASSERT_TRUE(WriteMarkerSetFile(path, set));
+  const auto back = ReadMarkerSetFile(path);
+  ASSERT_TRUE(back) << back.error();
+  EXPECT_EQ(*back, set);
+}
+
+TEST(MarkerSetBadInput, Errors) {
+  EXPECT_FALSE(ReadMarkerSetFromString("markers: [A, A]\n", "dup.yaml"));
+  const auto unknown = ReadMarkerSetFromString("markers: [A, B]\nbones: [[A, Z]]\n", "b.yaml");
+  ASSERT_FALSE(unknown);
+  EXPECT_NE(unknown.error().find("b.yaml"), std::string::npos);
+  EXPECT_NE(unknown.error().find("Z"), std::string::npos);
+  EXPECT_FALSE(ReadMarkerSetFromString("bones: []\n", "none.yaml"));
+  EXPECT_FALSE(ReadMarkerSetFromString("markers: [A]\nreference: Q\n", "r.yaml"));
+  EXPECT_FALSE(ReadMarkerSetFromString("::: [[[", "junk.yaml"));
+}
+
+TEST(MarkerSet, StripSubjectPrefix) {
+  EXPECT_EQ(StripSubjectPrefix("liu:LFHD"), "LFHD");
+  EXPECT_EQ(StripSubjectPrefix("RKNE "), "RKNE");
+  EXPECT_EQ(StripSubjectPrefix("plain"), "plain");
+}
+
+}  // namespace
+}  // namespace mocap

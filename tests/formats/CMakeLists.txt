@@ -1,0 +1,1 @@
+# Tests of formats/ (see tests/CMakeLists.txt for mocap_add_test).

@@ -1,0 +1,1 @@
+# Tests of server/ (see tests/CMakeLists.txt for mocap_add_test).

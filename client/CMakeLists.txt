@@ -3,6 +3,10 @@ add_library(mocap_client
   client_command.cc
 )
 target_link_libraries(mocap_client PUBLIC mocap_common)
+# Frame sources (engineer B1's unit: client/source/).
+target_sources(mocap_client PRIVATE
+  source/disc_renderer.cc
+)
 
 add_executable(mocap-client main.cpp)
 target_link_libraries(mocap-client PRIVATE mocap_client)

@@ -1,1 +1,2 @@
 # Tests of client/ (see tests/CMakeLists.txt for mocap_add_test).
+mocap_add_test(client source_disc_renderer SOURCES source_disc_renderer_test.cc LIBS mocap_client)

@@ -1,0 +1,1 @@
+target_sources(mocap_common PRIVATE synthetic_view.cc)

@@ -1,3 +1,5 @@
 # Wire protocol: message structs, pure codec (docs/protocol.md).
 target_sources(mocap_common PRIVATE
+  codec.cc
+  payloads.cc
 )

@@ -4,6 +4,7 @@
 // checks every limit when decoding untrusted bytes.
 #pragma once
 
+#include <climits>
 #include <cstdint>
 #include <string>
 #include <variant>
@@ -65,8 +66,13 @@ struct EndOfStream {
 
 // NTP-style: the client stamps t0 (its clock) on the request; the server replies with t0, t1
 // (receive, server clock) and t2 (send, server clock); the client stamps t3 on receipt.
+// The client also reports its current estimate (from earlier replies) so that the server can map
+// capture times to its own clock: offset = server clock minus client clock.
+constexpr int64_t kNoEstimate = INT64_MIN;
 struct TimeSyncRequest {
   int64_t client_send_t_ns = 0;
+  int64_t offset_estimate_ns = kNoEstimate;      // kNoEstimate until the first reply
+  int64_t round_trip_estimate_ns = kNoEstimate;  // of the reply the estimate came from
 };
 struct TimeSyncReply {
   int64_t client_send_t_ns = 0;

@@ -1,6 +1,7 @@
 # mocap_client: frame sources, thresholding, marker tracking, streaming to the server.
 add_library(mocap_client
   client_command.cc
+  net/server_link.cc
 )
 target_link_libraries(mocap_client PUBLIC mocap_common)
 # Frame sources (engineer B1's unit: client/source/).

@@ -1,5 +1,8 @@
 # Readers and writers of take files (C3D, TRC, CSV). One line per unit.
 target_sources(mocap_common PRIVATE
+  c3d_reader.cc
+  take_reader.cc
+  trc_reader.cc
   csv_writer.cc
   trc_writer.cc
 )

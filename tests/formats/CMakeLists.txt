@@ -1,2 +1,5 @@
 # Tests of formats/ (see tests/CMakeLists.txt for mocap_add_test).
 mocap_add_test(formats writers SOURCES writers_test.cc LIBS mocap_common)
+mocap_add_test(formats c3d_reader SOURCES c3d_reader_test.cc LIBS mocap_common)
+mocap_add_test(formats trc_reader SOURCES trc_reader_test.cc LIBS mocap_common)
+mocap_add_test(formats take_reader SOURCES take_reader_test.cc LIBS mocap_common)

@@ -8,6 +8,13 @@ target_link_libraries(mocap_client PUBLIC mocap_common)
 target_sources(mocap_client PRIVATE
   source/disc_renderer.cc
 )
+# Thresholding, blob detection and the concentric-search tracker (engineer B2: client/tracking/).
+target_sources(mocap_client PRIVATE
+  tracking/blob.cc
+  tracking/blob_detector.cc
+  tracking/marker_tracker.cc
+  tracking/threshold.cc
+)
 
 add_executable(mocap-client main.cpp)
 target_link_libraries(mocap-client PRIVATE mocap_client)

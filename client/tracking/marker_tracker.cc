@@ -1,0 +1,254 @@
+#include "client/tracking/marker_tracker.h"
+
+#include <algorithm>
+#include <tuple>
+
+#include "common/util/check.h"
+
+namespace mocap {
+
+const char* TrackStateName(TrackState state) {
+  switch (state) {
+    case TrackState::kTracked: return "tracked";
+    case TrackState::kMerged: return "merged";
+    case TrackState::kMissing: return "missing";
+  }
+  return "?";
+}
+
+MarkerTracker::MarkerTracker(TrackerOptions options, uint8_t threshold)
+    : options_(options), threshold_(threshold) {}
+
+void MarkerTracker::Clear() {
+  markers_.clear();
+  motion_.clear();
+  unclaimed_.clear();
+}
+
+int MarkerTracker::NumTracked() const {
+  return static_cast<int>(std::count_if(markers_.begin(), markers_.end(), [](const auto& m) {
+    return m.state == TrackState::kTracked;
+  }));
+}
+
+void MarkerTracker::BeginFrame(const cv::Mat& grey) {
+  MOCAP_CHECK(grey.type() == CV_8UC1 && !grey.empty());
+  if (visits_.width() != grey.cols || visits_.height() != grey.rows) {
+    visits_.Resize(grey.cols, grey.rows);
+    for (auto& m : markers_) m.frames_since_fix = options_.max_coast_frames + 1;  // all lost
+  }
+  visits_.BeginFrame();
+  blobs_.clear();
+  claim_head_.clear();
+  claim_count_.clear();
+  claimed_.clear();
+  detected_.clear();
+  unclaimed_.clear();
+  detector_ran_ = false;
+  const size_t n = markers_.size();
+  claim_next_.assign(n, -1);
+  done_.assign(n, 0);
+  predicted_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    predicted_[i] = Predict(static_cast<int>(i));
+    markers_[i].reacquired = false;
+  }
+}
+
+Eigen::Vector2d MarkerTracker::Predict(int i) const {
+  const Motion& m = motion_[i];
+  if (!m.has_velocity) return m.last_fix_px;
+  return m.last_fix_px + m.velocity_px * (markers_[i].frames_since_fix + 1);
+}
+
+bool MarkerTracker::Searchable(int i) const {
+  return motion_[i].has_fix && (markers_[i].frames_since_fix < options_.max_coast_frames ||
+                                markers_[i].state == TrackState::kMerged);
+}
+
+bool MarkerTracker::TrackableBlob(const Blob& blob) const {
+  const DetectorOptions& d = options_.detector;
+  if (blob.area_px < d.min_area_px || blob.area_px > d.max_area_px) return false;
+  return !(d.reject_border && blob.touches_border);
+}
+
+int MarkerTracker::ClaimNearestBlob(const cv::Mat& grey, int i, bool skip_claimed) {
+  const auto hit = RingSearch(grey, threshold_, predicted_[i], options_.search_radius_px,
+                              &visits_, skip_claimed ? &claimed_ : nullptr);
+  if (!hit) return -1;
+  int b;
+  if (visits_.Visited(hit->x(), hit->y())) {
+    b = visits_.BlobIndex(hit->x(), hit->y());
+  } else {
+    blobs_.push_back(FloodFillBlob(grey, threshold_, hit->x(), hit->y(), &visits_, &scratch_));
+    claim_head_.push_back(-1);
+    claim_count_.push_back(0);
+    claimed_.push_back(0);
+    b = static_cast<int>(blobs_.size()) - 1;
+    MOCAP_CHECK(b == visits_.NumBlobs() - 1);
+  }
+  claim_next_[i] = claim_head_[b];
+  claim_head_[b] = i;
+  ++claim_count_[b];
+  return b;
+}
+
+void MarkerTracker::Fix(int i, const Blob& blob) {
+  Motion& m = motion_[i];
+  TrackedMarker& t = markers_[i];
+  const int gap = t.frames_since_fix + 1;
+  m.has_velocity = m.has_fix && gap <= options_.max_coast_frames + 1;
+  if (m.has_velocity) m.velocity_px = (blob.centroid_px - m.last_fix_px) / gap;
+  m.last_fix_px = blob.centroid_px;
+  m.has_fix = true;
+  m.usual_area_px = m.usual_area_px == 0 ? blob.area_px : 0.8 * m.usual_area_px + 0.2 * blob.area_px;
+  t.state = TrackState::kTracked;
+  t.position_px = blob.centroid_px;
+  t.area_px = blob.area_px;
+  t.frames_since_fix = 0;
+  done_[i] = 1;
+}
+
+void MarkerTracker::NoFix(int i, TrackState state) {
+  TrackedMarker& t = markers_[i];
+  t.state = state;
+  t.position_px = predicted_[i];
+  t.area_px = motion_[i].usual_area_px;
+  ++t.frames_since_fix;
+  done_[i] = 1;
+}
+
+void MarkerTracker::ResolveClaims(std::vector<int>* losers) {
+  for (size_t b = 0; b < blobs_.size(); ++b) {
+    if (claim_count_[b] == 0) continue;
+    const Blob& blob = blobs_[b];
+    claimed_[b] = 1;
+    if (!TrackableBlob(blob)) {
+      for (int i = claim_head_[b]; i >= 0; i = claim_next_[i]) NoFix(i, TrackState::kMissing);
+      continue;
+    }
+    if (claim_count_[b] == 1) {
+      Fix(claim_head_[b], blob);
+      continue;
+    }
+    ResolveSharedBlob(static_cast<int>(b), losers);
+  }
+}
+
+// Two or more markers found blob b. It is a merge when two of their predictions fall on the blob
+// (its bounding box grown by kMergeMarginPx) or it is merge_area_ratio times a marker's usual
+// area: all of them are kMerged. Otherwise the marker predicted nearest to the centroid keeps the
+// blob; the others are losers and search again.
+void MarkerTracker::ResolveSharedBlob(int b, std::vector<int>* losers) {
+  constexpr double kMergeMarginPx = 1.5;
+  const Blob& blob = blobs_[b];
+  auto on_blob = [&](int i) {
+    const Eigen::Vector2d& p = predicted_[i];
+    return p.x() >= blob.min_x - kMergeMarginPx && p.x() <= blob.max_x + kMergeMarginPx &&
+           p.y() >= blob.min_y - kMergeMarginPx && p.y() <= blob.max_y + kMergeMarginPx;
+  };
+  double usual_area = 0;
+  int nearest = -1, num_on_blob = 0;
+  double nearest_d2 = 0;
+  for (int i = claim_head_[b]; i >= 0; i = claim_next_[i]) {
+    usual_area = std::max(usual_area, motion_[i].usual_area_px);
+    num_on_blob += on_blob(i) ? 1 : 0;
+    const double d2 = (predicted_[i] - blob.centroid_px).squaredNorm();
+    if (nearest < 0 || d2 < nearest_d2) std::tie(nearest, nearest_d2) = std::make_tuple(i, d2);
+  }
+  const bool merged =
+      num_on_blob >= 2 || blob.area_px >= options_.merge_area_ratio * usual_area;
+  for (int i = claim_head_[b]; i >= 0; i = claim_next_[i]) {
+    if (merged) {
+      NoFix(i, TrackState::kMerged);
+    } else if (i != nearest) {
+      losers->push_back(i);
+    }
+  }
+  if (!merged) Fix(nearest, blob);
+}
+
+void MarkerTracker::SecondChance(const cv::Mat& grey, const std::vector<int>& losers) {
+  for (const int i : losers) {
+    const int b = ClaimNearestBlob(grey, i, /*skip_claimed=*/true);
+    if (b < 0 || claimed_[b] || !TrackableBlob(blobs_[b])) continue;
+    claimed_[b] = 1;
+    Fix(i, blobs_[b]);
+  }
+}
+
+void MarkerTracker::DetectAndReacquire(const cv::Mat& grey, double radius_px) {
+  detector_ran_ = true;
+  DetectBlobsInto(grey, threshold_, options_.detector, &visits_, &scratch_, &detected_);
+  std::vector<std::tuple<double, int, int>> pairs;  // (squared distance, marker, detected blob)
+  for (size_t i = 0; i < markers_.size(); ++i) {
+    if (markers_[i].state != TrackState::kMissing || Searchable(static_cast<int>(i))) continue;
+    for (size_t b = 0; b < detected_.size(); ++b) {
+      const double d2 = (detected_[b].centroid_px - motion_[i].last_fix_px).squaredNorm();
+      if (d2 <= radius_px * radius_px) pairs.emplace_back(d2, static_cast<int>(i), int(b));
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<char> taken(detected_.size(), 0);
+  for (const auto& [d2, i, b] : pairs) {
+    if (taken[b] || markers_[i].state != TrackState::kMissing) continue;
+    taken[b] = 1;
+    Fix(i, detected_[b]);
+    motion_[i].has_velocity = false;
+    markers_[i].reacquired = true;
+  }
+  for (size_t b = 0; b < detected_.size(); ++b) {
+    if (!taken[b]) unclaimed_.push_back(detected_[b]);
+  }
+}
+
+const std::vector<TrackedMarker>& MarkerTracker::Track(const cv::Mat& grey) {
+  BeginFrame(grey);
+  const int n = static_cast<int>(markers_.size());
+  bool any_lost = false;
+  for (int i = 0; i < n; ++i) {
+    if (Searchable(i)) {
+      ClaimNearestBlob(grey, i, /*skip_claimed=*/false);
+    }
+  }
+  std::vector<int> losers;
+  ResolveClaims(&losers);
+  SecondChance(grey, losers);
+  for (int i = 0; i < n; ++i) {
+    if (!done_[i]) NoFix(i, TrackState::kMissing);
+    any_lost = any_lost || (markers_[i].state == TrackState::kMissing && !Searchable(i));
+  }
+  if (any_lost || options_.detect_every_frame) DetectAndReacquire(grey, options_.reacquire_radius_px);
+  return markers_;
+}
+
+const std::vector<TrackedMarker>& MarkerTracker::Initialize(
+    const cv::Mat& grey, const std::vector<NamedPosition>& markers) {
+  Clear();
+  for (const auto& named : markers) {
+    TrackedMarker t;
+    t.name = named.name;
+    t.position_px = named.pixel;
+    markers_.push_back(t);
+    Motion m;
+    m.last_fix_px = named.pixel;
+    motion_.push_back(m);
+  }
+  BeginFrame(grey);
+  for (auto& t : markers_) t.frames_since_fix = 0;  // NoFix below counts from here
+  for (int i = 0; i < static_cast<int>(markers_.size()); ++i) NoFix(i, TrackState::kMissing);
+  DetectAndReacquire(grey, options_.init_radius_px);
+  for (auto& t : markers_) t.reacquired = false;
+  return markers_;
+}
+
+const std::vector<TrackedMarker>& MarkerTracker::InitializeFromAllBlobs(const cv::Mat& grey) {
+  BlobDetector detector(options_.detector);
+  std::vector<NamedPosition> positions;
+  for (const Blob& blob : detector.Detect(grey, threshold_)) {
+    positions.push_back({"", blob.centroid_px});
+  }
+  return Initialize(grey, positions);
+}
+
+}  // namespace mocap

@@ -1,0 +1,124 @@
+// The concentric-search marker tracker (after the original system, and beyond it).
+//
+// Per frame, for each marker: predict its position (constant velocity from its last two
+// measurements), search outward from the prediction in concentric rings (RingSearch, bounded by
+// `search_radius_px`) for a foreground pixel, flood-fill that blob (FloodFillBlob) and take its
+// intensity-weighted centroid. Only the blobs' own pixels and the few ring pixels are touched: no
+// full-frame pass while every marker is found.
+// - Two markers claiming one blob: when both predictions fall on the blob, or its area is
+//   >= merge_area_ratio times the larger of their usual areas, it is a merge: both are flagged
+//   kMerged and carried on their predictions (kept apart), never given the merged centroid.
+//   Otherwise the marker predicted nearest to the blob keeps it and the others search again,
+//   skipping claimed blobs.
+// - A marker not found (or whose blob touches the border, or exceeds max_area_px) is kMissing:
+//   never a stale position. Up to `max_coast_frames` frames after its last measurement it is
+//   searched for from its prediction; after that it is re-acquired through the full-frame
+//   detector: the nearest new blob within `reacquire_radius_px` of its last measured position.
+//
+// Units and frames: pixels as in blob.h; `frame` counts Track() calls.
+// Threading: bound to one thread. Failure: none on image content; a frame whose size differs
+// from the previous one restarts every marker as lost (re-acquired by the detector).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "client/tracking/blob.h"
+#include "client/tracking/blob_detector.h"
+
+namespace mocap {
+
+struct TrackerOptions {
+  int search_radius_px = 12;          // ring search bound around the prediction
+  int max_coast_frames = 10;          // ring searches from the prediction after the last fix
+  double reacquire_radius_px = 80;    // detector re-acquisition: distance to the last fix
+  double init_radius_px = 30;         // Initialize: distance from the given position
+  double merge_area_ratio = 1.5;
+  bool detect_every_frame = false;    // run the detector each frame (for unclaimed blobs)
+  DetectorOptions detector;
+};
+
+enum class TrackState { kTracked, kMerged, kMissing };
+const char* TrackStateName(TrackState state);
+
+struct TrackedMarker {
+  std::string name;  // empty for an unnamed (auto-initialized) blob
+  TrackState state = TrackState::kMissing;
+  // kTracked: the measured centroid. Otherwise the prediction, for display only: not a measurement.
+  Eigen::Vector2d position_px{0, 0};
+  double area_px = 0;            // of this frame's blob (kTracked), else the usual area
+  int frames_since_fix = 0;      // 0 when measured this frame
+  bool reacquired = false;       // found by the detector this frame after being lost
+};
+
+class MarkerTracker {
+ public:
+  explicit MarkerTracker(TrackerOptions options = {}, uint8_t threshold = 16);
+
+  void SetThreshold(uint8_t threshold) { threshold_ = threshold; }
+  uint8_t threshold() const { return threshold_; }
+  const TrackerOptions& options() const { return options_; }
+
+  // Replaces every marker: detects the blobs of `grey` and gives each named position the nearest
+  // free blob within init_radius_px (globally nearest pairs first). Markers without one start
+  // missing. Returns this frame's result.
+  struct NamedPosition {
+    std::string name;
+    Eigen::Vector2d pixel;
+  };
+  const std::vector<TrackedMarker>& Initialize(const cv::Mat& grey,
+                                               const std::vector<NamedPosition>& markers);
+  // Replaces every marker with one unnamed marker per detected blob.
+  const std::vector<TrackedMarker>& InitializeFromAllBlobs(const cv::Mat& grey);
+  void Clear();
+
+  // Tracks one frame; the result has one entry per marker, in Initialize order.
+  const std::vector<TrackedMarker>& Track(const cv::Mat& grey);
+  const std::vector<TrackedMarker>& markers() const { return markers_; }
+  // Blobs of the last frame claimed by no marker; filled only in frames where the detector ran
+  // (detect_every_frame, Initialize, or re-acquisition of a lost marker).
+  const std::vector<Blob>& unclaimed_blobs() const { return unclaimed_; }
+  bool detector_ran() const { return detector_ran_; }
+  int NumTracked() const;
+
+ private:
+  struct Motion {
+    Eigen::Vector2d last_fix_px{0, 0};  // or the init position before the first fix
+    Eigen::Vector2d velocity_px{0, 0};  // per frame
+    double usual_area_px = 0;           // running mean of measured areas
+    bool has_fix = false;
+    bool has_velocity = false;
+  };
+  void BeginFrame(const cv::Mat& grey);
+  Eigen::Vector2d Predict(int i) const;
+  bool Searchable(int i) const;
+  bool TrackableBlob(const Blob& blob) const;
+  // Ring search + flood fill for marker i; records the claim. Returns the blob index or -1.
+  int ClaimNearestBlob(const cv::Mat& grey, int i, bool skip_claimed);
+  void ResolveClaims(std::vector<int>* losers);
+  void ResolveSharedBlob(int b, std::vector<int>* losers);
+  void SecondChance(const cv::Mat& grey, const std::vector<int>& losers);
+  // Runs the detector; gives lost markers the nearest new blob; the rest become unclaimed.
+  void DetectAndReacquire(const cv::Mat& grey, double radius_px);
+  void Fix(int i, const Blob& blob);
+  void NoFix(int i, TrackState state);
+
+  TrackerOptions options_;
+  uint8_t threshold_;
+  std::vector<TrackedMarker> markers_;
+  std::vector<Motion> motion_;
+  VisitMap visits_;
+  BlobScratch scratch_;
+  std::vector<Blob> blobs_;        // this frame's ring-searched blobs, by VisitMap blob index
+  std::vector<int> claim_head_;    // per blob: first claiming marker, -1 if none
+  std::vector<int> claim_count_;   // per blob: how many markers found it
+  std::vector<char> claimed_;      // per blob: owned by a marker (or merged, or rejected)
+  std::vector<int> claim_next_;    // per marker: next marker claiming the same blob
+  std::vector<Eigen::Vector2d> predicted_;  // per marker, this frame
+  std::vector<char> done_;         // per marker: resolved this frame
+  std::vector<Blob> detected_;     // this frame's detector output
+  std::vector<Blob> unclaimed_;
+  bool detector_ran_ = false;
+};
+
+}  // namespace mocap

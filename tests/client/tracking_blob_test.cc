@@ -1,0 +1,173 @@
+// Blob primitives and the full-frame detector: flood fill statistics, ring search order, the
+// vectorized row scan, the automatic threshold, and the detector's centroid accuracy on
+// anti-aliased discs (RenderDisc), clean and with sensor noise.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "client/source/disc_renderer.h"
+#include "client/tracking/blob.h"
+#include "client/tracking/blob_detector.h"
+#include "client/tracking/threshold.h"
+
+namespace mocap {
+namespace {
+
+TEST(FindFirstAbove, FindsEveryPositionAndLength) {
+  for (int n = 1; n < 150; n += 7) {
+    for (int pos = 0; pos < n; ++pos) {
+      std::vector<uint8_t> row(n, 20);
+      row[pos] = 21;
+      ASSERT_EQ(FindFirstAbove(row.data(), n, 20), pos) << "n=" << n;
+      row[pos] = 20;
+      ASSERT_EQ(FindFirstAbove(row.data(), n, 20), -1) << "n=" << n;
+    }
+  }
+}
+
+TEST(FloodFillBlob, CountsEightConnectedPixelsAndWeightedCentroid) {
+  cv::Mat grey(20, 20, CV_8UC1, cv::Scalar(0));
+  grey.at<uint8_t>(5, 5) = 110;  // weight 100 at (5, 5)
+  grey.at<uint8_t>(6, 6) = 40;   // diagonal neighbour, weight 30 at (6, 6)
+  grey.at<uint8_t>(7, 4) = 200;  // not connected to either
+  VisitMap visits;
+  visits.Resize(20, 20);
+  visits.BeginFrame();
+  BlobScratch scratch;
+  const Blob blob = FloodFillBlob(grey, 10, 5, 5, &visits, &scratch);
+  EXPECT_EQ(blob.area_px, 2);
+  EXPECT_EQ(blob.mass, 130);
+  EXPECT_NEAR(blob.centroid_px.x(), (5 * 100 + 6 * 30) / 130.0, 1e-12);
+  EXPECT_NEAR(blob.centroid_px.y(), (5 * 100 + 6 * 30) / 130.0, 1e-12);
+  EXPECT_TRUE(visits.Visited(6, 6));
+  EXPECT_FALSE(visits.Visited(4, 7));
+  EXPECT_FALSE(blob.touches_border);
+  visits.BeginFrame();  // a new frame forgets the labels without clearing
+  EXPECT_FALSE(visits.Visited(5, 5));
+}
+
+TEST(FloodFillBlob, FillsConcaveShapes) {
+  cv::Mat grey(30, 30, CV_8UC1, cv::Scalar(0));
+  cv::rectangle(grey, cv::Rect(2, 2, 20, 3), cv::Scalar(255), cv::FILLED);   // top bar
+  cv::rectangle(grey, cv::Rect(2, 2, 3, 20), cv::Scalar(255), cv::FILLED);   // left bar
+  cv::rectangle(grey, cv::Rect(19, 2, 3, 20), cv::Scalar(255), cv::FILLED);  // right bar (U)
+  cv::rectangle(grey, cv::Rect(10, 20, 3, 10), cv::Scalar(255), cv::FILLED);  // touches bottom
+  VisitMap visits;
+  visits.Resize(30, 30);
+  visits.BeginFrame();
+  BlobScratch scratch;
+  const Blob u = FloodFillBlob(grey, 100, 20, 21, &visits, &scratch);  // seed at the U's foot
+  EXPECT_EQ(u.area_px, 3 * 60 - 2 * 9);  // three 20x3 bars overlapping in two 3x3 corners
+  const Blob bar = FloodFillBlob(grey, 100, 11, 28, &visits, &scratch);
+  EXPECT_EQ(bar.area_px, 30);
+  EXPECT_TRUE(bar.touches_border);
+  EXPECT_EQ(visits.NumBlobs(), 2);
+}
+
+TEST(RingSearch, ReturnsNearestForegroundWithinRadius) {
+  cv::Mat grey(40, 40, CV_8UC1, cv::Scalar(0));
+  grey.at<uint8_t>(10, 25) = 255;  // (x 25, y 10): 5 right of (20, 10)
+  grey.at<uint8_t>(10, 13) = 255;  // 7 left
+  auto hit = RingSearch(grey, 16, Eigen::Vector2d(20, 10), 8);
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(*hit, Eigen::Vector2i(25, 10));
+  EXPECT_FALSE(RingSearch(grey, 16, Eigen::Vector2d(20, 10), 4));
+  EXPECT_FALSE(RingSearch(grey, 16, Eigen::Vector2d(-100, 10), 8));  // far outside the image
+  hit = RingSearch(grey, 16, Eigen::Vector2d(-3, 10), 20);  // outside, but within reach
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(*hit, Eigen::Vector2i(13, 10));
+}
+
+TEST(RingSearch, SkipsClaimedBlobs) {
+  cv::Mat grey(40, 40, CV_8UC1, cv::Scalar(0));
+  grey.at<uint8_t>(10, 22) = 255;
+  grey.at<uint8_t>(10, 15) = 255;
+  VisitMap visits;
+  visits.Resize(40, 40);
+  visits.BeginFrame();
+  BlobScratch scratch;
+  FloodFillBlob(grey, 16, 22, 10, &visits, &scratch);
+  const std::vector<char> claimed = {1};
+  const auto hit = RingSearch(grey, 16, Eigen::Vector2d(20, 10), 8, &visits, &claimed);
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(*hit, Eigen::Vector2i(15, 10));
+}
+
+TEST(AutoThreshold, SitsAboveTheBackgroundNoise) {
+  cv::Mat clean(240, 320, CV_8UC1, cv::Scalar(5));
+  RenderDisc(&clean, {100, 100}, 4);
+  EXPECT_EQ(AutoThreshold(clean), 5 + 8);
+  cv::Mat noisy(240, 320, CV_8UC1, cv::Scalar(0));
+  cv::theRNG().state = 7;
+  cv::randn(noisy, 30, 4);  // sigma 4: margin 6 sigma = 24
+  const int level = AutoThreshold(noisy);
+  EXPECT_GE(level, 30 + 20);
+  EXPECT_LE(level, 30 + 28);
+}
+
+TEST(BlobDetector, AppliesAreaShapeAndBorderLimits) {
+  cv::Mat grey(100, 200, CV_8UC1, cv::Scalar(0));
+  RenderDisc(&grey, {50, 50}, 4);                                          // a marker
+  grey.at<uint8_t>(20, 150) = 255;                                         // a speck
+  cv::line(grey, {100, 10}, {140, 90}, cv::Scalar(255), 1);                // a thin streak
+  cv::rectangle(grey, cv::Rect(150, 50, 30, 4), cv::Scalar(255), cv::FILLED);  // a bar
+  RenderDisc(&grey, {1, 80}, 4);                                           // cut by the border
+  BlobDetector detector;
+  const auto& blobs = detector.Detect(grey, 16);
+  ASSERT_EQ(blobs.size(), 1u);
+  EXPECT_NEAR(blobs[0].centroid_px.x(), 50, 0.05);
+  EXPECT_NEAR(blobs[0].centroid_px.y(), 50, 0.05);
+}
+
+// Renders `count` discs at random sub-pixel centres; returns the centres.
+std::vector<Eigen::Vector2d> RenderRandomDiscs(cv::Mat* grey, int count, double radius,
+                                               std::mt19937* rng) {
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Eigen::Vector2d> centres;
+  for (int i = 0; i < count; ++i) {
+    const Eigen::Vector2d c(20 + 30 * (i % 20) + u(*rng), 20 + 30 * (i / 20) + u(*rng));
+    RenderDisc(grey, c, radius);
+    centres.push_back(c);
+  }
+  return centres;
+}
+
+double MaxCentroidError(const cv::Mat& grey, const std::vector<Eigen::Vector2d>& centres) {
+  BlobDetector detector;
+  const auto& blobs = detector.Detect(grey, AutoThreshold(grey));
+  EXPECT_EQ(blobs.size(), centres.size());
+  double worst = 0;
+  for (const auto& c : centres) {
+    double nearest = 1e9;
+    for (const Blob& b : blobs) nearest = std::min(nearest, (b.centroid_px - c).norm());
+    worst = std::max(worst, nearest);
+  }
+  return worst;
+}
+
+TEST(BlobDetector, CentroidErrorOnCleanDiscsBelowFiveHundredths) {
+  std::mt19937 rng(11);
+  for (const double radius : {1.5, 3.0, 6.0}) {
+    cv::Mat grey(480, 640, CV_8UC1, cv::Scalar(0));
+    const auto centres = RenderRandomDiscs(&grey, 200, radius, &rng);
+    EXPECT_LT(MaxCentroidError(grey, centres), 0.05) << "radius " << radius;
+  }
+}
+
+TEST(BlobDetector, CentroidErrorWithNoiseBelowTwoTenths) {
+  std::mt19937 rng(12);
+  cv::theRNG().state = 12;
+  for (const double radius : {3.0, 6.0}) {
+    cv::Mat grey(480, 640, CV_8UC1, cv::Scalar(0));
+    const auto centres = RenderRandomDiscs(&grey, 200, radius, &rng);
+    cv::Mat noise(grey.size(), CV_16SC1);
+    cv::randn(noise, 10, 3);  // background 10, sensor noise sigma 3 grey levels
+    cv::Mat noisy;
+    cv::add(grey, noise, noisy, cv::noArray(), CV_8UC1);
+    EXPECT_LT(MaxCentroidError(noisy, centres), 0.2) << "radius " << radius;
+  }
+}
+
+}  // namespace
+}  // namespace mocap

@@ -1,20 +1,175 @@
 #include "server/server_command.h"
 
+#include <atomic>
+#include <chrono>
+#include <csignal>
 #include <iostream>
+#include <sstream>
+#include <thread>
 
+#include "common/util/atomic_file.h"
 #include "common/util/cli.h"
+#include "server/mocap_server.h"
+#include "server/pipeline.h"
+#include "server/take_recorder.h"
 
 namespace mocap {
+namespace {
 
-int RunServerCommand(int argc, char** argv) {
+std::atomic<int> g_signal{0};
+extern "C" void OnSignal(int signal) { g_signal = signal; }
+
+constexpr const char* kProgram = "mocap-server";
+
+std::vector<std::string> SplitCommas(const std::string& text) {
+  std::vector<std::string> parts;
+  std::stringstream ss(text);
+  for (std::string part; std::getline(ss, part, ',');) {
+    if (!part.empty()) parts.push_back(part);
+  }
+  return parts;
+}
+
+po::options_description Options() {
   po::options_description options("mocap-server options");
   options.add_options()
-      ("port", po::value<int>()->default_value(7878), "TCP port to listen on")
-      ("bind", po::value<std::string>()->default_value("0.0.0.0"), "address to listen on");
-  const auto vm = ParseCommandLineOrExit(argc, argv, 1, "mocap-server",
-                                         "Usage: mocap-server [options]", options);
-  std::cerr << "mocap-server: the server is not built yet (protocol/server issue)" << std::endl;
-  return 1;
+      ("port", po::value<int>()->default_value(7878), "TCP port to listen on (0: any free port)")
+      ("bind", po::value<std::string>()->default_value("0.0.0.0"), "address to listen on")
+      ("markers", po::value<std::string>(), "marker set YAML; it wins over any client's")
+      ("sync", po::value<std::string>()->default_value("time"),
+       "group frames by capture time (time) or by sequence number (seq)")
+      ("group-timeout-ms", po::value<int>(),
+       "release an incomplete group after this long (default 50 for time, 1000 for seq)")
+      ("rate", po::value<double>()->default_value(0),
+       "frame rate (Hz) for grouping and takes; 0: estimated from the cameras")
+      ("expect-cameras", po::value<int>()->default_value(0),
+       "do not release groups early until this many cameras are connected")
+      ("token", po::value<std::string>()->default_value(""), "access token clients must present")
+      ("out", po::value<std::string>(), "folder for the recorded take (take.trc, take.csv)")
+      ("record", po::bool_switch(), "record (the default whenever --out is given)")
+      ("export", po::value<std::string>()->default_value("trc,csv"), "formats written at exit")
+      ("units", po::value<std::string>()->default_value("mm"), "export units: mm or m")
+      ("stats", po::value<std::string>(), "write the figures as JSON here at exit")
+      ("headless", po::bool_switch(), "no window (rendering comes with a later issue)")
+      ("exit-when-done", po::bool_switch(),
+       "exit once every camera sent EndOfStream (or dropped for > 3 s)")
+      ("duration", po::value<double>()->default_value(0), "exit after this many seconds (0: run)")
+      ("threads", po::value<int>()->default_value(2), "network threads")
+      ("max-clients", po::value<int>()->default_value(64), "clients served at once")
+      ("quiet", po::bool_switch(), "no per-session log lines");
+  return options;
+}
+
+// Fills `options` from the command line; returns an error message for a bad value.
+std::string ReadOptions(const po::variables_map& vm, ServerOptions* options) {
+  const int port = vm["port"].as<int>();
+  if (port < 0 || port > 65535) return "--port " + std::to_string(port) + ": not a port";
+  options->port = static_cast<uint16_t>(port);
+  options->bind_address = vm["bind"].as<std::string>();
+  options->access_token = vm["token"].as<std::string>();
+  const std::string sync = vm["sync"].as<std::string>();
+  if (sync != "time" && sync != "seq") return "--sync " + sync + ": expected time or seq";
+  options->sync.mode = sync == "seq" ? SyncMode::kSequence : SyncMode::kTime;
+  const int timeout_ms = vm.count("group-timeout-ms") ? vm["group-timeout-ms"].as<int>()
+                         : sync == "seq"              ? 1000
+                                                      : 50;
+  if (timeout_ms <= 0) return "--group-timeout-ms must be positive";
+  options->sync.group_timeout_ns = int64_t{timeout_ms} * 1'000'000;
+  const double rate = vm["rate"].as<double>();
+  if (rate < 0) return "--rate must not be negative";
+  if (rate > 0) options->sync.frame_period_ns = static_cast<int64_t>(1e9 / rate);
+  options->sync.expect_cameras = vm["expect-cameras"].as<int>();
+  options->network_threads = vm["threads"].as<int>();
+  options->max_clients = vm["max-clients"].as<int>();
+  options->quiet = vm["quiet"].as<bool>();
+  if (vm["record"].as<bool>() && !vm.count("out")) return "--record needs --out DIR";
+  options->record = vm.count("out") > 0;
+  return {};
+}
+
+}  // namespace
+
+int RunServerCommand(int argc, char** argv) {
+  const auto vm = ParseCommandLineOrExit(argc, argv, 1, kProgram, "Usage: mocap-server [options]",
+                                         Options());
+  ServerOptions options;
+  if (const std::string error = ReadOptions(vm, &options); !error.empty()) {
+    return UsageError(kProgram, error);
+  }
+  const auto units = ParseLengthUnit(vm["units"].as<std::string>());
+  if (!units) return UsageError(kProgram, "--units " + vm["units"].as<std::string>() + ": expected mm or m");
+  std::vector<std::string> exports;
+  for (const std::string& format : SplitCommas(vm["export"].as<std::string>())) {
+    if (format == "trc" || format == "csv") {
+      exports.push_back(format);
+    } else if (format == "bvh" || format == "c3d") {
+      std::cerr << kProgram << ": --export " << format
+                << ": not written by the server yet, skipped (use mocap-export)" << std::endl;
+    } else {
+      return UsageError(kProgram, "--export " + format + ": unknown format");
+    }
+  }
+  if (vm.count("markers")) {
+    auto set = ReadMarkerSetFile(vm["markers"].as<std::string>());
+    if (!set.ok()) {
+      std::cerr << kProgram << ": " << set.error() << std::endl;
+      return 1;
+    }
+    options.marker_set = *set;
+  }
+
+  MocapServer server(options);
+  if (Status started = server.Start(); !started.ok()) {
+    std::cerr << kProgram << ": " << started.error() << std::endl;
+    return 1;
+  }
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  std::cerr << kProgram << ": listening on " << options.bind_address << ":" << server.port()
+            << " (sync " << vm["sync"].as<std::string>() << ")" << std::endl;
+
+  const auto start = std::chrono::steady_clock::now();
+  auto next_status = start + std::chrono::seconds(1);
+  const double duration_s = vm["duration"].as<double>();
+  const bool exit_when_done = vm["exit-when-done"].as<bool>();
+  while (g_signal == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= next_status) {
+      std::cerr << kProgram << ": " << server.stats().StatusLine(SteadyNowNs()) << std::endl;
+      next_status += std::chrono::seconds(1);
+    }
+    if (duration_s > 0 && now - start >= std::chrono::duration<double>(duration_s)) break;
+    if (exit_when_done && server.AllCamerasDone()) break;
+  }
+  if (g_signal != 0) std::cerr << kProgram << ": signal " << g_signal << ", shutting down" << std::endl;
+  server.Stop();
+
+  int status = 0;
+  if (vm.count("stats")) {
+    const std::string path = vm["stats"].as<std::string>();
+    nlohmann::json stats = server.stats().ToJson();
+    stats["frame_rate_hz"] = server.FrameRateHz();
+    Status written = WriteFileAtomically(path, stats.dump(2) + "\n");
+    if (!written.ok()) {
+      std::cerr << kProgram << ": " << written.error() << std::endl;
+      status = 1;
+    }
+  }
+  if (options.record) {
+    const double rate = vm["rate"].as<double>() > 0 ? vm["rate"].as<double>() : server.FrameRateHz();
+    const MarkerTake take = server.BuildTake(*units, rate);
+    const std::string dir = vm["out"].as<std::string>();
+    Status written = WriteTake(dir, take, exports);
+    if (!written.ok()) {
+      std::cerr << kProgram << ": " << written.error() << std::endl;
+      status = 1;
+    } else {
+      std::cerr << kProgram << ": wrote " << take.frame_count() << " frames of "
+                << take.marker_count() << " markers to " << dir << std::endl;
+    }
+  }
+  return status;
 }
 
 }  // namespace mocap

@@ -1,1 +1,2 @@
 # Tests of server/ (see tests/CMakeLists.txt for mocap_add_test).
+mocap_add_test(server frame_synchronizer SOURCES frame_synchronizer_test.cc LIBS mocap_server)

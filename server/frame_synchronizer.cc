@@ -1,0 +1,146 @@
+#include "server/frame_synchronizer.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mocap {
+namespace {
+constexpr int64_t kDefaultPeriodNs = 1'000'000'000 / 120;
+}
+
+void FrameSynchronizer::AddCamera(int slot) { cameras_[slot].active = true; }
+
+void FrameSynchronizer::RemoveCamera(int slot) {
+  auto it = cameras_.find(slot);
+  if (it != cameras_.end()) it->second.active = false;
+}
+
+int FrameSynchronizer::ActiveCameras() const {
+  int n = 0;
+  for (const auto& [slot, c] : cameras_) n += c.active;
+  return n;
+}
+
+int64_t FrameSynchronizer::frame_period_ns() const {
+  if (options_.frame_period_ns > 0) return options_.frame_period_ns;
+  double best = 0;
+  for (const auto& [slot, c] : cameras_) {
+    if (c.period_ns > 0 && (best == 0 || c.period_ns < best)) best = c.period_ns;
+  }
+  return best > 0 ? static_cast<int64_t>(best) : kDefaultPeriodNs;
+}
+
+void FrameSynchronizer::UpdateCamera(const View& view, int64_t key) {
+  CameraState& c = cameras_[view.camera_slot];
+  if (c.has_last && view.frame.sequence > c.last_sequence) {
+    const double dt = static_cast<double>(view.capture_server_t_ns - c.last_t_ns) /
+                      static_cast<double>(view.frame.sequence - c.last_sequence);
+    if (dt > 0) c.period_ns = c.period_ns == 0 ? dt : 0.9 * c.period_ns + 0.1 * dt;
+  }
+  c.has_last = true;
+  c.last_key = std::max(c.last_key, key);
+  c.last_t_ns = view.capture_server_t_ns;
+  c.last_sequence = view.frame.sequence;
+}
+
+std::map<int64_t, Group>::iterator FrameSynchronizer::FindOrCreate(const View& view, bool* late) {
+  *late = false;
+  if (options_.mode == SyncMode::kSequence) {
+    const auto key = static_cast<int64_t>(view.frame.sequence);
+    if (released_any_ && key <= last_released_key_) {
+      *late = true;
+      return groups_.end();
+    }
+    auto it = groups_.try_emplace(key).first;
+    it->second.key = key;
+    it->second.sequence = view.frame.sequence;
+    return it;
+  }
+  const int64_t t = view.capture_server_t_ns;
+  const int64_t half = HalfPeriod();
+  // The nearest open group within half a period.
+  auto best = groups_.end();
+  for (auto it = groups_.lower_bound(t - half); it != groups_.end() && it->first <= t + half; ++it) {
+    if (best == groups_.end() || std::llabs(it->first - t) < std::llabs(best->first - t)) best = it;
+  }
+  if (best != groups_.end()) return best;
+  if (released_any_ && t <= last_released_key_ + half) {
+    *late = true;
+    return groups_.end();
+  }
+  auto it = groups_.try_emplace(t).first;
+  it->second.key = t;
+  it->second.sequence = view.frame.sequence;
+  return it;
+}
+
+bool FrameSynchronizer::Add(View view, int64_t now_ns) {
+  bool late = false;
+  auto it = FindOrCreate(view, &late);
+  if (late) {
+    ++late_;
+    return false;
+  }
+  Group& group = it->second;
+  for (const View& v : group.views) {
+    if (v.camera_slot == view.camera_slot) {
+      ++late_;  // a second view of the same camera in one group: never mixed in
+      return false;
+    }
+  }
+  if (group.views.empty()) group.created_t_ns = now_ns;
+  UpdateCamera(view, group.key);
+  group.views.push_back(std::move(view));
+  return true;
+}
+
+bool FrameSynchronizer::IsComplete(const Group& group) const {
+  if (options_.expect_cameras > 0 && ActiveCameras() < options_.expect_cameras) return false;
+  for (const auto& [slot, c] : cameras_) {
+    if (!c.active) continue;
+    const bool contributed = std::any_of(group.views.begin(), group.views.end(),
+                                         [&](const View& v) { return v.camera_slot == slot; });
+    const bool passed = c.has_last && c.last_key > group.key;
+    if (!contributed && !passed) return false;
+  }
+  return true;
+}
+
+std::vector<Group> FrameSynchronizer::TakeReady(int64_t now_ns) {
+  // The newest ready group releases every older one with it (groups leave in order).
+  auto last_ready = groups_.end();
+  for (auto it = groups_.begin(); it != groups_.end(); ++it) {
+    const bool timed_out = now_ns - it->second.created_t_ns >= options_.group_timeout_ns;
+    if (timed_out || IsComplete(it->second)) last_ready = it;
+  }
+  std::vector<Group> ready;
+  if (last_ready == groups_.end()) return ready;
+  const auto end = std::next(last_ready);
+  for (auto it = groups_.begin(); it != end; ++it) ready.push_back(std::move(it->second));
+  groups_.erase(groups_.begin(), end);
+  released_any_ = true;
+  last_released_key_ = ready.back().key;
+  return ready;
+}
+
+std::vector<Group> FrameSynchronizer::TakeAll() {
+  std::vector<Group> all;
+  for (auto& [key, g] : groups_) all.push_back(std::move(g));
+  groups_.clear();
+  if (!all.empty()) {
+    released_any_ = true;
+    last_released_key_ = all.back().key;
+  }
+  return all;
+}
+
+std::optional<int64_t> FrameSynchronizer::NextDeadline() const {
+  std::optional<int64_t> deadline;
+  for (const auto& [key, g] : groups_) {
+    const int64_t d = g.created_t_ns + options_.group_timeout_ns;
+    if (!deadline || d < *deadline) deadline = d;
+  }
+  return deadline;
+}
+
+}  // namespace mocap

@@ -1,0 +1,88 @@
+// Groups the 2D frames of different cameras that belong to the same instant.
+//
+// Two modes: by sequence number (`--sync seq`, files and synthetic sources) or by capture time
+// mapped to the server clock (`--sync time`): a view joins the open group whose time is within
+// half a frame period. A group is ready as soon as every active camera has either contributed to
+// it or already sent a later frame, or when its timeout (from its creation) runs out. Groups are
+// released in order; a view for a group already released is late: counted, never mixed in.
+// With `expect_cameras` set, groups are not ready early while fewer cameras are active.
+//
+// Units: ns (server steady clock). Threading: bound to one thread (the server's pipeline).
+// Pure logic: no clock of its own, the caller passes `now_ns`.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "common/protocol/messages.h"
+
+namespace mocap {
+
+enum class SyncMode { kTime, kSequence };
+
+struct SyncOptions {
+  SyncMode mode = SyncMode::kTime;
+  int64_t group_timeout_ns = 50'000'000;
+  int64_t frame_period_ns = 0;  // 0: estimated from the cameras' capture times
+  int expect_cameras = 0;       // 0: no waiting for cameras that are not connected
+};
+
+struct View {
+  int camera_slot = 0;
+  protocol::Frame2D frame;
+  int64_t capture_server_t_ns = 0;  // frame.capture_t_ns mapped to the server clock
+  int64_t arrival_t_ns = 0;
+};
+
+struct Group {
+  int64_t key = 0;  // sequence (seq mode) or time of the first view (time mode)
+  uint64_t sequence = 0;
+  int64_t created_t_ns = 0;
+  std::vector<View> views;  // in arrival order
+};
+
+class FrameSynchronizer {
+ public:
+  explicit FrameSynchronizer(SyncOptions options) : options_(options) {}
+
+  void AddCamera(int slot);
+  void RemoveCamera(int slot);  // ended or disconnected: no longer waited for
+  // Returns false (and counts it) when the view is late or a duplicate.
+  bool Add(View view, int64_t now_ns);
+  // Every group ready at `now_ns`, in order.
+  std::vector<Group> TakeReady(int64_t now_ns);
+  // Every open group, in order (at shutdown).
+  std::vector<Group> TakeAll();
+  // When the oldest open group times out; nullopt when there is none.
+  std::optional<int64_t> NextDeadline() const;
+
+  int64_t frame_period_ns() const;
+  uint64_t late_frames() const { return late_; }
+  size_t open_groups() const { return groups_.size(); }
+
+ private:
+  struct CameraState {
+    bool active = false;
+    bool has_last = false;
+    int64_t last_key = 0;
+    int64_t last_t_ns = 0;
+    uint64_t last_sequence = 0;
+    double period_ns = 0;  // running estimate, 0 until two frames
+  };
+  int64_t HalfPeriod() const { return frame_period_ns() / 2; }
+  bool IsComplete(const Group& group) const;
+  std::map<int64_t, Group>::iterator FindOrCreate(const View& view, bool* late);
+  void UpdateCamera(const View& view, int64_t key);
+  int ActiveCameras() const;
+
+  SyncOptions options_;
+  std::map<int, CameraState> cameras_;
+  std::map<int64_t, Group> groups_;
+  bool released_any_ = false;
+  int64_t last_released_key_ = 0;
+  uint64_t late_ = 0;
+};
+
+}  // namespace mocap

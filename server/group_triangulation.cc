@@ -1,0 +1,43 @@
+#include "server/group_triangulation.h"
+
+#include "common/geometry/triangulation.h"
+
+namespace mocap {
+
+Frame3D TriangulateGroup(const Group& group, const std::vector<const Camera*>& cameras_by_slot,
+                         int marker_count) {
+  Frame3D result;
+  result.sequence = group.sequence;
+  result.t_ns = group.key;
+  result.views = static_cast<int>(group.views.size());
+  if (!group.views.empty()) result.last_view_t_ns = group.views.back().capture_server_t_ns;
+  if (group.views.empty()) return result;
+  if (marker_count <= 0) return result;
+  result.markers.resize(marker_count);
+
+  std::vector<std::vector<Observation>> observations(marker_count);
+  for (const View& view : group.views) {
+    const int slot = view.camera_slot;
+    if (slot < 0 || slot >= static_cast<int>(cameras_by_slot.size())) continue;
+    const Camera* camera = cameras_by_slot[slot];
+    if (camera == nullptr) continue;
+    for (const protocol::Point2D& p : view.frame.points) {
+      if (p.marker_index < 0 || p.marker_index >= marker_count) continue;
+      std::vector<int>& slots = result.markers[p.marker_index].camera_slots;
+      if (!slots.empty() && slots.back() == slot) continue;  // the same label twice
+      slots.push_back(slot);
+      observations[p.marker_index].push_back({camera, {p.x, p.y}});
+    }
+  }
+  for (int m = 0; m < marker_count; ++m) {
+    Marker3D& marker = result.markers[m];
+    if (observations[m].size() < 2) continue;
+    const auto point = TriangulateDlt(observations[m]);
+    if (!point) continue;
+    marker.position_m = point->point_in_world;
+    marker.rms_reprojection_px = point->rms_reprojection_error_px;
+  }
+  return result;
+}
+
+}  // namespace mocap

@@ -1,0 +1,106 @@
+#include "server/frame_synchronizer.h"
+
+#include <gtest/gtest.h>
+
+namespace mocap {
+namespace {
+
+View MakeView(int slot, uint64_t sequence, int64_t t_ns) {
+  View v;
+  v.camera_slot = slot;
+  v.frame.sequence = sequence;
+  v.capture_server_t_ns = t_ns;
+  return v;
+}
+
+constexpr int64_t kMs = 1'000'000;
+
+TEST(FrameSynchronizer, SeqGroupIsReadyWhenEveryCameraReported) {
+  FrameSynchronizer sync({SyncMode::kSequence, 1000 * kMs, 0, 0});
+  sync.AddCamera(0);
+  sync.AddCamera(1);
+  EXPECT_TRUE(sync.Add(MakeView(0, 5, 0), 0));
+  EXPECT_TRUE(sync.TakeReady(1).empty());
+  EXPECT_TRUE(sync.Add(MakeView(1, 5, 3), 2));
+  const auto ready = sync.TakeReady(2);
+  ASSERT_EQ(ready.size(), 1u);
+  EXPECT_EQ(ready[0].sequence, 5u);
+  EXPECT_EQ(ready[0].views.size(), 2u);
+  EXPECT_EQ(ready[0].views.back().camera_slot, 1);  // arrival order
+}
+
+TEST(FrameSynchronizer, ACameraThatSkippedAFrameDoesNotStallIt) {
+  FrameSynchronizer sync({SyncMode::kSequence, 1000 * kMs, 0, 0});
+  sync.AddCamera(0);
+  sync.AddCamera(1);
+  sync.Add(MakeView(0, 1, 0), 0);
+  sync.Add(MakeView(1, 2, 0), 0);  // camera 1 lost frame 1
+  const auto ready = sync.TakeReady(0);
+  ASSERT_EQ(ready.size(), 1u);
+  EXPECT_EQ(ready[0].sequence, 1u);
+  sync.Add(MakeView(0, 2, 0), 0);
+  EXPECT_EQ(sync.TakeReady(0).size(), 1u);
+}
+
+TEST(FrameSynchronizer, TimeoutReleasesAndLateFramesAreCounted) {
+  FrameSynchronizer sync({SyncMode::kSequence, 100 * kMs, 0, 0});
+  sync.AddCamera(0);
+  sync.AddCamera(1);
+  sync.Add(MakeView(0, 1, 0), 0);
+  EXPECT_TRUE(sync.TakeReady(99 * kMs).empty());
+  ASSERT_EQ(sync.NextDeadline().value_or(-1), 100 * kMs);
+  EXPECT_EQ(sync.TakeReady(100 * kMs).size(), 1u);
+  EXPECT_FALSE(sync.Add(MakeView(1, 1, 0), 101 * kMs));
+  EXPECT_EQ(sync.late_frames(), 1u);
+  EXPECT_FALSE(sync.Add(MakeView(1, 0, 0), 101 * kMs));
+  EXPECT_EQ(sync.late_frames(), 2u);
+}
+
+TEST(FrameSynchronizer, RemovedCamerasAreNotWaitedFor) {
+  FrameSynchronizer sync({SyncMode::kSequence, 1000 * kMs, 0, 0});
+  sync.AddCamera(0);
+  sync.AddCamera(1);
+  sync.Add(MakeView(0, 1, 0), 0);
+  EXPECT_TRUE(sync.TakeReady(0).empty());
+  sync.RemoveCamera(1);
+  EXPECT_EQ(sync.TakeReady(0).size(), 1u);
+}
+
+TEST(FrameSynchronizer, ExpectCamerasHoldsGroupsUntilTimeout) {
+  FrameSynchronizer sync({SyncMode::kSequence, 1000 * kMs, 0, 2});
+  sync.AddCamera(0);
+  sync.Add(MakeView(0, 0, 0), 0);
+  EXPECT_TRUE(sync.TakeReady(500 * kMs).empty());
+  sync.AddCamera(1);
+  sync.Add(MakeView(1, 0, 0), 600 * kMs);
+  EXPECT_EQ(sync.TakeReady(600 * kMs).size(), 1u);
+}
+
+TEST(FrameSynchronizer, TimeModeGroupsWithinHalfAPeriod) {
+  const int64_t period = 10 * kMs;
+  FrameSynchronizer sync({SyncMode::kTime, 50 * kMs, period, 0});
+  sync.AddCamera(0);
+  sync.AddCamera(1);
+  sync.Add(MakeView(0, 100, 1000 * kMs), 0);
+  sync.Add(MakeView(1, 7, 1000 * kMs + 4 * kMs), 0);  // within 5 ms: same group
+  auto ready = sync.TakeReady(0);
+  ASSERT_EQ(ready.size(), 1u);
+  EXPECT_EQ(ready[0].views.size(), 2u);
+  sync.Add(MakeView(0, 101, 1010 * kMs), 0);
+  sync.Add(MakeView(1, 8, 1016 * kMs), 0);  // 6 ms away: its own group
+  EXPECT_EQ(sync.open_groups(), 2u);
+  EXPECT_FALSE(sync.Add(MakeView(1, 6, 1000 * kMs), 0));  // already released: late
+  ready = sync.TakeAll();
+  ASSERT_EQ(ready.size(), 2u);
+  EXPECT_EQ(ready[0].views.size(), 1u);
+}
+
+TEST(FrameSynchronizer, EstimatesThePeriodFromCaptureTimes) {
+  FrameSynchronizer sync({SyncMode::kTime, 50 * kMs, 0, 0});
+  sync.AddCamera(0);
+  for (int i = 0; i < 10; ++i) sync.Add(MakeView(0, i, i * 20 * kMs), 0);
+  EXPECT_EQ(sync.frame_period_ns(), 20 * kMs);
+}
+
+}  // namespace
+}  // namespace mocap

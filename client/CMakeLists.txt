@@ -7,7 +7,13 @@ target_link_libraries(mocap_client PUBLIC mocap_common)
 # Frame sources (engineer B1's unit: client/source/).
 target_sources(mocap_client PRIVATE
   source/disc_renderer.cc
+  source/frame_source.cc
+  source/opencv_source.cc
+  source/source_uri.cc
+  source/synthetic_source.cc
+  source/v4l2_source.cc
 )
+target_link_libraries(mocap_client PRIVATE PkgConfig::LIBV4L2)
 # Thresholding, blob detection and the concentric-search tracker (engineer B2: client/tracking/).
 target_sources(mocap_client PRIVATE
   tracking/blob.cc

@@ -1,0 +1,25 @@
+// Frame sources read through OpenCV (cv::VideoCapture): `video:FILE` (any container/codec the
+// installed OpenCV backends read, e.g. MJPG .avi) and `images:PATTERN` (printf-style pattern,
+// e.g. dir/%04d.png, read with cv::CAP_IMAGES from the first matching index).
+//
+// Frames are converted to 8-bit grey (BGR/BGRA -> grey; 16-bit scaled down by 256).
+// Frame.sequence counts frames read from 0; capture_t_ns is the steady clock when read.
+// Threading: bound to one thread.
+// Failure: Open returns an Error naming the URI when the file/pattern cannot be opened or its
+// first frame cannot be read; Read returns kEnd at the end of the file.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "client/source/frame_source.h"
+#include "client/source/source_uri.h"
+
+namespace mocap {
+
+StatusOr<std::unique_ptr<FrameSource>> OpenOpenCvSource(const SourceUri& uri);
+
+// 8-bit single-channel copy of any 1/3/4-channel 8- or 16-bit image.
+cv::Mat ToGrey8(const cv::Mat& image);
+
+}  // namespace mocap

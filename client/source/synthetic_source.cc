@@ -1,0 +1,138 @@
+#include "client/source/synthetic_source.h"
+
+#include <chrono>
+#include <cstring>
+#include <opencv2/imgproc.hpp>
+
+#include "client/source/disc_renderer.h"
+#include "common/formats/take_reader.h"
+
+namespace mocap {
+namespace {
+
+constexpr uint64_t kPixelNoiseStream = 101;
+
+uint64_t MixBits(uint64_t h, double value) {
+  uint64_t bits;
+  std::memcpy(&bits, &value, sizeof bits);
+  // boost::hash_combine-style mixing; SyntheticSeedForCamera whitens the result.
+  h ^= bits + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+  return h;
+}
+
+int64_t SteadyNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+StatusOr<SyntheticSourceOptions> ParseOptions(const SourceUri& uri, const Camera& calibration) {
+  const Status keys =
+      CheckQueryKeys(uri, {"marker_mm", "noise", "dropout", "seed", "blur", "pixel_noise"});
+  if (!keys.ok()) return Error{keys.error()};
+  SyntheticSourceOptions options;
+  const auto marker_mm = QueryNumber(uri, "marker_mm", 25, 0.1, 1000);
+  const auto noise = QueryNumber(uri, "noise", 0, 0, 100);
+  const auto dropout = QueryNumber(uri, "dropout", 0, 0, 1);
+  const auto seed = QueryNumber(uri, "seed", 1, 0, 9.0e15);
+  const auto blur = QueryNumber(uri, "blur", 0, 0, 50);
+  const auto pixel_noise = QueryNumber(uri, "pixel_noise", 0, 0, 255);
+  for (const auto* value : {&marker_mm, &noise, &dropout, &seed, &blur, &pixel_noise}) {
+    if (!value->ok()) return Error{value->error()};
+  }
+  options.view.marker_diameter_m = *marker_mm / 1000.0;
+  options.view.noise_px = *noise;
+  options.view.dropout = *dropout;
+  options.view.seed = SyntheticSeedForCamera(static_cast<uint64_t>(*seed), calibration);
+  options.blur_sigma_px = *blur;
+  options.pixel_noise = *pixel_noise;
+  return options;
+}
+
+}  // namespace
+
+uint64_t SyntheticSeedForCamera(uint64_t uri_seed, const Camera& calibration) {
+  const Camera camera = calibration.InUnits(LengthUnit::kMetre);
+  uint64_t h = uri_seed;
+  for (int i = 0; i < 9; ++i) h = MixBits(h, camera.rotation_cam_from_world(i / 3, i % 3));
+  for (int i = 0; i < 3; ++i) h = MixBits(h, camera.translation_cam_from_world[i]);
+  // Whiten through the shared counter-based hash (53 bits are plenty for a seed).
+  return static_cast<uint64_t>(HashUniform(h, 0, 0, 0) * 0x1.0p53);
+}
+
+StatusOr<std::unique_ptr<SyntheticSource>> SyntheticSource::Open(const SourceUri& uri,
+                                                                 const Camera& calibration) {
+  if (calibration.image_width <= 0 || calibration.image_height <= 0) {
+    return Error{"source '" + uri.text + "': the calibration has no image size"};
+  }
+  auto options = ParseOptions(uri, calibration);
+  if (!options.ok()) return Error{options.error()};
+  auto take = ReadTakeFile(uri.target);
+  if (!take.ok()) return Error{"source '" + uri.text + "': " + take.error()};
+  if (take->frame_count() == 0 || take->marker_count() == 0) {
+    return Error{"source '" + uri.text + "': the take has no frames or no markers"};
+  }
+  return std::make_unique<SyntheticSource>(TakeToWorldMetres(*take), calibration, *options,
+                                           uri.text);
+}
+
+SyntheticSource::SyntheticSource(MarkerTake take_in_world_m, const Camera& calibration,
+                                 const SyntheticSourceOptions& options, std::string description)
+    : take_(std::move(take_in_world_m)),
+      camera_m_(calibration.InUnits(LengthUnit::kMetre)),
+      options_(options),
+      description_(std::move(description)) {}
+
+std::vector<SyntheticMarkerView> SyntheticSource::Truth(int frame) const {
+  return ObserveSyntheticFrame(camera_m_, take_.positions.at(frame), static_cast<uint64_t>(frame),
+                               options_.view);
+}
+
+cv::Mat SyntheticSource::Render(int frame) const { return RenderViews(Truth(frame), frame); }
+
+cv::Mat SyntheticSource::RenderViews(const std::vector<SyntheticMarkerView>& views,
+                                     int frame) const {
+  cv::Mat image(camera_m_.image_height, camera_m_.image_width, CV_8UC1, cv::Scalar(0));
+  for (const SyntheticMarkerView& view : views) {
+    if (view.drawn) RenderDisc(&image, view.drawn_pixel, view.radius_px);
+  }
+  if (options_.blur_sigma_px > 0) {
+    cv::GaussianBlur(image, image, cv::Size(0, 0), options_.blur_sigma_px);
+  }
+  if (options_.pixel_noise > 0) {
+    // cv::RNG is deterministic for a given state: seed it from (seed, frame).
+    const double u = HashUniform(options_.view.seed, static_cast<uint64_t>(frame), 0,
+                                 kPixelNoiseStream);
+    cv::RNG rng(static_cast<uint64_t>(u * 0x1.0p53) | 1);
+    cv::Mat noise(image.size(), CV_32F);
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, options_.pixel_noise);
+    cv::Mat sum;
+    image.convertTo(sum, CV_32F);
+    sum += noise;
+    sum.convertTo(image, CV_8U);  // rounds and saturates to [0, 255]
+  }
+  return image;
+}
+
+ReadResult SyntheticSource::Read(Frame* frame, std::string* /*error*/) {
+  if (next_frame_ >= take_.frame_count()) return ReadResult::kEnd;
+  last_truth_ = Truth(next_frame_);
+  frame->image = RenderViews(last_truth_, next_frame_);
+  frame->sequence = static_cast<uint64_t>(next_frame_);
+  frame->capture_t_ns = SteadyNowNs();
+  ++next_frame_;
+  return ReadResult::kFrame;
+}
+
+std::optional<std::vector<NamedPixel>> SyntheticSource::TrueInitialMarkers() const {
+  std::vector<NamedPixel> markers;
+  const std::vector<SyntheticMarkerView> views = Truth(0);
+  for (std::size_t m = 0; m < views.size(); ++m) {
+    if (views[m].radius_px > 0 && camera_m_.InImage(views[m].true_pixel)) {
+      markers.push_back({take_.marker_names[m], views[m].true_pixel});
+    }
+  }
+  return markers;
+}
+
+}  // namespace mocap

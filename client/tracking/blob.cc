@@ -57,8 +57,8 @@ inline void PushRuns(const uint8_t* row, uint8_t threshold, const VisitMap& visi
 
 }  // namespace
 
-Blob FloodFillBlob(const cv::Mat& grey, uint8_t threshold, int seed_x, int seed_y,
-                   VisitMap* visits, BlobScratch* scratch) {
+Blob FloodFillBlob(const cv::Mat& grey, uint8_t threshold, int seed_x, int seed_y, VisitMap* visits,
+                   BlobScratch* scratch) {
   const int width = grey.cols, height = grey.rows;
   const uint32_t stamp = visits->NewStamp();
   int64_t area = 0, mass = 0, mass_x = 0, mass_y = 0;
@@ -98,8 +98,8 @@ Blob FloodFillBlob(const cv::Mat& grey, uint8_t threshold, int seed_x, int seed_
   Blob blob;
   blob.area_px = static_cast<int>(area);
   blob.mass = mass;
-  blob.centroid_px = Eigen::Vector2d(static_cast<double>(mass_x) / mass,
-                                     static_cast<double>(mass_y) / mass);
+  blob.centroid_px =
+      Eigen::Vector2d(static_cast<double>(mass_x) / mass, static_cast<double>(mass_y) / mass);
   blob.min_x = min_x;
   blob.max_x = max_x;
   blob.min_y = min_y;
@@ -129,8 +129,8 @@ std::optional<Eigen::Vector2i> RingSearch(const cv::Mat& grey, uint8_t threshold
         (*skip_claimed)[visits->BlobIndex(x, y)]) {
       return;
     }
-    const double d2 = (x - centre_px.x()) * (x - centre_px.x()) +
-                      (y - centre_px.y()) * (y - centre_px.y());
+    const double d2 =
+        (x - centre_px.x()) * (x - centre_px.x()) + (y - centre_px.y()) * (y - centre_px.y());
     if (!best || d2 < best_d2) {
       best = Eigen::Vector2i(x, y);
       best_d2 = d2;

@@ -21,11 +21,11 @@
 namespace mocap {
 
 struct Blob {
-  Eigen::Vector2d centroid_px{0, 0};  // intensity-weighted, weights grey - threshold
-  int area_px = 0;                    // number of foreground pixels
-  int64_t mass = 0;                   // sum of (grey - threshold)
+  Eigen::Vector2d centroid_px{0, 0};               // intensity-weighted, weights grey - threshold
+  int area_px = 0;                                 // number of foreground pixels
+  int64_t mass = 0;                                // sum of (grey - threshold)
   int min_x = 0, min_y = 0, max_x = 0, max_y = 0;  // bounding box, inclusive
-  bool touches_border = false;        // some pixel lies on the image's outer row or column
+  bool touches_border = false;  // some pixel lies on the image's outer row or column
 
   int BoxWidth() const { return max_x - min_x + 1; }
   int BoxHeight() const { return max_y - min_y + 1; }
@@ -70,8 +70,8 @@ struct BlobScratch {
 
 // Labels the 8-connected foreground region containing (seed_x, seed_y) with a new stamp of
 // `visits` and returns its statistics. Precondition: the seed is foreground and not visited.
-Blob FloodFillBlob(const cv::Mat& grey, uint8_t threshold, int seed_x, int seed_y,
-                   VisitMap* visits, BlobScratch* scratch);
+Blob FloodFillBlob(const cv::Mat& grey, uint8_t threshold, int seed_x, int seed_y, VisitMap* visits,
+                   BlobScratch* scratch);
 
 // Searches outward from `centre_px` in concentric square rings (radius 0, 1, ... `max_radius`)
 // for a foreground pixel; within the first ring that has one, returns the one nearest to

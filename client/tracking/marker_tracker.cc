@@ -9,9 +9,12 @@ namespace mocap {
 
 const char* TrackStateName(TrackState state) {
   switch (state) {
-    case TrackState::kTracked: return "tracked";
-    case TrackState::kMerged: return "merged";
-    case TrackState::kMissing: return "missing";
+    case TrackState::kTracked:
+      return "tracked";
+    case TrackState::kMerged:
+      return "merged";
+    case TrackState::kMissing:
+      return "missing";
   }
   return "?";
 }
@@ -73,8 +76,8 @@ bool MarkerTracker::TrackableBlob(const Blob& blob) const {
 }
 
 int MarkerTracker::ClaimNearestBlob(const cv::Mat& grey, int i, bool skip_claimed) {
-  const auto hit = RingSearch(grey, threshold_, predicted_[i], options_.search_radius_px,
-                              &visits_, skip_claimed ? &claimed_ : nullptr);
+  const auto hit = RingSearch(grey, threshold_, predicted_[i], options_.search_radius_px, &visits_,
+                              skip_claimed ? &claimed_ : nullptr);
   if (!hit) return -1;
   int b;
   if (visits_.Visited(hit->x(), hit->y())) {
@@ -101,7 +104,8 @@ void MarkerTracker::Fix(int i, const Blob& blob) {
   if (m.has_velocity) m.velocity_px = (blob.centroid_px - m.last_fix_px) / gap;
   m.last_fix_px = blob.centroid_px;
   m.has_fix = true;
-  m.usual_area_px = m.usual_area_px == 0 ? blob.area_px : 0.8 * m.usual_area_px + 0.2 * blob.area_px;
+  m.usual_area_px =
+      m.usual_area_px == 0 ? blob.area_px : 0.8 * m.usual_area_px + 0.2 * blob.area_px;
   t.state = TrackState::kTracked;
   t.position_px = blob.centroid_px;
   t.area_px = blob.area_px;
@@ -156,8 +160,7 @@ void MarkerTracker::ResolveSharedBlob(int b, std::vector<int>* losers) {
     const double d2 = (predicted_[i] - blob.centroid_px).squaredNorm();
     if (nearest < 0 || d2 < nearest_d2) std::tie(nearest, nearest_d2) = std::make_tuple(i, d2);
   }
-  const bool merged =
-      num_on_blob >= 2 || blob.area_px >= options_.merge_area_ratio * usual_area;
+  const bool merged = num_on_blob >= 2 || blob.area_px >= options_.merge_area_ratio * usual_area;
   for (int i = claim_head_[b]; i >= 0; i = claim_next_[i]) {
     if (merged) {
       NoFix(i, TrackState::kMerged);
@@ -218,7 +221,8 @@ const std::vector<TrackedMarker>& MarkerTracker::Track(const cv::Mat& grey) {
     if (!done_[i]) NoFix(i, TrackState::kMissing);
     any_lost = any_lost || (markers_[i].state == TrackState::kMissing && !Searchable(i));
   }
-  if (any_lost || options_.detect_every_frame) DetectAndReacquire(grey, options_.reacquire_radius_px);
+  if (any_lost || options_.detect_every_frame)
+    DetectAndReacquire(grey, options_.reacquire_radius_px);
   return markers_;
 }
 

@@ -29,12 +29,12 @@
 namespace mocap {
 
 struct TrackerOptions {
-  int search_radius_px = 12;          // ring search bound around the prediction
-  int max_coast_frames = 10;          // ring searches from the prediction after the last fix
-  double reacquire_radius_px = 80;    // detector re-acquisition: distance to the last fix
-  double init_radius_px = 30;         // Initialize: distance from the given position
+  int search_radius_px = 12;        // ring search bound around the prediction
+  int max_coast_frames = 10;        // ring searches from the prediction after the last fix
+  double reacquire_radius_px = 80;  // detector re-acquisition: distance to the last fix
+  double init_radius_px = 30;       // Initialize: distance from the given position
   double merge_area_ratio = 1.5;
-  bool detect_every_frame = false;    // run the detector each frame (for unclaimed blobs)
+  bool detect_every_frame = false;  // run the detector each frame (for unclaimed blobs)
   DetectorOptions detector;
 };
 
@@ -46,9 +46,9 @@ struct TrackedMarker {
   TrackState state = TrackState::kMissing;
   // kTracked: the measured centroid. Otherwise the prediction, for display only: not a measurement.
   Eigen::Vector2d position_px{0, 0};
-  double area_px = 0;            // of this frame's blob (kTracked), else the usual area
-  int frames_since_fix = 0;      // 0 when measured this frame
-  bool reacquired = false;       // found by the detector this frame after being lost
+  double area_px = 0;        // of this frame's blob (kTracked), else the usual area
+  int frames_since_fix = 0;  // 0 when measured this frame
+  bool reacquired = false;   // found by the detector this frame after being lost
 };
 
 class MarkerTracker {
@@ -109,14 +109,14 @@ class MarkerTracker {
   std::vector<Motion> motion_;
   VisitMap visits_;
   BlobScratch scratch_;
-  std::vector<Blob> blobs_;        // this frame's ring-searched blobs, by VisitMap blob index
-  std::vector<int> claim_head_;    // per blob: first claiming marker, -1 if none
-  std::vector<int> claim_count_;   // per blob: how many markers found it
-  std::vector<char> claimed_;      // per blob: owned by a marker (or merged, or rejected)
-  std::vector<int> claim_next_;    // per marker: next marker claiming the same blob
+  std::vector<Blob> blobs_;       // this frame's ring-searched blobs, by VisitMap blob index
+  std::vector<int> claim_head_;   // per blob: first claiming marker, -1 if none
+  std::vector<int> claim_count_;  // per blob: how many markers found it
+  std::vector<char> claimed_;     // per blob: owned by a marker (or merged, or rejected)
+  std::vector<int> claim_next_;   // per marker: next marker claiming the same blob
   std::vector<Eigen::Vector2d> predicted_;  // per marker, this frame
-  std::vector<char> done_;         // per marker: resolved this frame
-  std::vector<Blob> detected_;     // this frame's detector output
+  std::vector<char> done_;                  // per marker: resolved this frame
+  std::vector<Blob> detected_;              // this frame's detector output
   std::vector<Blob> unclaimed_;
   bool detector_ran_ = false;
 };

@@ -34,11 +34,12 @@ uint8_t AutoThreshold(const cv::Mat& grey, const AutoThresholdOptions& options) 
   if (count == 0) return static_cast<uint8_t>(options.min_level);
   const int median = HistogramMedian(histogram, count);
   std::array<int64_t, 256> deviations{};
-  for (int level = 0; level < 256; ++level) deviations[std::abs(level - median)] += histogram[level];
+  for (int level = 0; level < 256; ++level)
+    deviations[std::abs(level - median)] += histogram[level];
   const double sigma = 1.4826 * HistogramMedian(deviations, count);
   const double margin = std::max(options.noise_sigmas * sigma, double(options.min_margin));
-  const double level = std::clamp(median + margin, double(options.min_level),
-                                  double(options.max_level));
+  const double level =
+      std::clamp(median + margin, double(options.min_level), double(options.max_level));
   return static_cast<uint8_t>(std::lround(level));
 }
 

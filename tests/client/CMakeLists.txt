@@ -3,3 +3,4 @@ mocap_add_test(client source_disc_renderer SOURCES source_disc_renderer_test.cc 
 # Tracking (engineer B2: client/tracking/).
 mocap_add_test(client tracking_blob SOURCES tracking_blob_test.cc LIBS mocap_client)
 mocap_add_test(client source_synthetic SOURCES source_synthetic_test.cc LIBS mocap_client)
+mocap_add_test(client tracking_tracker SOURCES tracking_tracker_test.cc LIBS mocap_client)

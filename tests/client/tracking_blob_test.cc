@@ -49,9 +49,9 @@ TEST(FloodFillBlob, CountsEightConnectedPixelsAndWeightedCentroid) {
 
 TEST(FloodFillBlob, FillsConcaveShapes) {
   cv::Mat grey(30, 30, CV_8UC1, cv::Scalar(0));
-  cv::rectangle(grey, cv::Rect(2, 2, 20, 3), cv::Scalar(255), cv::FILLED);   // top bar
-  cv::rectangle(grey, cv::Rect(2, 2, 3, 20), cv::Scalar(255), cv::FILLED);   // left bar
-  cv::rectangle(grey, cv::Rect(19, 2, 3, 20), cv::Scalar(255), cv::FILLED);  // right bar (U)
+  cv::rectangle(grey, cv::Rect(2, 2, 20, 3), cv::Scalar(255), cv::FILLED);    // top bar
+  cv::rectangle(grey, cv::Rect(2, 2, 3, 20), cv::Scalar(255), cv::FILLED);    // left bar
+  cv::rectangle(grey, cv::Rect(19, 2, 3, 20), cv::Scalar(255), cv::FILLED);   // right bar (U)
   cv::rectangle(grey, cv::Rect(10, 20, 3, 10), cv::Scalar(255), cv::FILLED);  // touches bottom
   VisitMap visits;
   visits.Resize(30, 30);
@@ -74,7 +74,7 @@ TEST(RingSearch, ReturnsNearestForegroundWithinRadius) {
   EXPECT_EQ(*hit, Eigen::Vector2i(25, 10));
   EXPECT_FALSE(RingSearch(grey, 16, Eigen::Vector2d(20, 10), 4));
   EXPECT_FALSE(RingSearch(grey, 16, Eigen::Vector2d(-100, 10), 8));  // far outside the image
-  hit = RingSearch(grey, 16, Eigen::Vector2d(-3, 10), 20);  // outside, but within reach
+  hit = RingSearch(grey, 16, Eigen::Vector2d(-3, 10), 20);           // outside, but within reach
   ASSERT_TRUE(hit);
   EXPECT_EQ(*hit, Eigen::Vector2i(13, 10));
 }
@@ -108,11 +108,11 @@ TEST(AutoThreshold, SitsAboveTheBackgroundNoise) {
 
 TEST(BlobDetector, AppliesAreaShapeAndBorderLimits) {
   cv::Mat grey(100, 200, CV_8UC1, cv::Scalar(0));
-  RenderDisc(&grey, {50, 50}, 4);                                          // a marker
-  grey.at<uint8_t>(20, 150) = 255;                                         // a speck
-  cv::line(grey, {100, 10}, {140, 90}, cv::Scalar(255), 1);                // a thin streak
+  RenderDisc(&grey, {50, 50}, 4);                                              // a marker
+  grey.at<uint8_t>(20, 150) = 255;                                             // a speck
+  cv::line(grey, {100, 10}, {140, 90}, cv::Scalar(255), 1);                    // a thin streak
   cv::rectangle(grey, cv::Rect(150, 50, 30, 4), cv::Scalar(255), cv::FILLED);  // a bar
-  RenderDisc(&grey, {1, 80}, 4);                                           // cut by the border
+  RenderDisc(&grey, {1, 80}, 4);                                               // cut by the border
   BlobDetector detector;
   const auto& blobs = detector.Detect(grey, 16);
   ASSERT_EQ(blobs.size(), 1u);

@@ -40,6 +40,6 @@ TEST_P(CommandLine, UnknownFlagExitsTwoWithOneLine) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Executables, CommandLine,
-                         ::testing::Values("mocap-server", "mocap-client", "mocap-calib"));
+                         ::testing::Values("mocap-server", "mocap-client", "mocap-calib", "mocap-studio"));
 
 }  // namespace

@@ -1,0 +1,115 @@
+#include "studio/evaluation.h"
+
+#include <cmath>
+#include <map>
+
+#include "common/geometry/triangulation.h"
+
+namespace mocap::studio {
+namespace {
+
+struct RunningError {
+  double sum_sq = 0;
+  double max = 0;
+  int count = 0;
+  void Add(double e) {
+    sum_sq += e * e;
+    max = std::max(max, e);
+    ++count;
+  }
+  double Rms() const { return count > 0 ? std::sqrt(sum_sq / count) : 0.0; }
+};
+
+// Per truth frame and marker: the cameras' drawn centres.
+std::vector<std::vector<Observation>> DrawnObservations(const std::vector<Camera>& cameras,
+                                                        const std::vector<Eigen::Vector3d>& frame,
+                                                        uint64_t frame_index,
+                                                        const EvaluationOptions& options) {
+  std::vector<std::vector<Observation>> drawn(frame.size());
+  for (size_t c = 0; c < cameras.size(); ++c) {
+    SyntheticViewOptions view = options.view;
+    view.seed = options.seed_base + c;
+    const auto views = ObserveSyntheticFrame(cameras[c], frame, frame_index, view);
+    for (size_t m = 0; m < views.size(); ++m)
+      if (views[m].drawn) drawn[m].push_back({&cameras[c], views[m].drawn_pixel});
+  }
+  return drawn;
+}
+
+// Index of the truth marker nearest to `p` in frame `f`.
+int NearestTruthMarker(const MarkerTake& truth, int f, const Eigen::Vector3d& p) {
+  int best = -1;
+  double best_d = INFINITY;
+  for (int m = 0; m < truth.marker_count(); ++m) {
+    if (!truth.IsVisible(f, m)) continue;
+    const double d = (truth.positions[f][m] - p).norm();
+    if (d < best_d) best_d = d, best = m;
+  }
+  return best;
+}
+
+}  // namespace
+
+Evaluation EvaluateTake(const MarkerTake& truth_in, const MarkerTake& result_in,
+                        const std::vector<NamedCamera>& rig, const EvaluationOptions& options) {
+  const MarkerTake truth = TakeToWorldMetres(truth_in);
+  const MarkerTake result = TakeToWorldMetres(result_in);
+  std::vector<Camera> cameras;
+  for (const NamedCamera& nc : rig) cameras.push_back(nc.camera.InUnits(LengthUnit::kMetre));
+
+  Evaluation ev;
+  ev.truth_frames = truth.frame_count();
+  std::vector<int> result_index(truth.marker_count(), -1);
+  for (int m = 0; m < truth.marker_count(); ++m) {
+    for (int r = 0; r < result.marker_count(); ++r)
+      if (result.marker_names[r] == truth.marker_names[m]) result_index[m] = r;
+    if (result_index[m] < 0) ev.missing_names.push_back(truth.marker_names[m]);
+    else ++ev.markers;
+  }
+
+  RunningError ours, ideal;
+  std::vector<RunningError> per_marker(truth.marker_count());
+  std::vector<int> lost_per_marker(truth.marker_count(), 0);
+  std::vector<bool> was_mislabelled(truth.marker_count(), false);
+  for (int f = 0; f < truth.frame_count(); ++f) {
+    const int row = truth.first_frame + f - result.first_frame;
+    const bool has_row = row >= 0 && row < result.frame_count();
+    ev.result_frames_matched += has_row;
+    const auto drawn = DrawnObservations(cameras, truth.positions[f], f, options);
+    for (int m = 0; m < truth.marker_count(); ++m) {
+      const bool observable = drawn[m].size() >= 2;
+      if (observable) {
+        ++ev.observable;
+        const auto p = TriangulateDlt(drawn[m]);
+        if (p) ideal.Add((p->point_in_world - truth.positions[f][m]).norm());
+      }
+      const int r = result_index[m];
+      const bool present = has_row && r >= 0 && result.IsVisible(row, r);
+      if (!present) {
+        if (observable) ++ev.lost, ++lost_per_marker[m];
+        continue;
+      }
+      if (!observable) ++ev.invented;
+      if (!truth.IsVisible(f, m)) continue;
+      const Eigen::Vector3d& p = result.positions[row][r];
+      const double e = (p - truth.positions[f][m]).norm();
+      ours.Add(e);
+      per_marker[m].Add(e);
+      const bool mislabelled = NearestTruthMarker(truth, f, p) != m;
+      ev.mislabelled_samples += mislabelled;
+      if (mislabelled && !was_mislabelled[m]) ++ev.identity_swaps;
+      was_mislabelled[m] = mislabelled;
+    }
+  }
+  ev.samples = ours.count;
+  ev.rms_mm = 1000 * ours.Rms();
+  ev.max_mm = 1000 * ours.max;
+  ev.ideal_rms_mm = 1000 * ideal.Rms();
+  ev.ideal_max_mm = 1000 * ideal.max;
+  for (int m = 0; m < truth.marker_count(); ++m)
+    ev.per_marker.push_back({truth.marker_names[m], 1000 * per_marker[m].Rms(),
+                             per_marker[m].count, lost_per_marker[m]});
+  return ev;
+}
+
+}  // namespace mocap::studio

@@ -1,0 +1,58 @@
+// Evaluation of a reconstructed take against the ground truth it was rendered from (the
+// synthetic studio). Everything is computed in world metres and reported in millimetres.
+//
+// Lost markers are counted exactly: the evaluation replays the synthetic cameras' observation
+// model (common/synth/synthetic_view.h) with the same seeds, so it knows which markers each
+// camera drew in each frame; a marker drawn by >= 2 cameras but absent from the result is lost.
+// The ideal baseline triangulates those same drawn (noisy) centres directly with the N-view DLT:
+// what a perfect 2D tracker would give on this rig with this noise and dropout.
+//
+// Identity swaps: a result sample is mislabelled when another true marker is closer to it than
+// its own; a swap is the onset of a run of mislabelled samples of one marker.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/camera/camera_io.h"
+#include "common/formats/marker_take.h"
+#include "common/synth/synthetic_view.h"
+
+namespace mocap::studio {
+
+struct EvaluationOptions {
+  SyntheticViewOptions view;  // marker size, noise, dropout as rendered (seed unused)
+  uint64_t seed_base = 1;     // camera k of the rig (sorted by name) rendered with seed_base + k
+};
+
+struct MarkerError {
+  std::string name;
+  double rms_mm = 0;
+  int samples = 0;
+  int lost = 0;
+};
+
+struct Evaluation {
+  int truth_frames = 0;
+  int result_frames_matched = 0;  // truth frames with a row in the result
+  int markers = 0;                // markers of the truth found by name in the result
+  int samples = 0;                // (frame, marker) pairs compared
+  double rms_mm = 0;
+  double max_mm = 0;
+  int observable = 0;             // (frame, marker) pairs drawn by >= 2 cameras
+  int lost = 0;                   // observable but absent from the result
+  int invented = 0;               // present in the result but drawn by < 2 cameras
+  int identity_swaps = 0;
+  int mislabelled_samples = 0;
+  double ideal_rms_mm = 0;        // ideal DLT of the drawn centres
+  double ideal_max_mm = 0;
+  std::vector<std::string> missing_names;  // truth markers absent from the result
+  std::vector<MarkerError> per_marker;
+};
+
+// `truth` and `result` in any units/up axis (converted with TakeToWorldMetres); the result's
+// frame numbers (first_frame + i) are matched to the truth's (first_frame + i).
+Evaluation EvaluateTake(const MarkerTake& truth, const MarkerTake& result,
+                        const std::vector<NamedCamera>& rig, const EvaluationOptions& options);
+
+}  // namespace mocap::studio

@@ -1,0 +1,84 @@
+#include "studio/report.h"
+
+#include <cstdio>
+#include <sstream>
+
+namespace mocap::studio {
+namespace {
+
+double NumberOr(const nlohmann::json& j, const char* key, double fallback) {
+  return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : fallback;
+}
+
+std::string Row(const char* label, const std::string& value) {
+  char line[160];
+  std::snprintf(line, sizeof(line), "  %-34s %s\n", label, value.c_str());
+  return line;
+}
+
+std::string Fixed(double v, int digits) {
+  char text[64];
+  std::snprintf(text, sizeof(text), "%.*f", digits, v);
+  return text;
+}
+
+}  // namespace
+
+nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options,
+                          const RunFigures& run) {
+  nlohmann::json j;
+  j["take"] = run.take_path;
+  j["cameras"] = run.cameras;
+  j["marker_diameter_mm"] = 1000 * options.view.marker_diameter_m;
+  j["noise_px"] = options.view.noise_px;
+  j["dropout_probability"] = options.view.dropout;
+  j["frames_truth"] = ev.truth_frames;
+  j["frames_in_result"] = ev.result_frames_matched;
+  j["frames_lost"] = ev.truth_frames - ev.result_frames_matched;
+  j["markers"] = ev.markers;
+  j["markers_missing_from_result"] = ev.missing_names;
+  j["samples_compared"] = ev.samples;
+  j["rms_error_mm"] = ev.rms_mm;
+  j["max_error_mm"] = ev.max_mm;
+  j["ideal_dlt_rms_error_mm"] = ev.ideal_rms_mm;
+  j["ideal_dlt_max_error_mm"] = ev.ideal_max_mm;
+  j["rms_over_ideal_ratio"] = ev.ideal_rms_mm > 0 ? ev.rms_mm / ev.ideal_rms_mm : 0.0;
+  j["observable_samples"] = ev.observable;
+  j["markers_lost_samples"] = ev.lost;
+  j["invented_samples"] = ev.invented;
+  j["identity_swaps"] = ev.identity_swaps;
+  j["mislabelled_samples"] = ev.mislabelled_samples;
+  j["latency_p50_ms"] = NumberOr(run.server_stats, "latency_p50_ms", -1);
+  j["latency_p99_ms"] = NumberOr(run.server_stats, "latency_p99_ms", -1);
+  j["wall_time_s"] = run.wall_time_s;
+  nlohmann::json per_marker = nlohmann::json::array();
+  for (const MarkerError& m : ev.per_marker)
+    per_marker.push_back({{"name", m.name}, {"rms_error_mm", m.rms_mm}, {"samples", m.samples},
+                          {"lost_samples", m.lost}});
+  j["per_marker"] = per_marker;
+  if (!run.server_stats.is_null()) j["server"] = run.server_stats;
+  return j;
+}
+
+std::string ReportTable(const nlohmann::json& r) {
+  std::ostringstream out;
+  out << "Synthetic studio: " << r["take"].get<std::string>() << ", " << r["cameras"].get<int>()
+      << " cameras, " << Fixed(r["marker_diameter_mm"].get<double>(), 0) << " mm markers, noise "
+      << Fixed(r["noise_px"].get<double>(), 2) << " px, dropout "
+      << Fixed(r["dropout_probability"].get<double>(), 2) << "\n";
+  out << Row("frames (result / truth)", std::to_string(r["frames_in_result"].get<int>()) + " / " +
+                                            std::to_string(r["frames_truth"].get<int>()));
+  out << Row("markers", std::to_string(r["markers"].get<int>()));
+  out << Row("3D RMS error (mm)", Fixed(r["rms_error_mm"].get<double>(), 3));
+  out << Row("3D max error (mm)", Fixed(r["max_error_mm"].get<double>(), 3));
+  out << Row("ideal DLT RMS, same noise (mm)", Fixed(r["ideal_dlt_rms_error_mm"].get<double>(), 3));
+  out << Row("markers lost (samples)", std::to_string(r["markers_lost_samples"].get<int>()) +
+                                           " of " + std::to_string(r["observable_samples"].get<int>()));
+  out << Row("identity swaps", std::to_string(r["identity_swaps"].get<int>()));
+  out << Row("latency p50 / p99 (ms)", Fixed(r["latency_p50_ms"].get<double>(), 3) + " / " +
+                                           Fixed(r["latency_p99_ms"].get<double>(), 3));
+  out << Row("wall time (s)", Fixed(r["wall_time_s"].get<double>(), 1));
+  return out.str();
+}
+
+}  // namespace mocap::studio

@@ -1,0 +1,80 @@
+#include "studio/evaluation.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/testing/synthetic_cameras.h"
+
+namespace mocap::studio {
+namespace {
+
+std::vector<NamedCamera> Rig() {
+  std::vector<NamedCamera> rig;
+  for (int i = 0; i < 4; ++i) {
+    const double a = 2 * M_PI * i / 4;
+    rig.push_back({"cam" + std::to_string(i),
+                   testing::LookAtCamera({6 * std::cos(a), 6 * std::sin(a), 2}, {0, 0, 1})});
+  }
+  return rig;
+}
+
+// Two markers (mm, Z up) crossing paths over 20 frames.
+MarkerTake Truth() {
+  MarkerTake take;
+  take.marker_names = {"A", "B"};
+  take.frame_rate_hz = 100;
+  take.first_frame = 1;
+  for (int f = 0; f < 20; ++f)
+    take.positions.push_back({{-200.0 + 20 * f, 0, 1000}, {200.0 - 20 * f, 300, 1000}});
+  return take;
+}
+
+TEST(EvaluateTake, PerfectResult) {
+  const MarkerTake truth = Truth();
+  const Evaluation ev = EvaluateTake(truth, truth, Rig(), {});
+  EXPECT_EQ(ev.truth_frames, 20);
+  EXPECT_EQ(ev.result_frames_matched, 20);
+  EXPECT_EQ(ev.samples, 40);
+  EXPECT_EQ(ev.observable, 40);
+  EXPECT_NEAR(ev.rms_mm, 0, 1e-9);
+  EXPECT_LT(ev.ideal_rms_mm, 1e-6);
+  EXPECT_EQ(ev.lost, 0);
+  EXPECT_EQ(ev.identity_swaps, 0);
+}
+
+TEST(EvaluateTake, CountsErrorLostAndSwaps) {
+  const MarkerTake truth = Truth();
+  MarkerTake result = truth;
+  result.positions[3][0].x() += 2.0;                       // 2 mm error
+  result.positions[5][1] = MarkerTake::Missing();          // lost
+  for (int f = 10; f < 13; ++f) std::swap(result.positions[f][0], result.positions[f][1]);
+  const Evaluation ev = EvaluateTake(truth, result, Rig(), {});
+  EXPECT_EQ(ev.lost, 1);
+  EXPECT_EQ(ev.identity_swaps, 2);  // each marker's run of mislabelled frames starts once
+  EXPECT_EQ(ev.mislabelled_samples, 6);
+  EXPECT_GT(ev.max_mm, 2.0);
+}
+
+TEST(EvaluateTake, ResultInMetresWithOffsetFrameNumbers) {
+  const MarkerTake truth = Truth();
+  MarkerTake result = truth;
+  result.units = LengthUnit::kMetre;
+  for (auto& frame : result.positions)
+    for (auto& p : frame) p /= 1000;
+  result.positions.erase(result.positions.begin(), result.positions.begin() + 5);
+  result.first_frame = 6;
+  const Evaluation ev = EvaluateTake(truth, result, Rig(), {});
+  EXPECT_EQ(ev.result_frames_matched, 15);
+  EXPECT_EQ(ev.lost, 10);
+  EXPECT_NEAR(ev.rms_mm, 0, 1e-9);
+}
+
+TEST(EvaluateTake, IdealBaselineGrowsWithNoise) {
+  EvaluationOptions options;
+  options.view.noise_px = 0.5;
+  const Evaluation ev = EvaluateTake(Truth(), Truth(), Rig(), options);
+  EXPECT_GT(ev.ideal_rms_mm, 1.0);
+  EXPECT_LT(ev.ideal_rms_mm, 20.0);
+}
+
+}  // namespace
+}  // namespace mocap::studio

@@ -17,7 +17,7 @@ constexpr const char* kUsage =
     "      frames, markers, rate, units and the take's centre in world metres (Z up);\n"
     "      prints a line look_at=X,Y,Z for mocap-calib synth-rig --look-at\n"
     "  evaluate --truth TAKE --result take.trc --rig DIR [--noise PX] [--dropout P]\n"
-    "      [--marker-mm MM] [--seed-base N] [--stats server_stats.json] [--wall-s S]\n"
+    "      [--marker-mm MM] [--seed-base N] [--frames N] [--stats server_stats.json] [--wall-s S]\n"
     "      [--json report.json] [--max-rms-mm X] [--max-lost-fraction F]\n"
     "      compares a reconstructed take with the ground truth it was rendered from";
 
@@ -71,6 +71,7 @@ int Evaluate(int argc, char** argv) {
       ("dropout", po::value<double>()->default_value(0), "rendered dropout probability")
       ("marker-mm", po::value<double>()->default_value(25), "marker diameter (mm)")
       ("seed-base", po::value<uint64_t>()->default_value(1), "seed of camera 0 (k: base + k)")
+      ("frames", po::value<int>(), "compare only the take's first N frames (the slice played)")
       ("stats", po::value<std::string>(), "the server's --stats JSON")
       ("wall-s", po::value<double>()->default_value(0), "wall time of the run (s)")
       ("json", po::value<std::string>(), "write the report as JSON here")
@@ -79,8 +80,10 @@ int Evaluate(int argc, char** argv) {
        "fail (exit 1) when more observable samples than this fraction are lost");
   const auto vm = ParseCommandLineOrExit(argc, argv, 2, "mocap-studio evaluate", kUsage, options);
   const char* program = "mocap-studio evaluate";
-  const auto truth = ReadTakeFile(vm["truth"].as<std::string>());
+  auto truth = ReadTakeFile(vm["truth"].as<std::string>());
   if (!truth) return std::cerr << program << ": " << truth.error() << std::endl, 1;
+  if (vm.count("frames") && vm["frames"].as<int>() < truth->frame_count())
+    truth->positions.resize(std::max(0, vm["frames"].as<int>()));
   auto result = ReadTakeFile(vm["result"].as<std::string>());
   if (!result) return std::cerr << program << ": " << result.error() << std::endl, 1;
   result->up_axis = UpAxis::kZ;  // our exports are in the world frame, Z up

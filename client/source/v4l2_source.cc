@@ -4,7 +4,9 @@
 #include <libv4l2.h>
 #include <linux/videodev2.h>
 #include <poll.h>
+#include <sys/ioctl.h>
 #include <sys/mman.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
@@ -55,6 +57,8 @@ class V4l2Source : public FrameSource {
   }
   Status SetFormat();
   Status StartStreaming();
+  // Waits (at most kV4l2TimeoutMs) for a filled buffer and dequeues it.
+  bool Dequeue(v4l2_buffer* buffer, std::string* error);
   void Close();
   cv::Mat ToGrey(const uint8_t* data, size_t bytes) const;
 
@@ -69,10 +73,26 @@ class V4l2Source : public FrameSource {
 };
 
 Status V4l2Source::Open() {
-  fd_ = v4l2_open(settings_.device.c_str(), O_RDWR | O_NONBLOCK, 0);
-  if (fd_ < 0) return Fail("open");
+  // Plain open + QUERYCAP first, so that a file that is not a V4L2 device fails with our message
+  // (libv4l2 would print its own), then hand the descriptor to libv4l2 for format conversion.
+  const int fd = ::open(settings_.device.c_str(), O_RDWR | O_NONBLOCK);
+  if (fd < 0) return Fail("open");
   v4l2_capability capability{};
-  if (Xioctl(fd_, VIDIOC_QUERYCAP, &capability) < 0) return Fail("query (VIDIOC_QUERYCAP)");
+  int result;
+  do {
+    result = ::ioctl(fd, VIDIOC_QUERYCAP, &capability);
+  } while (result == -1 && errno == EINTR);
+  if (result < 0) {
+    const Error error = Fail("query (VIDIOC_QUERYCAP)");
+    ::close(fd);
+    return error;
+  }
+  fd_ = v4l2_fd_open(fd, 0);
+  if (fd_ < 0) {
+    const Error error = Fail("wrap (libv4l2) the");
+    ::close(fd);
+    return error;
+  }
   const uint32_t caps = (capability.capabilities & V4L2_CAP_DEVICE_CAPS)
                             ? capability.device_caps
                             : capability.capabilities;
@@ -183,26 +203,39 @@ cv::Mat V4l2Source::ToGrey(const uint8_t* data, size_t bytes) const {
   return grey;
 }
 
+bool V4l2Source::Dequeue(v4l2_buffer* buffer, std::string* error) {
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(kV4l2TimeoutMs);
+  while (true) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    pollfd descriptor{fd_, POLLIN, 0};
+    const int ready = left.count() > 0 ? poll(&descriptor, 1, static_cast<int>(left.count())) : 0;
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0 || (descriptor.revents & (POLLERR | POLLHUP | POLLNVAL))) {
+      if (ready == 0) errno = ETIMEDOUT;
+      if (ready > 0) errno = ENODEV;
+      *error = Fail("wait for a frame from").message;
+      return false;
+    }
+    *buffer = v4l2_buffer{};
+    buffer->type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    buffer->memory = V4L2_MEMORY_MMAP;
+    if (Xioctl(fd_, VIDIOC_DQBUF, buffer) == 0) return true;
+    if (errno != EAGAIN) {
+      *error = Fail("dequeue a frame (VIDIOC_DQBUF) from").message;
+      return false;
+    }
+  }
+}
+
 ReadResult V4l2Source::Read(Frame* frame, std::string* error) {
   if (fd_ < 0 || !streaming_) {
     *error = Describe() + ": not open";
     return ReadResult::kError;
   }
-  pollfd descriptor{fd_, POLLIN, 0};
-  const int ready = poll(&descriptor, 1, kV4l2TimeoutMs);
-  if (ready <= 0 || (descriptor.revents & (POLLERR | POLLHUP | POLLNVAL))) {
-    if (ready == 0) errno = ETIMEDOUT;
-    if (ready > 0) errno = ENODEV;
-    *error = Fail("wait for a frame from").message;
-    return ReadResult::kError;
-  }
   v4l2_buffer buffer{};
-  buffer.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-  buffer.memory = V4L2_MEMORY_MMAP;
-  if (Xioctl(fd_, VIDIOC_DQBUF, &buffer) < 0) {
-    *error = Fail("dequeue a frame (VIDIOC_DQBUF) from").message;
-    return ReadResult::kError;
-  }
+  if (!Dequeue(&buffer, error)) return ReadResult::kError;
   const int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                              std::chrono::steady_clock::now().time_since_epoch())
                              .count();

@@ -2,5 +2,8 @@
 mocap_add_test(client source_disc_renderer SOURCES source_disc_renderer_test.cc LIBS mocap_client)
 # Tracking (engineer B2: client/tracking/).
 mocap_add_test(client tracking_blob SOURCES tracking_blob_test.cc LIBS mocap_client)
-mocap_add_test(client source_synthetic SOURCES source_synthetic_test.cc LIBS mocap_client)
 mocap_add_test(client tracking_tracker SOURCES tracking_tracker_test.cc LIBS mocap_client)
+mocap_add_test(client source_synthetic SOURCES source_synthetic_test.cc LIBS mocap_client)
+mocap_add_test(client source_opencv SOURCES source_opencv_test.cc LIBS mocap_client)
+mocap_add_test(client source_v4l2 SOURCES source_v4l2_test.cc LIBS mocap_client)
+mocap_add_test(client source_uri SOURCES source_uri_test.cc LIBS mocap_client)

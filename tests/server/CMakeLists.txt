@@ -1,2 +1,3 @@
 # Tests of server/ (see tests/CMakeLists.txt for mocap_add_test).
 mocap_add_test(server frame_synchronizer SOURCES frame_synchronizer_test.cc LIBS mocap_server)
+mocap_add_test(server loopback SOURCES loopback_test.cc LIBS mocap_server mocap_client)

@@ -1,7 +1,6 @@
 #include "client/source/synthetic_source.h"
 
 #include <chrono>
-#include <cstring>
 #include <opencv2/imgproc.hpp>
 
 #include "client/source/disc_renderer.h"
@@ -12,23 +11,15 @@ namespace {
 
 constexpr uint64_t kPixelNoiseStream = 101;
 
-uint64_t MixBits(uint64_t h, double value) {
-  uint64_t bits;
-  std::memcpy(&bits, &value, sizeof bits);
-  // boost::hash_combine-style mixing; SyntheticSeedForCamera whitens the result.
-  h ^= bits + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
-  return h;
-}
-
 int64_t SteadyNowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
 
-StatusOr<SyntheticSourceOptions> ParseOptions(const SourceUri& uri, const Camera& calibration) {
+StatusOr<SyntheticSourceOptions> ParseOptions(const SourceUri& uri) {
   const Status keys =
-      CheckQueryKeys(uri, {"marker_mm", "noise", "dropout", "seed", "blur", "pixel_noise"});
+      CheckQueryKeys(uri, {"marker_mm", "noise", "dropout", "seed", "blur", "pixel_noise", "frames"});
   if (!keys.ok()) return Error{keys.error()};
   SyntheticSourceOptions options;
   const auto marker_mm = QueryNumber(uri, "marker_mm", 25, 0.1, 1000);
@@ -37,35 +28,28 @@ StatusOr<SyntheticSourceOptions> ParseOptions(const SourceUri& uri, const Camera
   const auto seed = QueryNumber(uri, "seed", 1, 0, 9.0e15);
   const auto blur = QueryNumber(uri, "blur", 0, 0, 50);
   const auto pixel_noise = QueryNumber(uri, "pixel_noise", 0, 0, 255);
-  for (const auto* value : {&marker_mm, &noise, &dropout, &seed, &blur, &pixel_noise}) {
+  const auto frames = QueryNumber(uri, "frames", 0, 0, 1e9);
+  for (const auto* value : {&marker_mm, &noise, &dropout, &seed, &blur, &pixel_noise, &frames}) {
     if (!value->ok()) return Error{value->error()};
   }
   options.view.marker_diameter_m = *marker_mm / 1000.0;
   options.view.noise_px = *noise;
   options.view.dropout = *dropout;
-  options.view.seed = SyntheticSeedForCamera(static_cast<uint64_t>(*seed), calibration);
+  options.view.seed = static_cast<uint64_t>(*seed);
   options.blur_sigma_px = *blur;
   options.pixel_noise = *pixel_noise;
+  options.max_frames = static_cast<int>(*frames);
   return options;
 }
 
 }  // namespace
-
-uint64_t SyntheticSeedForCamera(uint64_t uri_seed, const Camera& calibration) {
-  const Camera camera = calibration.InUnits(LengthUnit::kMetre);
-  uint64_t h = uri_seed;
-  for (int i = 0; i < 9; ++i) h = MixBits(h, camera.rotation_cam_from_world(i / 3, i % 3));
-  for (int i = 0; i < 3; ++i) h = MixBits(h, camera.translation_cam_from_world[i]);
-  // Whiten through the shared counter-based hash (53 bits are plenty for a seed).
-  return static_cast<uint64_t>(HashUniform(h, 0, 0, 0) * 0x1.0p53);
-}
 
 StatusOr<std::unique_ptr<SyntheticSource>> SyntheticSource::Open(const SourceUri& uri,
                                                                  const Camera& calibration) {
   if (calibration.image_width <= 0 || calibration.image_height <= 0) {
     return Error{"source '" + uri.text + "': the calibration has no image size"};
   }
-  auto options = ParseOptions(uri, calibration);
+  auto options = ParseOptions(uri);
   if (!options.ok()) return Error{options.error()};
   auto take = ReadTakeFile(uri.target);
   if (!take.ok()) return Error{"source '" + uri.text + "': " + take.error()};
@@ -81,7 +65,11 @@ SyntheticSource::SyntheticSource(MarkerTake take_in_world_m, const Camera& calib
     : take_(std::move(take_in_world_m)),
       camera_m_(calibration.InUnits(LengthUnit::kMetre)),
       options_(options),
-      description_(std::move(description)) {}
+      description_(std::move(description)) {
+  if (options_.max_frames > 0 && options_.max_frames < take_.frame_count()) {
+    take_.positions.resize(options_.max_frames);
+  }
+}
 
 std::vector<SyntheticMarkerView> SyntheticSource::Truth(int frame) const {
   return ObserveSyntheticFrame(camera_m_, take_.positions.at(frame), static_cast<uint64_t>(frame),

@@ -4,8 +4,10 @@
 //   marker_mm    physical marker diameter (mm); the disc radius is f * r / depth (px)
 //   noise        std dev (px) of a random offset of each drawn marker centre, per frame
 //   dropout      probability that a marker is hidden in a frame (occlusion)
-//   seed         random seed; mixed with the camera pose (SyntheticSeedForCamera) so that every
-//                camera of a rig draws different noise and dropout from the same URI
+//   seed         random seed of this camera's noise and dropout draws, used as is
+//                (SyntheticViewOptions::seed): give each camera its own (scripts/demo passes
+//                seed=k+1 to camera k, and the studio evaluation uses the same seeds)
+//   frames       play only the first N frames of the take (0 or absent: all)
 //   blur         Gaussian blur sigma (px), 0 = none
 //   pixel_noise  additive Gaussian sensor noise std dev (grey levels), 0 = none
 // Which markers are drawn where is decided by common/synth/synthetic_view.h
@@ -33,21 +35,18 @@
 namespace mocap {
 
 struct SyntheticSourceOptions {
-  SyntheticViewOptions view;  // marker size, noise, dropout, seed (already camera-mixed)
+  SyntheticViewOptions view;  // marker size, noise, dropout, seed
   double blur_sigma_px = 0;
   double pixel_noise = 0;  // grey levels
+  int max_frames = 0;      // 0: the whole take
 };
-
-// The seed a camera uses: `uri_seed` mixed with a hash of the calibration's pose, so that
-// cameras of one rig differ. The evaluation calls this to reproduce a camera's draws.
-uint64_t SyntheticSeedForCamera(uint64_t uri_seed, const Camera& calibration);
 
 class SyntheticSource : public FrameSource {
  public:
   // `uri` is a parsed synth: URI; reads the take and checks the options.
   static StatusOr<std::unique_ptr<SyntheticSource>> Open(const SourceUri& uri,
                                                          const Camera& calibration);
-  // From an already-read take (options already final, seed included): for tests and benches.
+  // From a take already in world metres (TakeToWorldMetres): for tests and benchmarks.
   SyntheticSource(MarkerTake take_in_world_m, const Camera& calibration,
                   const SyntheticSourceOptions& options, std::string description);
 

@@ -200,7 +200,7 @@ TEST(SyntheticSource, NoisyDiscsAreDrawnAtTheNoisyCentre) {
   }
 }
 
-TEST(SyntheticSource, DeterministicPerSeedAndDifferentPerCamera) {
+TEST(SyntheticSource, DeterministicPerSeed) {
   const Camera camera = SideCamera();
   const auto a = OpenSynth("?noise=0.5&dropout=0.2&pixel_noise=3&seed=9", camera);
   const auto b = OpenSynth("?noise=0.5&dropout=0.2&pixel_noise=3&seed=9", camera);
@@ -208,11 +208,27 @@ TEST(SyntheticSource, DeterministicPerSeedAndDifferentPerCamera) {
   ASSERT_TRUE(a && b && c);
   EXPECT_EQ(cv::norm(a->Render(30), b->Render(30), cv::NORM_INF), 0);
   EXPECT_GT(cv::norm(a->Render(30), c->Render(30), cv::NORM_INF), 0);
-  Camera other = camera;
-  other.translation_cam_from_world.x() += 0.01;
-  EXPECT_NE(SyntheticSeedForCamera(9, camera), SyntheticSeedForCamera(9, other));
-  EXPECT_NE(SyntheticSeedForCamera(9, camera), SyntheticSeedForCamera(10, camera));
-  EXPECT_EQ(a->options().view.seed, SyntheticSeedForCamera(9, camera));
+  // The URI seed is the observation model's seed, as the studio evaluation assumes.
+  EXPECT_EQ(a->options().view.seed, 9u);
+  SyntheticViewOptions view = a->options().view;
+  const auto expected = ObserveSyntheticFrame(camera, a->take_in_world_m().positions[30], 30, view);
+  const auto truth = a->Truth(30);
+  ASSERT_EQ(truth.size(), expected.size());
+  for (size_t m = 0; m < truth.size(); ++m) {
+    EXPECT_EQ(truth[m].drawn, expected[m].drawn);
+    EXPECT_EQ(truth[m].drawn_pixel, expected[m].drawn_pixel);
+  }
+}
+
+TEST(SyntheticSource, FramesOptionPlaysASlice) {
+  const auto source = OpenSynth("?frames=12", SideCamera());
+  ASSERT_NE(source, nullptr);
+  EXPECT_EQ(source->frame_count(), 12);
+  Frame frame;
+  std::string error;
+  for (int i = 0; i < 12; ++i) ASSERT_EQ(source->Read(&frame, &error), ReadResult::kFrame);
+  EXPECT_EQ(frame.sequence, 11u);
+  EXPECT_EQ(source->Read(&frame, &error), ReadResult::kEnd);
 }
 
 TEST(SyntheticSource, BlurAndPixelNoise) {

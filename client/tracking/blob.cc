@@ -45,67 +45,128 @@ uint32_t VisitMap::NewStamp() { return ++next_; }
 
 namespace {
 
-// Pushes one seed per not-yet-visited foreground run of row y that overlaps [a, b].
-inline void PushRuns(const uint8_t* row, uint8_t threshold, const VisitMap& visits, int a, int b,
-                     int y, std::vector<Eigen::Vector2i>* seeds) {
-  for (int x = a; x <= b; ++x) {
-    if (row[x] <= threshold) continue;
-    if (!visits.Visited(x, y)) seeds->emplace_back(x, y);
-    while (x <= b && row[x] > threshold) ++x;  // runs are labelled whole: one check per run
+// One flood fill: a run-based sweep. Each filled run continues into the first unvisited run it
+// touches on the next row (same direction); other runs touched are pushed as seeds, as are runs
+// touched by the part of a run that overhangs its predecessor. For compact blobs this reads each
+// pixel about once, with no per-pixel stack traffic.
+class RunFill {
+ public:
+  RunFill(const cv::Mat& grey, uint8_t threshold, VisitMap* visits, BlobScratch* scratch)
+      : grey_(grey),
+        threshold_(threshold),
+        visits_(visits),
+        seeds_(scratch->seeds),
+        stamp_(visits->NewStamp()) {}
+
+  Blob Run(int seed_x, int seed_y) {
+    min_x_ = max_x_ = seed_x;
+    min_y_ = max_y_ = seed_y;
+    seeds_.clear();
+    seeds_.emplace_back(seed_x, seed_y);
+    while (!seeds_.empty()) {
+      const Eigen::Vector2i seed = seeds_.back();
+      seeds_.pop_back();
+      if (visits_->Visited(seed.x(), seed.y())) continue;  // seeds are foreground
+      int l, r;
+      FillRun(seed.x(), seed.y(), &l, &r);
+      Sweep(seed.y(), l, r, -1);
+      Sweep(seed.y(), l, r, +1);
+    }
+    return MakeBlob();
   }
-}
+
+ private:
+  const uint8_t* Row(int y) const { return grey_.ptr<uint8_t>(y); }
+
+  // Labels the whole foreground run through (x, y) (foreground, unvisited); returns its ends.
+  void FillRun(int x, int y, int* l, int* r) {
+    const uint8_t* row = Row(y);
+    const int width = grey_.cols;
+    int start = x;
+    while (start > 0 && row[start - 1] > threshold_) --start;
+    uint32_t* stamps = visits_->Row(y);
+    int64_t row_mass = 0, row_mass_x = 0;
+    int end = start;
+    for (; end < width && row[end] > threshold_; ++end) {
+      const int w = row[end] - threshold_;
+      row_mass += w;
+      row_mass_x += static_cast<int64_t>(w) * end;
+      stamps[end] = stamp_;
+    }
+    *l = start;
+    *r = end - 1;
+    area_ += end - start;
+    mass_ += row_mass;
+    mass_x_ += row_mass_x;
+    mass_y_ += row_mass * y;
+    min_x_ = std::min(min_x_, start);
+    max_x_ = std::max(max_x_, end - 1);
+    min_y_ = std::min(min_y_, y);
+    max_y_ = std::max(max_y_, y);
+  }
+
+  // Unvisited runs of row y starting in [a, b]: fills the first (when `fill_first`, reporting its
+  // ends and returning true) and pushes the others as seeds.
+  bool ScanRow(int y, int a, int b, bool fill_first, int* l, int* r) {
+    const uint8_t* row = Row(y);
+    bool filled = false;
+    for (int x = std::max(a, 0); x <= b && x < grey_.cols; ++x) {
+      if (row[x] <= threshold_) continue;
+      if (!visits_->Visited(x, y)) {  // runs are labelled whole: one check per run
+        if (fill_first && !filled) {
+          FillRun(x, y, l, r);
+          filled = true;
+          x = *r + 1;
+          continue;
+        }
+        seeds_.emplace_back(x, y);
+      }
+      while (x <= b && row[x] > threshold_) ++x;
+    }
+    return filled;
+  }
+
+  void Sweep(int y, int l, int r, int dy) {
+    int unused_l, unused_r;
+    for (int next = y + dy; next >= 0 && next < grey_.rows; y = next, next += dy) {
+      int nl, nr;
+      if (!ScanRow(next, l - 1, r + 1, true, &nl, &nr)) return;
+      if (nl < l) ScanRow(y, nl - 1, l - 2, false, &unused_l, &unused_r);
+      if (nr > r) ScanRow(y, r + 2, nr + 1, false, &unused_l, &unused_r);
+      l = nl;
+      r = nr;
+    }
+  }
+
+  Blob MakeBlob() const {
+    Blob blob;
+    blob.area_px = static_cast<int>(area_);
+    blob.mass = mass_;
+    blob.centroid_px =
+        Eigen::Vector2d(static_cast<double>(mass_x_) / mass_, static_cast<double>(mass_y_) / mass_);
+    blob.min_x = min_x_;
+    blob.max_x = max_x_;
+    blob.min_y = min_y_;
+    blob.max_y = max_y_;
+    blob.touches_border =
+        min_x_ == 0 || min_y_ == 0 || max_x_ == grey_.cols - 1 || max_y_ == grey_.rows - 1;
+    return blob;
+  }
+
+  const cv::Mat& grey_;
+  const uint8_t threshold_;
+  VisitMap* visits_;
+  std::vector<Eigen::Vector2i>& seeds_;
+  const uint32_t stamp_;
+  int64_t area_ = 0, mass_ = 0, mass_x_ = 0, mass_y_ = 0;
+  int min_x_ = 0, max_x_ = 0, min_y_ = 0, max_y_ = 0;
+};
 
 }  // namespace
 
 Blob FloodFillBlob(const cv::Mat& grey, uint8_t threshold, int seed_x, int seed_y, VisitMap* visits,
                    BlobScratch* scratch) {
-  const int width = grey.cols, height = grey.rows;
-  const uint32_t stamp = visits->NewStamp();
-  int64_t area = 0, mass = 0, mass_x = 0, mass_y = 0;
-  int min_x = seed_x, max_x = seed_x, min_y = seed_y, max_y = seed_y;
-  auto& seeds = scratch->seeds;
-  seeds.clear();
-  seeds.emplace_back(seed_x, seed_y);
-  while (!seeds.empty()) {
-    const Eigen::Vector2i seed = seeds.back();
-    seeds.pop_back();
-    const int y = seed.y();
-    const uint8_t* row = grey.ptr<uint8_t>(y);
-    if (row[seed.x()] <= threshold || visits->Visited(seed.x(), y)) continue;
-    int xl = seed.x(), xr = seed.x();
-    while (xl > 0 && row[xl - 1] > threshold) --xl;
-    while (xr + 1 < width && row[xr + 1] > threshold) ++xr;
-    uint32_t* stamps = visits->Row(y);
-    int64_t span_mass = 0, span_mass_x = 0;
-    for (int x = xl; x <= xr; ++x) {
-      const int w = row[x] - threshold;
-      span_mass += w;
-      span_mass_x += static_cast<int64_t>(w) * x;
-      stamps[x] = stamp;
-    }
-    area += xr - xl + 1;
-    mass += span_mass;
-    mass_x += span_mass_x;
-    mass_y += span_mass * y;
-    min_x = std::min(min_x, xl);
-    max_x = std::max(max_x, xr);
-    min_y = std::min(min_y, y);
-    max_y = std::max(max_y, y);
-    const int a = std::max(xl - 1, 0), b = std::min(xr + 1, width - 1);
-    if (y > 0) PushRuns(grey.ptr<uint8_t>(y - 1), threshold, *visits, a, b, y - 1, &seeds);
-    if (y + 1 < height) PushRuns(grey.ptr<uint8_t>(y + 1), threshold, *visits, a, b, y + 1, &seeds);
-  }
-  Blob blob;
-  blob.area_px = static_cast<int>(area);
-  blob.mass = mass;
-  blob.centroid_px =
-      Eigen::Vector2d(static_cast<double>(mass_x) / mass, static_cast<double>(mass_y) / mass);
-  blob.min_x = min_x;
-  blob.max_x = max_x;
-  blob.min_y = min_y;
-  blob.max_y = max_y;
-  blob.touches_border = min_x == 0 || min_y == 0 || max_x == width - 1 || max_y == height - 1;
-  return blob;
+  return RunFill(grey, threshold, visits, scratch).Run(seed_x, seed_y);
 }
 
 std::optional<Eigen::Vector2i> RingSearch(const cv::Mat& grey, uint8_t threshold,

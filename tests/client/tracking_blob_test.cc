@@ -65,6 +65,45 @@ TEST(FloodFillBlob, FillsConcaveShapes) {
   EXPECT_EQ(visits.NumBlobs(), 2);
 }
 
+// Random binary-ish images: every blob's area and weighted centroid equal OpenCV's 8-connected
+// components computed independently.
+TEST(FloodFillBlob, MatchesOpenCVConnectedComponentsOnRandomImages) {
+  cv::theRNG().state = 5;
+  for (int trial = 0; trial < 20; ++trial) {
+    cv::Mat grey(37, 53, CV_8UC1);
+    cv::randu(grey, 0, 256);
+    const uint8_t threshold = 150;  // about 40% foreground: large, tangled components
+    cv::Mat binary = grey > threshold, labels;
+    const int n = cv::connectedComponents(binary, labels, 8, CV_32S);
+    std::vector<int> areas(n, 0);
+    std::vector<double> mass(n, 0), mass_x(n, 0);
+    for (int y = 0; y < grey.rows; ++y) {
+      for (int x = 0; x < grey.cols; ++x) {
+        const int label = labels.at<int>(y, x);
+        const int w = grey.at<uint8_t>(y, x) - threshold;
+        if (label == 0) continue;
+        ++areas[label];
+        mass[label] += w;
+        mass_x[label] += w * x;
+      }
+    }
+    VisitMap visits;
+    visits.Resize(grey.cols, grey.rows);
+    visits.BeginFrame();
+    BlobScratch scratch;
+    for (int y = 0; y < grey.rows; ++y) {
+      for (int x = 0; x < grey.cols; ++x) {
+        if (grey.at<uint8_t>(y, x) <= threshold || visits.Visited(x, y)) continue;
+        const Blob blob = FloodFillBlob(grey, threshold, x, y, &visits, &scratch);
+        const int label = labels.at<int>(y, x);
+        ASSERT_EQ(blob.area_px, areas[label]) << "trial " << trial;
+        ASSERT_NEAR(blob.centroid_px.x(), mass_x[label] / mass[label], 1e-9);
+      }
+    }
+    EXPECT_EQ(visits.NumBlobs(), n - 1);
+  }
+}
+
 TEST(RingSearch, ReturnsNearestForegroundWithinRadius) {
   cv::Mat grey(40, 40, CV_8UC1, cv::Scalar(0));
   grey.at<uint8_t>(10, 25) = 255;  // (x 25, y 10): 5 right of (20, 10)

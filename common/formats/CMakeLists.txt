@@ -5,4 +5,7 @@ target_sources(mocap_common PRIVATE
   trc_reader.cc
   csv_writer.cc
   trc_writer.cc
+  c3d_writer.cc
+  bvh_writer.cc
+  csv_reader.cc
 )

@@ -12,6 +12,9 @@ add_library(mocap_calib
   synth_rig.cc
   commands.cc
   extrinsic.cc
+  board_render.cc
+  rig.cc
+  rig_bundle.cc
   cmd_intrinsic.cc
   cmd_extrinsic.cc
   cmd_import_matlab.cc

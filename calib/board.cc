@@ -27,6 +27,33 @@ StatusOr<cv::Size> ParsePair(const std::string& text, int min_value, int max_val
   return cv::Size(static_cast<int>(a), static_cast<int>(b));
 }
 
+// Mean grey level in a small disc at `at` (clipped to the image).
+double MeanAround(const cv::Mat& grey, cv::Point2f at, double radius) {
+  const int r = std::max(1, static_cast<int>(radius));
+  const cv::Rect box = cv::Rect(static_cast<int>(at.x) - r, static_cast<int>(at.y) - r, 2 * r + 1,
+                                2 * r + 1) & cv::Rect(0, 0, grey.cols, grey.rows);
+  if (box.area() == 0) return -1;
+  return cv::mean(grey(box))[0];
+}
+
+// Makes the corner order independent of the view: the square diagonally before corner 0 is
+// black and the one diagonally after the last corner is white (true of every board with one
+// odd and one even count of squares, e.g. 9x6 inner corners). Reverses the order otherwise.
+void CanonicalizeOrientation(const cv::Mat& grey, const BoardSpec& board,
+                             std::vector<cv::Point2f>* corners) {
+  if ((board.cols + board.rows) % 2 == 0) return;  // symmetric board: nothing to decide on
+  const std::vector<cv::Point2f>& c = *corners;
+  const size_t last = c.size() - 1;
+  const cv::Point2f first_out = c[0] - 0.5f * ((c[1] - c[0]) + (c[board.cols] - c[0]));
+  const cv::Point2f last_out =
+      c[last] + 0.5f * ((c[last] - c[last - 1]) + (c[last] - c[last - board.cols]));
+  const double radius = 0.15 * MinNeighbourDistancePx(c, board);
+  const double before_first = MeanAround(grey, first_out, radius);
+  const double after_last = MeanAround(grey, last_out, radius);
+  if (before_first < 0 || after_last < 0) return;  // off the image: keep OpenCV's order
+  if (before_first > after_last) std::reverse(corners->begin(), corners->end());
+}
+
 }  // namespace
 
 StatusOr<cv::Size> ParseBoardSize(const std::string& text) {
@@ -86,6 +113,7 @@ std::optional<BoardDetection> DetectBoard(const cv::Mat& image, const BoardSpec&
         grey, pattern, corners, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
   }
   if (!found || static_cast<int>(corners.size()) != board.CornerCount()) return std::nullopt;
+  CanonicalizeOrientation(grey, board, &corners);
   BoardDetection detection;
   detection.half_window_px = SubPixHalfWindow(MinNeighbourDistancePx(corners, board), options);
   if (options.detector == CornerDetector::kClassic) {

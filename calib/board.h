@@ -39,7 +39,7 @@ struct DetectionOptions {
   CornerDetector detector = CornerDetector::kClassic;
   // The cornerSubPix half-window is this fraction of the smallest distance between neighbouring
   // corners, clamped to [min_half_window_px, max_half_window_px].
-  double half_window_fraction = 0.5;
+  double half_window_fraction = 0.6;
   int min_half_window_px = 2;
   int max_half_window_px = 11;
 };

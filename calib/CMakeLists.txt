@@ -20,6 +20,8 @@ add_library(mocap_calib
   cmd_import_matlab.cc
   cmd_check.cc
   cmd_synth_rig.cc
+  rig_report.cc
+  cmd_rig.cc
   cmd_stubs.cc
   calib_command.cc
 )

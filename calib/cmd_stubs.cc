@@ -5,9 +5,4 @@ int RunLive(int argc, char** argv) {
   ParseCommandLineOrExit(argc, argv, 2, "mocap-calib live", "Usage: mocap-calib live (not yet)", options);
   return Fail("live", "not implemented yet");
 }
-int RunRig(int argc, char** argv) {
-  po::options_description options("mocap-calib rig options");
-  ParseCommandLineOrExit(argc, argv, 2, "mocap-calib rig", "Usage: mocap-calib rig (not yet)", options);
-  return Fail("rig", "not implemented yet");
-}
 }  // namespace mocap::calib

@@ -116,6 +116,15 @@ TEST_F(CalibCli, CheckNamesTheFileAndTheMissingKey) {
   EXPECT_NE(run.output.find("camera_matrix"), std::string::npos) << run.output;
 }
 
+TEST_F(CalibCli, RigWithDifferentImageCountsNamesBothCameras) {
+  const auto run = Calib("rig --board 9x6 --square 0.025 --camera left='" + kData +
+                         "/left0*.jpg' --camera right='" + kData + "/left1*.jpg' -o " + Path("rig"));
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("camera 'right' has 4 images but camera 'left' has 9"), std::string::npos)
+      << run.output;
+  EXPECT_FALSE(fs::exists(Path("rig")));
+}
+
 TEST_F(CalibCli, ImportMatlab) {
   std::ofstream(Path("Extrinsic.txt")) << "0:100\n1:-50\n2:3000\n3:1\n4:0\n5:0\n6:0\n7:1\n8:0\n"
                                           "9:0\n10:0\n11:1\n12:800\n13:320\n14:810\n15:240\n";

@@ -5,6 +5,10 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
 #include <random>
 #include <vector>
 
@@ -29,7 +33,8 @@ inline Distortion TestDistortion(int i) {
 // `cameras` cameras spread over `spread_m` metres along world X, `poses` board poses.
 inline RenderedRig MakeRenderedRig(int cameras, int poses, const BoardSpec& board,
                                    double spread_m = 1.2, uint64_t seed = 3,
-                                   const RenderOptions& render = {}) {
+                                   const RenderOptions& render = {},
+                                   const std::string& image_dir = "") {
   RenderedRig rig;
   const Eigen::Vector3d target(0, 1.8, 1.1);
   for (int i = 0; i < cameras; ++i) {
@@ -60,6 +65,12 @@ inline RenderedRig MakeRenderedRig(int cameras, int poses, const BoardSpec& boar
     world_from_board.translation() = centre - world_from_board.linear() * board_centre;
     for (int c = 0; c < cameras; ++c) {
       const cv::Mat image = renderers[c].Render(board, world_from_board, seed * 1000 + p * 16 + c);
+      if (!image_dir.empty()) {
+        char name[64];
+        std::snprintf(name, sizeof(name), "/cam%d/pose%02d.png", c, p);
+        std::filesystem::create_directories(image_dir + "/cam" + std::to_string(c));
+        cv::imwrite(image_dir + name, image);
+      }
       auto detection = DetectBoard(image, board);
       std::optional<BoardView> view;
       if (detection) {

@@ -21,6 +21,13 @@ target_sources(mocap_client PRIVATE
   tracking/marker_tracker.cc
   tracking/threshold.cc
 )
+# The mocap-client process: main loop, init files, streaming, --gui window (engineer B2).
+target_sources(mocap_client PRIVATE
+  app/client_app.cc
+  app/init_file.cc
+  app/streamer.cc
+  gui/init_window.cc
+)
 
 add_executable(mocap-client main.cpp)
 target_link_libraries(mocap-client PRIVATE mocap_client)

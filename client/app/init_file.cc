@@ -1,0 +1,83 @@
+#include "client/app/init_file.h"
+
+#include <cmath>
+#include <fstream>
+#include <opencv2/core.hpp>
+#include <set>
+#include <sstream>
+
+#include "common/markers/marker_set.h"
+#include "common/util/atomic_file.h"
+
+namespace mocap {
+namespace {
+
+StatusOr<std::vector<MarkerTracker::NamedPosition>> ParseInit(cv::FileStorage& fs,
+                                                              const std::string& source) {
+  const cv::FileNode list = fs["markers"];
+  if (list.empty() || !list.isSeq()) return Error{source + ": key 'markers': expected a list"};
+  if (static_cast<int>(list.size()) > kMaxMarkers) {
+    return Error{source + ": more than " + std::to_string(kMaxMarkers) + " markers"};
+  }
+  std::vector<MarkerTracker::NamedPosition> markers;
+  std::set<std::string> names;
+  int index = 0;
+  for (const cv::FileNode& node : list) {
+    const std::string where = source + ": markers[" + std::to_string(index++) + "]";
+    auto is_number = [](const cv::FileNode& n) { return n.isReal() || n.isInt(); };
+    if (!node.isMap() || !node["name"].isString() || !is_number(node["x"]) ||
+        !is_number(node["y"])) {
+      return Error{where + ": expected {name: text, x: pixels, y: pixels}"};
+    }
+    MarkerTracker::NamedPosition m{
+        static_cast<std::string>(node["name"]),
+        {static_cast<double>(node["x"]), static_cast<double>(node["y"])}};
+    if (m.name.empty() || static_cast<int>(m.name.size()) > kMaxMarkerNameLength) {
+      return Error{where + ": name must have 1 to " + std::to_string(kMaxMarkerNameLength) +
+                   " characters"};
+    }
+    if (!names.insert(m.name).second) return Error{where + ": duplicate name '" + m.name + "'"};
+    if (!std::isfinite(m.pixel.x()) || !std::isfinite(m.pixel.y())) {
+      return Error{where + ": position is not finite"};
+    }
+    markers.push_back(m);
+  }
+  return markers;
+}
+
+}  // namespace
+
+StatusOr<std::vector<MarkerTracker::NamedPosition>> ReadInitFromString(const std::string& yaml,
+                                                                       const std::string& source) {
+  try {
+    cv::FileStorage fs(
+        yaml, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
+    if (!fs.isOpened()) return Error{source + ": not a YAML file"};
+    return ParseInit(fs, source);
+  } catch (const cv::Exception& e) {
+    return Error{source + ": not valid YAML (" + e.msg + ")"};
+  }
+}
+
+StatusOr<std::vector<MarkerTracker::NamedPosition>> ReadInitFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return Error{path + ": cannot open the init file"};
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  if (yaml.rfind("%YAML", 0) != 0) yaml = "%YAML:1.0\n" + yaml;  // FileStorage wants the header
+  return ReadInitFromString(yaml, path);
+}
+
+Status WriteInitFile(const std::string& path,
+                     const std::vector<MarkerTracker::NamedPosition>& markers) {
+  std::ostringstream out;
+  out << "%YAML:1.0\nmarkers:\n";
+  out.precision(10);
+  for (const auto& m : markers) {
+    out << "  - {name: \"" << m.name << "\", x: " << m.pixel.x() << ", y: " << m.pixel.y() << "}\n";
+  }
+  return WriteFileAtomically(path, out.str());
+}
+
+}  // namespace mocap

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <vector>
 
 namespace mocap {
 namespace {
@@ -64,9 +65,15 @@ cv::Mat ToGrey8(const cv::Mat& image) {
   if (image.depth() == CV_16U) image.convertTo(depth8, CV_8U, 1.0 / 256);
   cv::Mat grey;
   switch (depth8.channels()) {
-    case 3: cv::cvtColor(depth8, grey, cv::COLOR_BGR2GRAY); break;
-    case 4: cv::cvtColor(depth8, grey, cv::COLOR_BGRA2GRAY); break;
-    default: grey = depth8.clone(); break;
+    case 3:
+      cv::cvtColor(depth8, grey, cv::COLOR_BGR2GRAY);
+      break;
+    case 4:
+      cv::cvtColor(depth8, grey, cv::COLOR_BGRA2GRAY);
+      break;
+    default:
+      grey = depth8.clone();
+      break;
   }
   return grey;
 }
@@ -78,11 +85,17 @@ StatusOr<std::unique_ptr<FrameSource>> OpenOpenCvSource(const SourceUri& uri) {
   if (!images && !std::filesystem::exists(uri.target)) {
     return Error{"source '" + uri.text + "': no such file"};
   }
+  // Files go to FFmpeg, then OpenCV's own MJPEG reader; probing every backend (CAP_ANY) would
+  // also wake camera backends (gphoto2, GStreamer) that log noise and leak on a bad file.
   cv::VideoCapture capture;
-  try {
-    capture.open(uri.target, images ? cv::CAP_IMAGES : cv::CAP_ANY);
-  } catch (const cv::Exception& e) {
-    return Error{"source '" + uri.text + "': OpenCV cannot open it: " + e.what()};
+  const std::vector<int> backends = images ? std::vector<int>{cv::CAP_IMAGES}
+                                           : std::vector<int>{cv::CAP_FFMPEG, cv::CAP_OPENCV_MJPEG};
+  for (const int backend : backends) {
+    try {
+      if (capture.open(uri.target, backend)) break;
+    } catch (const cv::Exception& e) {
+      return Error{"source '" + uri.text + "': OpenCV cannot open it: " + e.what()};
+    }
   }
   if (!capture.isOpened()) {
     return Error{"source '" + uri.text + "': " +

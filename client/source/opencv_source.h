@@ -1,5 +1,5 @@
-// Frame sources read through OpenCV (cv::VideoCapture): `video:FILE` (any container/codec the
-// installed OpenCV backends read, e.g. MJPG .avi) and `images:PATTERN` (printf-style pattern,
+// Frame sources read through OpenCV (cv::VideoCapture): `video:FILE` (through OpenCV's FFmpeg
+// backend, else its built-in MJPEG .avi reader) and `images:PATTERN` (printf-style pattern,
 // e.g. dir/%04d.png, read with cv::CAP_IMAGES from the first matching index).
 //
 // Frames are converted to 8-bit grey (BGR/BGRA -> grey; 16-bit scaled down by 256).

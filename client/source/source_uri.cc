@@ -34,7 +34,8 @@ StatusOr<SourceUri> ParseSourceUri(const std::string& text) {
     }
   }
   uri.target = rest;
-  if (uri.target.empty()) return Error{"source '" + text + "': nothing after '" + uri.scheme + ":'"};
+  if (uri.target.empty())
+    return Error{"source '" + text + "': nothing after '" + uri.scheme + ":'"};
   return uri;
 }
 
@@ -43,8 +44,7 @@ Status CheckQueryKeys(const SourceUri& uri, const std::set<std::string>& known) 
     if (known.count(key) == 0) {
       std::string list;
       for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-      return Error{"source '" + uri.text + "': unknown option '" + key + "' (known: " + list +
-                   ")"};
+      return Error{"source '" + uri.text + "': unknown option '" + key + "' (known: " + list + ")"};
     }
   }
   return OkStatus();

@@ -18,8 +18,8 @@ int64_t SteadyNowNs() {
 }
 
 StatusOr<SyntheticSourceOptions> ParseOptions(const SourceUri& uri) {
-  const Status keys =
-      CheckQueryKeys(uri, {"marker_mm", "noise", "dropout", "seed", "blur", "pixel_noise", "frames"});
+  const Status keys = CheckQueryKeys(
+      uri, {"marker_mm", "noise", "dropout", "seed", "blur", "pixel_noise", "frames"});
   if (!keys.ok()) return Error{keys.error()};
   SyntheticSourceOptions options;
   const auto marker_mm = QueryNumber(uri, "marker_mm", 25, 0.1, 1000);
@@ -89,8 +89,8 @@ cv::Mat SyntheticSource::RenderViews(const std::vector<SyntheticMarkerView>& vie
   }
   if (options_.pixel_noise > 0) {
     // cv::RNG is deterministic for a given state: seed it from (seed, frame).
-    const double u = HashUniform(options_.view.seed, static_cast<uint64_t>(frame), 0,
-                                 kPixelNoiseStream);
+    const double u =
+        HashUniform(options_.view.seed, static_cast<uint64_t>(frame), 0, kPixelNoiseStream);
     cv::RNG rng(static_cast<uint64_t>(u * 0x1.0p53) | 1);
     cv::Mat noise(image.size(), CV_32F);
     rng.fill(noise, cv::RNG::NORMAL, 0.0, options_.pixel_noise);

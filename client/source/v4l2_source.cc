@@ -52,8 +52,8 @@ class V4l2Source : public FrameSource {
     size_t length = 0;
   };
   Error Fail(const std::string& what) const {
-    return Error{"Failed to " + what + " V4L2 device '" + settings_.device + "': " +
-                 std::strerror(errno)};
+    return Error{"Failed to " + what + " V4L2 device '" + settings_.device +
+                 "': " + std::strerror(errno)};
   }
   Status SetFormat();
   Status StartStreaming();
@@ -93,9 +93,8 @@ Status V4l2Source::Open() {
     ::close(fd);
     return error;
   }
-  const uint32_t caps = (capability.capabilities & V4L2_CAP_DEVICE_CAPS)
-                            ? capability.device_caps
-                            : capability.capabilities;
+  const uint32_t caps = (capability.capabilities & V4L2_CAP_DEVICE_CAPS) ? capability.device_caps
+                                                                         : capability.capabilities;
   if (!(caps & V4L2_CAP_VIDEO_CAPTURE) || !(caps & V4L2_CAP_STREAMING)) {
     errno = ENOTSUP;
     return Fail("use (no video capture with streaming)");
@@ -160,10 +159,11 @@ Status V4l2Source::StartStreaming() {
     buffer.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
     buffer.memory = V4L2_MEMORY_MMAP;
     buffer.index = i;
-    if (Xioctl(fd_, VIDIOC_QUERYBUF, &buffer) < 0) return Fail("query a buffer (VIDIOC_QUERYBUF) of");
+    if (Xioctl(fd_, VIDIOC_QUERYBUF, &buffer) < 0)
+      return Fail("query a buffer (VIDIOC_QUERYBUF) of");
     buffers_[i].length = buffer.length;
-    buffers_[i].start = v4l2_mmap(nullptr, buffer.length, PROT_READ | PROT_WRITE, MAP_SHARED, fd_,
-                                  buffer.m.offset);
+    buffers_[i].start =
+        v4l2_mmap(nullptr, buffer.length, PROT_READ | PROT_WRITE, MAP_SHARED, fd_, buffer.m.offset);
     if (buffers_[i].start == MAP_FAILED) return Fail("map a buffer of");
     if (Xioctl(fd_, VIDIOC_QBUF, &buffer) < 0) return Fail("queue a buffer (VIDIOC_QBUF) of");
   }
@@ -239,8 +239,8 @@ ReadResult V4l2Source::Read(Frame* frame, std::string* error) {
   const int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                              std::chrono::steady_clock::now().time_since_epoch())
                              .count();
-  const bool monotonic = (buffer.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) ==
-                         V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
+  const bool monotonic =
+      (buffer.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
   const int64_t driver_ns = static_cast<int64_t>(buffer.timestamp.tv_sec) * 1000000000 +
                             static_cast<int64_t>(buffer.timestamp.tv_usec) * 1000;
   cv::Mat grey;

@@ -68,8 +68,8 @@ class ByteView {
 };
 
 struct Parameter {
-  int type = 0;                // -1 char, 1 byte, 2 int16, 4 float
-  std::vector<int> dims;       // C3D order: first dimension varies fastest
+  int type = 0;           // -1 char, 1 byte, 2 int16, 4 float
+  std::vector<int> dims;  // C3D order: first dimension varies fastest
   std::size_t data_offset = 0;
   std::size_t element_count = 1;
 };
@@ -168,13 +168,16 @@ std::optional<double> Number(const ByteView& view, const Parameters& parameters,
   if (it == parameters.end() || index >= it->second.element_count) return std::nullopt;
   const Parameter& p = it->second;
   switch (p.type) {
-    case 1: return view.U8(p.data_offset + index);
+    case 1:
+      return view.U8(p.data_offset + index);
     case 2: {
       const std::size_t at = p.data_offset + 2 * index;
       return unsigned16 ? static_cast<double>(view.U16(at)) : view.I16(at);
     }
-    case 4: return view.F32(p.data_offset + 4 * index);
-    default: return std::nullopt;
+    case 4:
+      return view.F32(p.data_offset + 4 * index);
+    default:
+      return std::nullopt;
   }
 }
 
@@ -194,8 +197,7 @@ std::vector<std::string> Strings(const ByteView& view, const Parameters& paramet
   return out;
 }
 
-std::vector<std::string> MarkerNames(const ByteView& view, const Parameters& parameters,
-                                     int used) {
+std::vector<std::string> MarkerNames(const ByteView& view, const Parameters& parameters, int used) {
   std::vector<std::string> labels = Strings(view, parameters, "POINT:LABELS");
   for (int k = 2; static_cast<int>(labels.size()) < used; ++k) {
     const std::string key = "POINT:LABELS" + std::to_string(k);
@@ -227,15 +229,16 @@ struct PointLayout {
   int used = 0;
   int frames = 0;
   bool is_float = false;
-  double scale = 1;              // integer storage: stored value * scale = position
-  std::size_t data_offset = 0;   // byte offset of the first frame
+  double scale = 1;             // integer storage: stored value * scale = position
+  std::size_t data_offset = 0;  // byte offset of the first frame
   std::size_t frame_bytes = 0;
 };
 
 StatusOr<PointLayout> ReadLayout(const ByteView& view, const Parameters& parameters,
                                  const std::string& source) {
   PointLayout layout;
-  layout.used = static_cast<int>(Number(view, parameters, "POINT:USED", true).value_or(view.U16(2)));
+  layout.used =
+      static_cast<int>(Number(view, parameters, "POINT:USED", true).value_or(view.U16(2)));
   if (layout.used > kMaxMarkers) {
     return Error{source + ": POINT:USED is " + std::to_string(layout.used) +
                  ", more than the limit of " + std::to_string(kMaxMarkers) + " markers"};
@@ -259,8 +262,8 @@ StatusOr<PointLayout> ReadLayout(const ByteView& view, const Parameters& paramet
   }
   layout.data_offset = (data_block - 1) * kBlockBytes;
   const std::size_t analog_per_frame = view.U16(4);
-  layout.frame_bytes = (4 * static_cast<std::size_t>(layout.used) + analog_per_frame) *
-                       (layout.is_float ? 4 : 2);
+  layout.frame_bytes =
+      (4 * static_cast<std::size_t>(layout.used) + analog_per_frame) * (layout.is_float ? 4 : 2);
   const std::size_t needed = layout.data_offset + layout.frames * layout.frame_bytes;
   if (needed > view.size()) {
     return Error{source + ": truncated: " + std::to_string(layout.frames) + " frames of " +

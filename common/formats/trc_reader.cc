@@ -155,7 +155,8 @@ StatusOr<int> ParseRow(const std::string& line, int marker_count, const std::str
                        std::vector<Eigen::Vector3d>* positions) {
   const std::vector<std::string> cells = SplitTabs(line);
   const auto frame_number = ParseNumber(cells[0]);
-  if (!frame_number || *frame_number != std::floor(*frame_number) || std::abs(*frame_number) > 1e9) {
+  if (!frame_number || *frame_number != std::floor(*frame_number) ||
+      std::abs(*frame_number) > 1e9) {
     return Error{where + "Frame# '" + cells[0] + "' is not an integer"};
   }
   const std::size_t expected = 2 + 3 * static_cast<std::size_t>(marker_count);

@@ -1,9 +1,9 @@
-#include "client/source/disc_renderer.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <opencv2/core.hpp>
+
+#include "client/source/disc_renderer.h"
 
 namespace mocap {
 namespace {

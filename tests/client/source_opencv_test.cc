@@ -1,5 +1,3 @@
-#include "client/source/opencv_source.h"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -9,6 +7,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "client/source/frame_source.h"
+#include "client/source/opencv_source.h"
 #include "tests/testing/synthetic_cameras.h"
 
 namespace mocap {
@@ -19,8 +18,7 @@ namespace fs = std::filesystem;
 class TempDir {
  public:
   explicit TempDir(const std::string& name)
-      : path_(fs::temp_directory_path() /
-              ("mocap_" + name + "_" + std::to_string(::getpid()))) {
+      : path_(fs::temp_directory_path() / ("mocap_" + name + "_" + std::to_string(::getpid()))) {
     fs::remove_all(path_);
     fs::create_directories(path_);
   }

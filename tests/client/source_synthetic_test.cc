@@ -1,10 +1,9 @@
-#include "client/source/synthetic_source.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 
+#include "client/source/synthetic_source.h"
 #include "common/formats/take_reader.h"
 #include "tests/testing/synthetic_cameras.h"
 
@@ -31,7 +30,8 @@ std::unique_ptr<SyntheticSource> OpenSynth(const std::string& query, const Camer
 // Intensity-weighted centroid of the square window of half-size `half` around `centre`.
 Eigen::Vector2d WindowCentroid(const cv::Mat& image, const Eigen::Vector2d& centre, int half) {
   double sum = 0, sx = 0, sy = 0;
-  const int c0 = static_cast<int>(std::lround(centre.x())), r0 = static_cast<int>(std::lround(centre.y()));
+  const int c0 = static_cast<int>(std::lround(centre.x())),
+            r0 = static_cast<int>(std::lround(centre.y()));
   for (int r = r0 - half; r <= r0 + half; ++r) {
     for (int c = c0 - half; c <= c0 + half; ++c) {
       const double v = image.at<uchar>(r, c);
@@ -81,8 +81,8 @@ TEST(SyntheticSource, CleanDiscCentroidsMatchTrueProjection) {
     int half = 0;
     for (const int m : IsolatedMarkers(truth, image.cols, image.rows, &half)) {
       EXPECT_EQ(truth[m].drawn_pixel, truth[m].true_pixel);  // noise 0
-      const double error = (WindowCentroid(image, truth[m].true_pixel, half) -
-                            truth[m].true_pixel).norm();
+      const double error =
+          (WindowCentroid(image, truth[m].true_pixel, half) - truth[m].true_pixel).norm();
       worst = std::max(worst, error);
       ++checked;
     }
@@ -191,7 +191,8 @@ TEST(SyntheticSource, NoisyDiscsAreDrawnAtTheNoisyCentre) {
     if (!truth[m].dropped) continue;
     bool near_other = false;
     for (size_t j = 0; j < truth.size(); ++j) {
-      near_other |= j != m && truth[j].drawn && (truth[j].drawn_pixel - truth[m].drawn_pixel).norm() < 8;
+      near_other |=
+          j != m && truth[j].drawn && (truth[j].drawn_pixel - truth[m].drawn_pixel).norm() < 8;
     }
     if (near_other) continue;
     const cv::Point p(static_cast<int>(std::lround(truth[m].drawn_pixel.x())),

@@ -35,7 +35,8 @@ TEST(ParseSourceUri, Errors) {
 }
 
 TEST(OpenFrameSource, UnknownSchemeNamesTheUri) {
-  const auto source = OpenFrameSource("rtsp://camera/1", testing::LookAtCamera({0, -5, 1}, {0, 0, 1}));
+  const auto source =
+      OpenFrameSource("rtsp://camera/1", testing::LookAtCamera({0, -5, 1}, {0, 0, 1}));
   ASSERT_FALSE(source.ok());
   EXPECT_EQ(source.error(),
             "source 'rtsp://camera/1': unknown scheme 'rtsp' (expected synth:, video:, images: or "

@@ -1,10 +1,9 @@
-#include "client/source/v4l2_source.h"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include "client/source/frame_source.h"
+#include "client/source/v4l2_source.h"
 #include "tests/testing/synthetic_cameras.h"
 
 namespace mocap {
@@ -15,8 +14,7 @@ const Camera kAnyCamera = testing::LookAtCamera({0, -5, 1}, {0, 0, 1});
 TEST(V4l2Source, MissingDeviceGivesClearError) {
   auto source = OpenFrameSource("v4l2:/dev/video97", kAnyCamera);
   ASSERT_FALSE(source.ok());
-  EXPECT_EQ(source.error(),
-            "Failed to open V4L2 device '/dev/video97': No such file or directory");
+  EXPECT_EQ(source.error(), "Failed to open V4L2 device '/dev/video97': No such file or directory");
 }
 
 TEST(V4l2Source, NotACameraGivesClearError) {

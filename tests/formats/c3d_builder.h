@@ -69,8 +69,8 @@ inline void AddParameter(C3dBytes* out, const std::string& name, int group, int 
   out->U8(static_cast<int>(name.size()));
   out->U8(group);
   out->Chars(name, name.size());
-  const int next = last ? 0 : 2 + 1 + 1 + static_cast<int>(dims.size()) +
-                                  static_cast<int>(data.size()) + 1;
+  const int next =
+      last ? 0 : 2 + 1 + 1 + static_cast<int>(dims.size()) + static_cast<int>(data.size()) + 1;
   out->I16(next);
   out->U8(type);
   out->U8(static_cast<int>(dims.size()));
@@ -103,15 +103,13 @@ inline std::string BuildC3d(const C3dSpec& spec) {
     return data.bytes;
   };
   AddParameter(&out, "USED", 1, 2, {}, encode([&](C3dBytes* d) { d->I16(used); }), false);
-  AddParameter(&out, "SCALE", 1, 4, {}, encode([&](C3dBytes* d) { d->F32(signed_scale); }),
-               false);
+  AddParameter(&out, "SCALE", 1, 4, {}, encode([&](C3dBytes* d) { d->F32(signed_scale); }), false);
   AddParameter(&out, "RATE", 1, 4, {}, encode([&](C3dBytes* d) { d->F32(spec.rate_hz); }), false);
-  AddParameter(&out, "DATA_START", 1, 2, {},
-               encode([&](C3dBytes* d) { d->I16(data_block); }), false);
+  AddParameter(&out, "DATA_START", 1, 2, {}, encode([&](C3dBytes* d) { d->I16(data_block); }),
+               false);
   AddParameter(&out, "UNITS", 1, -1, {static_cast<int>(spec.units.size())},
                encode([&](C3dBytes* d) { d->Chars(spec.units, spec.units.size()); }), false);
-  AddParameter(&out, "LABELS", 1, -1,
-               {spec.label_length, static_cast<int>(spec.labels.size())},
+  AddParameter(&out, "LABELS", 1, -1, {spec.label_length, static_cast<int>(spec.labels.size())},
                encode([&](C3dBytes* d) {
                  for (const auto& l : spec.labels) d->Chars(l, spec.label_length);
                }),

@@ -38,8 +38,8 @@ std::string SmallTrc(const std::string& num_frames, const std::string& rows,
                      const std::string& units = "mm", const std::string& eol = "\n") {
   return "PathFileType\t4\t(X/Y/Z)\tsmall.trc" + eol +
          "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame"
-         "\tOrigNumFrames" + eol +
-         "60\t60\t" + num_frames + "\t2\t" + units + "\t60\t5\t" + num_frames + eol +
+         "\tOrigNumFrames" +
+         eol + "60\t60\t" + num_frames + "\t2\t" + units + "\t60\t5\t" + num_frames + eol +
          "Frame#\tTime\ts1:A\t\t\tB\t\t" + eol + "\t\tX1\tY1\tZ1\tX2\tY2\tZ2" + eol + eol + rows;
 }
 
@@ -79,8 +79,7 @@ TEST(ReadTrcBadInput, Errors) {
     return take.ok() ? std::string() : take.error();
   };
   EXPECT_NE(error_of("hello\n").find("bad.trc: TRC header ends at line 2"), std::string::npos);
-  EXPECT_NE(error_of("a\nb\nc\nd\ne\n").find("bad.trc: line 1: not a TRC file"),
-            std::string::npos);
+  EXPECT_NE(error_of("a\nb\nc\nd\ne\n").find("bad.trc: line 1: not a TRC file"), std::string::npos);
   EXPECT_NE(error_of(SmallTrc("1", "1\t0\t1\t2\tx\t4\t5\t6\n")).find("line 7: column 5: 'x'"),
             std::string::npos);
   EXPECT_NE(error_of(SmallTrc("1", "1\t0\t1\t2\t3\t4\t5\t6\t7\n")).find("line 7: 9 cells"),

@@ -22,7 +22,8 @@ add_library(mocap_calib
   cmd_synth_rig.cc
   rig_report.cc
   cmd_rig.cc
-  cmd_stubs.cc
+  coverage.cc
+  cmd_live.cc
   calib_command.cc
 )
 target_link_libraries(mocap_calib PUBLIC mocap_common nlohmann_json::nlohmann_json Ceres::ceres)

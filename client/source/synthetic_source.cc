@@ -92,12 +92,16 @@ cv::Mat SyntheticSource::RenderViews(const std::vector<SyntheticMarkerView>& vie
     const double u =
         HashUniform(options_.view.seed, static_cast<uint64_t>(frame), 0, kPixelNoiseStream);
     cv::RNG rng(static_cast<uint64_t>(u * 0x1.0p53) | 1);
-    cv::Mat noise(image.size(), CV_32F);
-    rng.fill(noise, cv::RNG::NORMAL, 0.0, options_.pixel_noise);
-    cv::Mat sum;
-    image.convertTo(sum, CV_32F);
-    sum += noise;
-    sum.convertTo(image, CV_8U);  // rounds and saturates to [0, 255]
+    // Row by row, so the float noise stays in cache even for large frames.
+    cv::Mat noise(1, image.cols, CV_32F);
+    for (int row = 0; row < image.rows; ++row) {
+      rng.fill(noise, cv::RNG::NORMAL, 0.0, options_.pixel_noise);
+      uchar* pixels = image.ptr<uchar>(row);
+      const float* offsets = noise.ptr<float>(0);
+      for (int col = 0; col < image.cols; ++col) {
+        pixels[col] = cv::saturate_cast<uchar>(pixels[col] + offsets[col]);  // rounds, clips
+      }
+    }
   }
   return image;
 }

@@ -9,6 +9,7 @@ add_library(mocap_render
   projector.cc
   scene.cc
   scene_renderer.cc
+  server_display.cc
   snapshot.cc
   text_overlay.cc
   view.cc

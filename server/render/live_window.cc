@@ -126,7 +126,7 @@ int LiveWindow::framebuffer_height() const {
   return h;
 }
 
-cv::Mat LiveWindow::Draw(const Scene& scene, const View& view, bool read_back) {
+cv::Mat LiveWindow::Draw(const Scene& scene, const RenderView& view, bool read_back) {
   // Re-bind even if GLFW thinks it is current: an OSMesa context may have been current since.
   glfwMakeContextCurrent(nullptr);
   glfwMakeContextCurrent(window_);

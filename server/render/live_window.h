@@ -46,7 +46,7 @@ class LiveWindow {
   bool ShouldClose() const;
   // Renders the scene into the back buffer; with `read_back`, returns it as BGR (row 0 at the
   // top) before swapping; then swaps.
-  cv::Mat Draw(const Scene& scene, const View& view, bool read_back = false);
+  cv::Mat Draw(const Scene& scene, const RenderView& view, bool read_back = false);
   int framebuffer_width() const;
   int framebuffer_height() const;
 

@@ -43,7 +43,7 @@ bool OffscreenRenderer::MakeCurrent() {
                            width_, height_) == GL_TRUE;
 }
 
-cv::Mat OffscreenRenderer::Render(const Scene& scene, const View& view) {
+cv::Mat OffscreenRenderer::Render(const Scene& scene, const RenderView& view) {
   cv::Mat bgr;
   if (!MakeCurrent()) return bgr;
   renderer_->Draw(scene, view, width_, height_);

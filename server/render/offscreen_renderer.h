@@ -28,7 +28,7 @@ class OffscreenRenderer {
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
 
-  cv::Mat Render(const Scene& scene, const View& view);
+  cv::Mat Render(const Scene& scene, const RenderView& view);
   int width() const { return width_; }
   int height() const { return height_; }
 

@@ -49,7 +49,7 @@ struct SceneRenderer::Frame {
   Eigen::Vector2d Map(const Eigen::Vector2d& pixel) const { return to_viewport(pixel); }
 };
 
-Camera ViewCamera(const Scene& scene, const View& view, int width_px, int height_px) {
+Camera ViewCamera(const Scene& scene, const RenderView& view, int width_px, int height_px) {
   if (!view.is_free() && view.camera_index < static_cast<int>(scene.cameras.size())) {
     return scene.cameras[view.camera_index].camera_m;
   }
@@ -65,7 +65,7 @@ ImageToViewport FitImage(const Camera& camera, int width_px, int height_px) {
   return m;
 }
 
-void SceneRenderer::Draw(const Scene& scene, const View& view, int width_px, int height_px) {
+void SceneRenderer::Draw(const Scene& scene, const RenderView& view, int width_px, int height_px) {
   const Camera camera = ViewCamera(scene, view, width_px, height_px);
   const ImageToViewport mapping = FitImage(camera, width_px, height_px);
   const double ui_scale = std::clamp(height_px / 720.0, 0.75, 2.5);

@@ -31,7 +31,7 @@ struct ImageToViewport {
 };
 
 // The camera a view renders through at this viewport size, and the image-to-viewport mapping.
-Camera ViewCamera(const Scene& scene, const View& view, int width_px, int height_px);
+Camera ViewCamera(const Scene& scene, const RenderView& view, int width_px, int height_px);
 ImageToViewport FitImage(const Camera& camera, int width_px, int height_px);
 
 class SceneRenderer {
@@ -40,7 +40,7 @@ class SceneRenderer {
   SceneRenderer(const SceneRenderer&) = delete;
   SceneRenderer& operator=(const SceneRenderer&) = delete;
 
-  void Draw(const Scene& scene, const View& view, int width_px, int height_px);
+  void Draw(const Scene& scene, const RenderView& view, int width_px, int height_px);
   void Release();
   const GlApi& gl() const { return gl_; }
 

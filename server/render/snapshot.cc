@@ -48,7 +48,7 @@ StatusOr<cv::Mat> Snapshotter::Render(Scene scene, const std::string& view_name,
                                       int height_px) {
   auto index = FindViewCamera(view_name, scene.cameras);
   if (!index.ok()) return Error{index.error()};
-  View view;
+  RenderView view;
   view.camera_index = *index;
   if (view.is_free()) view.orbit = FitOrbitView(scene);
   if (width_px <= 0 || height_px <= 0) {

@@ -66,7 +66,7 @@ StatusOr<int> FindViewCamera(const std::string& view_name,
                (names.empty() ? "" : " " + names) + ")"};
 }
 
-std::string ViewName(const View& view, const std::vector<SceneCamera>& cameras) {
+std::string ViewName(const RenderView& view, const std::vector<SceneCamera>& cameras) {
   if (view.is_free() || view.camera_index >= static_cast<int>(cameras.size())) return "free";
   return cameras[view.camera_index].name;
 }

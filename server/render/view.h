@@ -32,7 +32,7 @@ struct OrbitView {
   Camera ToCamera(int width_px, int height_px) const;
 };
 
-struct View {
+struct RenderView {
   int camera_index = -1;  // -1: the free orbit view; else an index into Scene::cameras
   OrbitView orbit;
   bool is_free() const { return camera_index < 0; }
@@ -41,7 +41,7 @@ struct View {
 // "free" -> -1; a camera name -> its index. Error: "--view cam9: no such camera (have cam0 ...)".
 StatusOr<int> FindViewCamera(const std::string& view_name, const std::vector<SceneCamera>& cameras);
 // The name a view is shown under in the HUD and in file names.
-std::string ViewName(const View& view, const std::vector<SceneCamera>& cameras);
+std::string ViewName(const RenderView& view, const std::vector<SceneCamera>& cameras);
 // An orbit view that shows the markers (or, without any, the cameras' working volume).
 OrbitView FitOrbitView(const Scene& scene);
 

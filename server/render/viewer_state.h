@@ -16,7 +16,7 @@ enum class ViewerCommand { kNone, kToggleInitMode, kStartRecording, kStopAndExpo
 constexpr int kEscapeKey = 27;
 
 struct ViewerState {
-  View view;
+  RenderView view;
   bool show_names = false;
   bool show_help = false;
   bool init_mode = false;

@@ -20,7 +20,7 @@ cv::Mat RenderThroughCamera(const Scene& scene) {
   auto renderer = OffscreenRenderer::Create(640, 480);
   EXPECT_TRUE(renderer.ok()) << renderer.error();
   if (!renderer.ok()) return {};
-  View view;
+  RenderView view;
   view.camera_index = 0;
   return (*renderer)->Render(scene, view);
 }
@@ -100,7 +100,7 @@ TEST(OffscreenRender, MarkerColourShowsItsState) {
 
 TEST(OffscreenRender, FreeViewShowsTheMarkersAndNamesChangeThePicture) {
   Scene scene = KnownScene();
-  View view;
+  RenderView view;
   view.orbit = FitOrbitView(scene);
   auto renderer = OffscreenRenderer::Create(480, 360);
   ASSERT_TRUE(renderer.ok()) << renderer.error();

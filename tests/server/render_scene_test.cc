@@ -57,7 +57,7 @@ TEST(ViewerState, KeysCycleViewsAndToggle) {
   EXPECT_TRUE(no_cameras.view.is_free());
 }
 
-TEST(View, FindsCamerasByNameAndListsThemOnError) {
+TEST(RenderView, FindsCamerasByNameAndListsThemOnError) {
   const std::vector<SceneCamera> cameras = {{"cam0", {}}, {"left", {}}};
   EXPECT_EQ(*FindViewCamera("free", cameras), -1);
   EXPECT_EQ(*FindViewCamera("left", cameras), 1);
@@ -66,7 +66,7 @@ TEST(View, FindsCamerasByNameAndListsThemOnError) {
   EXPECT_EQ(bad.error(), "--view right: no such camera (have: free cam0 left)");
 }
 
-TEST(View, OrbitCameraLooksAtTheTargetWithZUp) {
+TEST(RenderView, OrbitCameraLooksAtTheTargetWithZUp) {
   OrbitView orbit;
   const Camera cam = orbit.ToCamera(640, 480);
   const Eigen::Vector2d centre = *cam.ProjectToPixel(orbit.target_m);

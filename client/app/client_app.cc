@@ -63,9 +63,12 @@ Status InitializeHeadless(ClientContext* context, const cv::Mat& first) {
     return Error{context->source->Describe() +
                  ": no initialization: give --init FILE.yaml, --auto-init or --gui"};
   }
-  std::cerr << "mocap-client " << context->name << ": initialized " << context->tracker.NumTracked()
-            << " of " << context->tracker.markers().size() << " markers (threshold "
-            << int(context->tracker.threshold()) << ")" << std::endl;
+  const std::string line = StatusLine(context->name, 0, context->tracker.markers(), {});
+  std::cerr << "mocap-client " << context->name << ": initialized "
+            << context->tracker.markers().size() << " markers at threshold "
+            << int(context->tracker.threshold()) << ": "
+            << line.substr(line.find("markers "), line.find(" | frames") - line.find("markers "))
+            << std::endl;
   return OkStatus();
 }
 

@@ -1,6 +1,7 @@
 #include "client/tracking/marker_tracker.h"
 
 #include <algorithm>
+#include <cmath>
 #include <tuple>
 
 #include "common/util/check.h"
@@ -37,8 +38,11 @@ int MarkerTracker::NumTracked() const {
 void MarkerTracker::BeginFrame(const cv::Mat& grey) {
   MOCAP_CHECK(grey.type() == CV_8UC1 && !grey.empty());
   if (visits_.width() != grey.cols || visits_.height() != grey.rows) {
+    const bool size_changed = visits_.width() != 0;
     visits_.Resize(grey.cols, grey.rows);
-    for (auto& m : markers_) m.frames_since_fix = options_.max_coast_frames + 1;  // all lost
+    if (size_changed) {  // positions in the old frames mean nothing: all lost
+      for (auto& m : markers_) m.frames_since_fix = options_.max_coast_frames + 1;
+    }
   }
   visits_.BeginFrame();
   blobs_.clear();
@@ -64,6 +68,27 @@ Eigen::Vector2d MarkerTracker::Predict(int i) const {
   return m.last_fix_px + m.velocity_px * (markers_[i].frames_since_fix + 1);
 }
 
+// Small markers close together need a small search: 2 px plus twice the marker's radius and
+// twice its speed, within [3, search_radius_px_] (the init search uses the full radius).
+int MarkerTracker::SearchRadius(int i) const {
+  const Motion& m = motion_[i];
+  if (!m.measured || initializing_) return search_radius_px_;
+  const double speed = m.has_velocity ? m.velocity_px.norm() : 0;
+  const double radius = 2 + 2 * std::sqrt(m.usual_area_px / M_PI) + 2 * speed;
+  return std::clamp(static_cast<int>(std::ceil(radius)), 3, search_radius_px_);
+}
+
+// A lone claim is believed when the blob is not much larger than the marker usually is and its
+// centroid is within max_innovation_px of the prediction (markers with a measured velocity).
+bool MarkerTracker::Plausible(int i, const Blob& blob) const {
+  const Motion& m = motion_[i];
+  if (!m.measured) return true;
+  if (m.usual_area_px > 0 && blob.area_px >= options_.merge_area_ratio * m.usual_area_px) {
+    return false;
+  }
+  return !m.has_velocity || (blob.centroid_px - predicted_[i]).norm() <= options_.max_innovation_px;
+}
+
 bool MarkerTracker::Searchable(int i) const {
   return motion_[i].has_fix && (markers_[i].frames_since_fix < options_.max_coast_frames ||
                                 markers_[i].state == TrackState::kMerged);
@@ -76,7 +101,7 @@ bool MarkerTracker::TrackableBlob(const Blob& blob) const {
 }
 
 int MarkerTracker::ClaimNearestBlob(const cv::Mat& grey, int i, bool skip_claimed) {
-  const auto hit = RingSearch(grey, threshold_, predicted_[i], options_.search_radius_px, &visits_,
+  const auto hit = RingSearch(grey, threshold_, predicted_[i], SearchRadius(i), &visits_,
                               skip_claimed ? &claimed_ : nullptr);
   if (!hit) return -1;
   int b;
@@ -100,10 +125,11 @@ void MarkerTracker::Fix(int i, const Blob& blob) {
   Motion& m = motion_[i];
   TrackedMarker& t = markers_[i];
   const int gap = t.frames_since_fix + 1;
-  m.has_velocity = m.has_fix && gap <= options_.max_coast_frames + 1;
+  m.has_velocity = (m.measured || m.has_velocity) && gap <= options_.max_coast_frames + 1;
   if (m.has_velocity) m.velocity_px = (blob.centroid_px - m.last_fix_px) / gap;
   m.last_fix_px = blob.centroid_px;
   m.has_fix = true;
+  m.measured = true;
   m.usual_area_px =
       m.usual_area_px == 0 ? blob.area_px : 0.8 * m.usual_area_px + 0.2 * blob.area_px;
   t.state = TrackState::kTracked;
@@ -132,7 +158,12 @@ void MarkerTracker::ResolveClaims(std::vector<int>* losers) {
       continue;
     }
     if (claim_count_[b] == 1) {
-      Fix(claim_head_[b], blob);
+      const int i = claim_head_[b];
+      if (Plausible(i, blob)) {
+        Fix(i, blob);
+      } else {
+        RideMergedBlob(i, blob);  // a neighbour merged in, or not this marker's blob at all
+      }
       continue;
     }
     ResolveSharedBlob(static_cast<int>(b), losers);
@@ -163,12 +194,25 @@ void MarkerTracker::ResolveSharedBlob(int b, std::vector<int>* losers) {
   const bool merged = num_on_blob >= 2 || blob.area_px >= options_.merge_area_ratio * usual_area;
   for (int i = claim_head_[b]; i >= 0; i = claim_next_[i]) {
     if (merged) {
-      NoFix(i, TrackState::kMerged);
+      RideMergedBlob(i, blob);
     } else if (i != nearest) {
       losers->push_back(i);
     }
   }
   if (!merged) Fix(nearest, blob);
+}
+
+// A merged marker is somewhere on its blob: its prediction, kept on the blob's bounding box (so
+// that markers merged from the start, with no velocity, move along with the blob), becomes the
+// point to search from next frame. Its velocity is kept; nothing here is a measurement.
+void MarkerTracker::RideMergedBlob(int i, const Blob& blob) {
+  NoFix(i, TrackState::kMerged);
+  const Eigen::Vector2d p = predicted_[i];
+  const Eigen::Vector2d on_blob(std::clamp(p.x(), blob.min_x - 1.0, blob.max_x + 1.0),
+                                std::clamp(p.y(), blob.min_y - 1.0, blob.max_y + 1.0));
+  motion_[i].last_fix_px = on_blob;
+  markers_[i].position_px = on_blob;
+  markers_[i].frames_since_fix = 0;
 }
 
 void MarkerTracker::SecondChance(const cv::Mat& grey, const std::vector<int>& losers) {
@@ -206,13 +250,17 @@ void MarkerTracker::DetectAndReacquire(const cv::Mat& grey, double radius_px) {
 }
 
 const std::vector<TrackedMarker>& MarkerTracker::Track(const cv::Mat& grey) {
+  return TrackWithin(grey, options_.search_radius_px);
+}
+
+const std::vector<TrackedMarker>& MarkerTracker::TrackWithin(const cv::Mat& grey,
+                                                             double radius_px) {
+  search_radius_px_ = static_cast<int>(std::ceil(radius_px));
   BeginFrame(grey);
   const int n = static_cast<int>(markers_.size());
   bool any_lost = false;
   for (int i = 0; i < n; ++i) {
-    if (Searchable(i)) {
-      ClaimNearestBlob(grey, i, /*skip_claimed=*/false);
-    }
+    if (Searchable(i)) ClaimNearestBlob(grey, i, /*skip_claimed=*/false);
   }
   std::vector<int> losers;
   ResolveClaims(&losers);
@@ -221,11 +269,15 @@ const std::vector<TrackedMarker>& MarkerTracker::Track(const cv::Mat& grey) {
     if (!done_[i]) NoFix(i, TrackState::kMissing);
     any_lost = any_lost || (markers_[i].state == TrackState::kMissing && !Searchable(i));
   }
-  if (any_lost || options_.detect_every_frame)
+  if (any_lost || options_.detect_every_frame) {
     DetectAndReacquire(grey, options_.reacquire_radius_px);
+  }
   return markers_;
 }
 
+// The given positions are searched like predictions (ring search, claims, merges), within
+// init_radius_px, so that two markers given on one blob start merged rather than one of them
+// taking the merged centroid.
 const std::vector<TrackedMarker>& MarkerTracker::Initialize(
     const cv::Mat& grey, const std::vector<NamedPosition>& markers) {
   Clear();
@@ -236,12 +288,12 @@ const std::vector<TrackedMarker>& MarkerTracker::Initialize(
     markers_.push_back(t);
     Motion m;
     m.last_fix_px = named.pixel;
+    m.has_fix = true;  // a position to search from, not a measurement (m.measured)
     motion_.push_back(m);
   }
-  BeginFrame(grey);
-  for (auto& t : markers_) t.frames_since_fix = 0;  // NoFix below counts from here
-  for (int i = 0; i < static_cast<int>(markers_.size()); ++i) NoFix(i, TrackState::kMissing);
-  DetectAndReacquire(grey, options_.init_radius_px);
+  initializing_ = true;
+  TrackWithin(grey, options_.init_radius_px);
+  initializing_ = false;
   for (auto& t : markers_) t.reacquired = false;
   return markers_;
 }

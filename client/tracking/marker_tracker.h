@@ -7,7 +7,8 @@
 // full-frame pass while every marker is found.
 // - Two markers claiming one blob: when both predictions fall on the blob, or its area is
 //   >= merge_area_ratio times the larger of their usual areas, it is a merge: both are flagged
-//   kMerged and carried on their predictions (kept apart), never given the merged centroid.
+//   kMerged and carried on their predictions (kept apart, and kept on the merged blob's box),
+//   never given the merged centroid.
 //   Otherwise the marker predicted nearest to the blob keeps it and the others search again,
 //   skipping claimed blobs.
 // - A marker not found (or whose blob touches the border, or exceeds max_area_px) is kMissing:
@@ -31,9 +32,10 @@ namespace mocap {
 struct TrackerOptions {
   int search_radius_px = 12;        // ring search bound around the prediction
   int max_coast_frames = 10;        // ring searches from the prediction after the last fix
-  double reacquire_radius_px = 80;  // detector re-acquisition: distance to the last fix
+  double reacquire_radius_px = 20;  // detector re-acquisition: distance to the last fix
   double init_radius_px = 30;       // Initialize: distance from the given position
-  double merge_area_ratio = 1.5;
+  double merge_area_ratio = 1.5;    // a blob this much larger than usual holds two markers
+  double max_innovation_px = 1.5;   // centroid vs constant-velocity prediction, else suspect
   bool detect_every_frame = false;  // run the detector each frame (for unclaimed blobs)
   DetectorOptions detector;
 };
@@ -59,9 +61,9 @@ class MarkerTracker {
   uint8_t threshold() const { return threshold_; }
   const TrackerOptions& options() const { return options_; }
 
-  // Replaces every marker: detects the blobs of `grey` and gives each named position the nearest
-  // free blob within init_radius_px (globally nearest pairs first). Markers without one start
-  // missing. Returns this frame's result.
+  // Replaces every marker and tracks `grey` with the given positions as predictions, searched
+  // within init_radius_px: each takes the blob nearest to it; two positions on one blob start
+  // kMerged; markers without a blob start missing (re-acquired later). Returns this frame's result.
   struct NamedPosition {
     std::string name;
     Eigen::Vector2d pixel;
@@ -86,17 +88,22 @@ class MarkerTracker {
     Eigen::Vector2d last_fix_px{0, 0};  // or the init position before the first fix
     Eigen::Vector2d velocity_px{0, 0};  // per frame
     double usual_area_px = 0;           // running mean of measured areas
-    bool has_fix = false;
+    bool has_fix = false;               // last_fix_px is where to search from
+    bool measured = false;              // ... and a measured centroid (not an init position)
     bool has_velocity = false;
   };
+  const std::vector<TrackedMarker>& TrackWithin(const cv::Mat& grey, double radius_px);
   void BeginFrame(const cv::Mat& grey);
   Eigen::Vector2d Predict(int i) const;
   bool Searchable(int i) const;
+  bool Plausible(int i, const Blob& blob) const;
+  int SearchRadius(int i) const;
   bool TrackableBlob(const Blob& blob) const;
   // Ring search + flood fill for marker i; records the claim. Returns the blob index or -1.
   int ClaimNearestBlob(const cv::Mat& grey, int i, bool skip_claimed);
   void ResolveClaims(std::vector<int>* losers);
   void ResolveSharedBlob(int b, std::vector<int>* losers);
+  void RideMergedBlob(int i, const Blob& blob);
   void SecondChance(const cv::Mat& grey, const std::vector<int>& losers);
   // Runs the detector; gives lost markers the nearest new blob; the rest become unclaimed.
   void DetectAndReacquire(const cv::Mat& grey, double radius_px);
@@ -119,6 +126,8 @@ class MarkerTracker {
   std::vector<Blob> detected_;              // this frame's detector output
   std::vector<Blob> unclaimed_;
   bool detector_ran_ = false;
+  int search_radius_px_ = 0;  // this frame's ring-search bound
+  bool initializing_ = false;
 };
 
 }  // namespace mocap

@@ -10,8 +10,18 @@ add_library(mocap_server
   server_stats.cc
   session.cc
   take_recorder.cc
+  take/journal_file.cc
+  take/journal_format.cc
+  take/journal_scan.cc
+  take/take_folder.cc
+  export/export_command.cc
+  export/filters.cc
+  export/take_export.cc
 )
 target_link_libraries(mocap_server PUBLIC mocap_common nlohmann_json::nlohmann_json)
 
 add_executable(mocap-server main.cpp)
 target_link_libraries(mocap-server PRIVATE mocap_server)
+
+add_executable(mocap-export export_main.cpp)
+target_link_libraries(mocap-export PRIVATE mocap_server)

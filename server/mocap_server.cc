@@ -22,7 +22,7 @@ class MocapServer::Impl : public SessionHost {
       : options_(std::move(options)),
         acceptor_(asio::make_strand(io_)),
         pipeline_(PipelineOptions{options_.sync, options_.pipeline_queue_capacity,
-                                  options_.record}) {
+                                  options_.recorder}) {
     if (options_.marker_set) {
       marker_set_ = options_.marker_set;
       marker_set_owner_ = "the server (--markers)";
@@ -163,6 +163,18 @@ class MocapServer::Impl : public SessionHost {
     pipeline_.Push(Pipeline::CameraLeft{slot});
   }
 
+  std::string OnControl(protocol::ControlCommand command, const std::string& client) override {
+    if (options_.recorder == nullptr) return "this server does not record (no --out)";
+    if (command == protocol::ControlCommand::kStartRecording) {
+      const bool was = options_.recorder->recording();
+      options_.recorder->StartTake();
+      return was ? "already recording" : "recording started by " + client;
+    }
+    const bool was = options_.recorder->recording();
+    options_.recorder->StopTake();
+    return was ? "recording stopped by " + client + ", exporting" : "not recording";
+  }
+
   void OnSessionClosed(const Session* session) override {
     std::lock_guard<std::mutex> lock(mu_);
     for (auto it = sessions_.begin(); it != sessions_.end(); ++it) {
@@ -249,8 +261,5 @@ ServerStats& MocapServer::stats() { return impl_->pipeline().stats(); }
 std::optional<MarkerSet> MocapServer::marker_set() const { return impl_->CurrentMarkerSet(); }
 bool MocapServer::AllCamerasDone() const { return impl_->AllCamerasDone(); }
 double MocapServer::FrameRateHz() const { return impl_->pipeline().FrameRateHz(); }
-MarkerTake MocapServer::BuildTake(LengthUnit units, double frame_rate_hz) const {
-  return impl_->pipeline().BuildTake(units, frame_rate_hz);
-}
 
 }  // namespace mocap

@@ -24,6 +24,7 @@
 #include "server/frame3d.h"
 #include "server/frame_synchronizer.h"
 #include "server/server_stats.h"
+#include "server/take_recorder.h"
 
 namespace mocap {
 
@@ -39,7 +40,7 @@ struct ServerOptions {
   size_t session_write_queue_capacity = 256;          // messages per session
   std::chrono::milliseconds handshake_timeout{5000};  // Hello + Calibration
   std::chrono::milliseconds drop_grace{3000};  // a dropped camera counts as done after this
-  bool record = false;
+  TakeRecorder* recorder = nullptr;  // not owned: journals takes (take_recorder.h); null: none
   bool quiet = false;  // no session log lines on stderr
 };
 
@@ -63,8 +64,6 @@ class MocapServer {
   // been gone for longer than `drop_grace` without reconnecting.
   bool AllCamerasDone() const;
   double FrameRateHz() const;
-  // After Stop(): the recording (when `record`) as a take in `units`.
-  MarkerTake BuildTake(LengthUnit units, double frame_rate_hz) const;
 
  private:
   class Impl;

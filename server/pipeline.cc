@@ -58,16 +58,6 @@ double Pipeline::FrameRateHz() const {
   return std::abs(hz - whole) <= 0.01 * whole ? whole : hz;
 }
 
-MarkerTake Pipeline::BuildTake(LengthUnit units, double frame_rate_hz) const {
-  std::vector<std::string> names;
-  if (marker_set_) {
-    names = marker_set_->names;
-  } else {
-    for (int i = 0; i <= max_label_seen_; ++i) names.push_back("M" + std::to_string(i));
-  }
-  return recorder_.BuildTake(names, frame_rate_hz, options_.sync.mode, units);
-}
-
 void Pipeline::Run() {
   std::deque<Event> batch;
   while (true) {
@@ -107,12 +97,14 @@ void Pipeline::Handle(Event& event) {
     cameras_[slot] = std::make_unique<Camera>(joined->camera_m);
     camera_ptrs_[slot] = cameras_[slot].get();
     sync_.AddCamera(joined->slot);
+    if (options_.recorder) options_.recorder->OnCamera(joined->slot, joined->name, joined->camera_m);
     stats_.OnCameraJoined(joined->slot, joined->name);
   } else if (auto* left = std::get_if<CameraLeft>(&event)) {
     sync_.RemoveCamera(left->slot);
     stats_.OnCameraLeft(left->slot);
   } else if (auto* set = std::get_if<MarkerSetDefined>(&event)) {
     marker_set_ = std::move(set->marker_set);
+    if (options_.recorder) options_.recorder->OnMarkerSet(*marker_set_);
   } else if (auto* frame = std::get_if<FrameArrived>(&event)) {
     View view;
     view.camera_slot = frame->slot;
@@ -135,7 +127,7 @@ void Pipeline::Process(const Group& group) {
     latest_ = shared;
   }
   stats_.OnGroup(*shared);
-  if (options_.record) recorder_.Add(*shared);
+  if (options_.recorder) options_.recorder->OnGroup(group, sync_.frame_period_ns());
   if (callback_) callback_(*shared);
 }
 

@@ -34,7 +34,7 @@ namespace mocap {
 struct PipelineOptions {
   SyncOptions sync;
   size_t queue_capacity = 8192;  // frames
-  bool record = false;
+  TakeRecorder* recorder = nullptr;  // not owned; fed cameras, marker set and every group
 };
 
 class Pipeline {
@@ -76,8 +76,6 @@ class Pipeline {
   ServerStats& stats() { return stats_; }
   // Estimated (or configured) frame rate, Hz; rounded to an integer when within 1 %.
   double FrameRateHz() const;
-  // After Stop(): the recording as a take (names from the marker set, or M0, M1, ...).
-  MarkerTake BuildTake(LengthUnit units, double frame_rate_hz) const;
 
  private:
   void Run();
@@ -97,7 +95,6 @@ class Pipeline {
   std::vector<std::unique_ptr<Camera>> cameras_;  // by slot
   std::vector<const Camera*> camera_ptrs_;
   std::optional<MarkerSet> marker_set_;
-  TakeRecorder recorder_;
   int max_label_seen_ = -1;
   std::function<void(const Frame3D&)> callback_;
 

@@ -1,5 +1,6 @@
 #include "server/server_command.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -11,6 +12,7 @@
 #include "common/util/cli.h"
 #include "server/mocap_server.h"
 #include "server/pipeline.h"
+#include "server/export/take_export.h"
 #include "server/take_recorder.h"
 
 namespace mocap {
@@ -45,9 +47,12 @@ po::options_description Options() {
       ("expect-cameras", po::value<int>()->default_value(0),
        "do not release groups early until this many cameras are connected")
       ("token", po::value<std::string>()->default_value(""), "access token clients must present")
-      ("out", po::value<std::string>(), "folder for the recorded take (take.trc, take.csv)")
-      ("record", po::bool_switch(), "record (the default whenever --out is given)")
-      ("export", po::value<std::string>()->default_value("trc,csv"), "formats written at exit")
+      ("out", po::value<std::string>(),
+       "folder for the takes (a folder per take, docs/takes.md); unfinished takes found there "
+       "are recovered at start; takes start by --record, keys 2/3 or a Control message")
+      ("record", po::bool_switch(), "record one take for the whole run (needs --out)")
+      ("export", po::value<std::string>()->default_value("trc,csv,c3d,bvh"),
+       "formats exported into the take folder when a take stops")
       ("units", po::value<std::string>()->default_value("mm"), "export units: mm or m")
       ("stats", po::value<std::string>(), "write the figures as JSON here at exit")
       ("headless", po::bool_switch(), "no window (rendering comes with a later issue)")
@@ -83,7 +88,6 @@ std::string ReadOptions(const po::variables_map& vm, ServerOptions* options) {
   options->max_clients = vm["max-clients"].as<int>();
   options->quiet = vm["quiet"].as<bool>();
   if (vm["record"].as<bool>() && !vm.count("out")) return "--record needs --out DIR";
-  options->record = vm.count("out") > 0;
   return {};
 }
 
@@ -100,14 +104,11 @@ int RunServerCommand(int argc, char** argv) {
   if (!units) return UsageError(kProgram, "--units " + vm["units"].as<std::string>() + ": expected mm or m");
   std::vector<std::string> exports;
   for (const std::string& format : SplitCommas(vm["export"].as<std::string>())) {
-    if (format == "trc" || format == "csv") {
-      exports.push_back(format);
-    } else if (format == "bvh" || format == "c3d") {
-      std::cerr << kProgram << ": --export " << format
-                << ": not written by the server yet, skipped (use mocap-export)" << std::endl;
-    } else {
-      return UsageError(kProgram, "--export " + format + ": unknown format");
+    const auto& known = ExportFormats();
+    if (std::find(known.begin(), known.end(), format) == known.end()) {
+      return UsageError(kProgram, "--export " + format + ": unknown format (trc, csv, c3d, bvh)");
     }
+    exports.push_back(format);
   }
   if (vm.count("markers")) {
     auto set = ReadMarkerSetFile(vm["markers"].as<std::string>());
@@ -118,6 +119,19 @@ int RunServerCommand(int argc, char** argv) {
     options.marker_set = *set;
   }
 
+  std::unique_ptr<TakeRecorder> recorder;
+  if (vm.count("out")) {
+    TakeRecorderOptions take_options;
+    take_options.out_dir = vm["out"].as<std::string>();
+    take_options.exports = exports;
+    take_options.units = *units;
+    take_options.sync_mode = options.sync.mode;
+    take_options.configured_period_ns = options.sync.frame_period_ns;
+    recorder = std::make_unique<TakeRecorder>(take_options);
+    recorder->Start();
+    if (vm["record"].as<bool>()) recorder->StartTake();
+    options.recorder = recorder.get();
+  }
   MocapServer server(options);
   if (Status started = server.Start(); !started.ok()) {
     std::cerr << kProgram << ": " << started.error() << std::endl;
@@ -156,19 +170,7 @@ int RunServerCommand(int argc, char** argv) {
       status = 1;
     }
   }
-  if (options.record) {
-    const double rate = vm["rate"].as<double>() > 0 ? vm["rate"].as<double>() : server.FrameRateHz();
-    const MarkerTake take = server.BuildTake(*units, rate);
-    const std::string dir = vm["out"].as<std::string>();
-    Status written = WriteTake(dir, take, exports);
-    if (!written.ok()) {
-      std::cerr << kProgram << ": " << written.error() << std::endl;
-      status = 1;
-    } else {
-      std::cerr << kProgram << ": wrote " << take.frame_count() << " frames of "
-                << take.marker_count() << " markers to " << dir << std::endl;
-    }
-  }
+  if (recorder) recorder->Shutdown();  // stops the take in progress and exports it
   return status;
 }
 

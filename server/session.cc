@@ -107,10 +107,10 @@ bool Session::Handle(protocol::Message& message) {
         host_->Log(Describe() + ": end of stream");
         return true;
       }
-      if (std::holds_alternative<protocol::Control>(message)) return true;  // no-op for now
+      if (auto* control = std::get_if<protocol::Control>(&message)) return OnControl(*control);
       break;
     case State::kEnded:
-      if (std::holds_alternative<protocol::Control>(message)) return true;
+      if (auto* control = std::get_if<protocol::Control>(&message)) return OnControl(*control);
       break;
     case State::kClosing:
       return false;
@@ -119,6 +119,14 @@ bool Session::Handle(protocol::Message& message) {
               std::string(protocol::MessageTypeName(protocol::TypeOf(message))) +
                   " out of order (session order: Hello, Calibration, MarkerSet, Frame2D..., "
                   "EndOfStream)");
+}
+
+bool Session::OnControl(const protocol::Control& control) {
+  const std::string reply = host_->OnControl(control.command, Describe());
+  host_->Log(Describe() + ": control: " + reply);
+  QueueWrite(protocol::StatusMessage{protocol::StatusCode::kInfo,
+                                     reply.substr(0, protocol::kMaxTextBytes)});
+  return true;
 }
 
 bool Session::OnHello(const protocol::Hello& hello) {

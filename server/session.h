@@ -42,6 +42,11 @@ class SessionHost {
   virtual std::optional<MarkerSet> CurrentMarkerSet() const = 0;
   virtual void OnFrame(int slot, protocol::Frame2D frame, int64_t clock_offset_ns) = 0;
   virtual void OnEndOfStream(int slot) = 0;
+  // A Control message (start/stop recording) from `client`; returns the text of the Status reply.
+  virtual std::string OnControl(protocol::ControlCommand command, const std::string& client) {
+    (void)command, (void)client;
+    return "this server does not record";
+  }
   virtual void OnSessionClosed(const Session* session) = 0;
   virtual void Log(const std::string& line) = 0;
 };
@@ -72,6 +77,7 @@ class Session : public std::enable_shared_from_this<Session> {
   bool OnHello(const protocol::Hello& hello);
   bool OnCalibration(const protocol::Calibration& calibration);
   void OnMarkerSet(const protocol::MarkerSetMessage& message);
+  bool OnControl(const protocol::Control& control);
   void OnTimeSync(const protocol::TimeSyncRequest& request, int64_t receive_t_ns);
   bool Fail(protocol::ErrorCode code, const std::string& reason);
   void QueueWrite(const protocol::Message& message);

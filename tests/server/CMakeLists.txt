@@ -3,3 +3,4 @@ mocap_add_test(server frame_synchronizer SOURCES frame_synchronizer_test.cc LIBS
 mocap_add_test(server loopback SOURCES loopback_test.cc LIBS mocap_server mocap_client)
 mocap_add_test(server render_scene SOURCES render_scene_test.cc LIBS mocap_render)
 mocap_add_test(server render_offscreen SOURCES render_offscreen_test.cc LIBS mocap_render)
+mocap_add_test(server take_journal SOURCES take_journal_test.cc LIBS mocap_server)

@@ -1,0 +1,125 @@
+#include "server/export/export_command.h"
+
+#include <filesystem>
+#include <iostream>
+
+#include "common/util/cli.h"
+#include "server/take/take_folder.h"
+
+namespace mocap {
+namespace {
+
+constexpr const char* kProgram = "mocap-export";
+
+ExportSnapshotHook& SnapshotHook() {
+  static ExportSnapshotHook hook;
+  return hook;
+}
+
+po::options_description Options() {
+  po::options_description options("mocap-export options");
+  options.add_options()
+      ("take", po::value<std::string>(), "the take folder (positional)")
+      ("trc", po::value<std::string>(), "write an OpenSim TRC file")
+      ("c3d", po::value<std::string>(), "write a C3D file (float, Intel)")
+      ("bvh", po::value<std::string>(), "write a BVH file (a joint per marker)")
+      ("csv", po::value<std::string>(), "write a CSV file")
+      ("calib", po::value<std::string>(), "re-triangulate with this rig (NAME.yaml per camera)")
+      ("lowpass", po::value<double>()->default_value(0),
+       "zero-phase 2nd-order Butterworth low-pass at HZ (0: off)")
+      ("max-gap", po::value<int>(), "fill gaps up to N frames with a cubic spline (off unless given; the issue's default N is 10)")
+      ("recover", po::bool_switch(), "recover unfinished takes (TAKE_DIR may be the --out folder)")
+      ("units", po::value<std::string>()->default_value("mm"), "output units: mm or m")
+      ("snapshot", po::value<int>(), "render this frame (0-based) to -o F.png (renderer)")
+      ("view", po::value<std::string>()->default_value("free"), "snapshot view: free or CAMERA")
+      (",o", po::value<std::string>(), "snapshot PNG file");
+  return options;
+}
+
+int Fail(const std::string& message) {
+  std::cerr << kProgram << ": " << message << std::endl;
+  return 1;
+}
+
+int Recover(const std::string& dir, const ExportOptions& options) {
+  std::vector<std::string> takes;
+  if (take::CheckTakeFolder(dir).ok()) {
+    takes.push_back(dir);
+  } else {
+    takes = take::FindUnfinishedTakes(dir);
+    if (take::ListTakes(dir).empty()) return Fail(take::CheckTakeFolder(dir).error());
+  }
+  for (const std::string& t : takes) {
+    auto loaded = LoadTake(t, options);
+    if (!loaded.ok()) return Fail(loaded.error());
+    if (Status s = WriteTakeExports(*loaded, ExportFormats()); !s.ok()) return Fail(s.error());
+    if (Status s = WriteTakeState(*loaded, "recovered"); !s.ok()) return Fail(s.error());
+    std::cerr << kProgram << ": recovered " << t << ": " << loaded->take.frame_count()
+              << " frames; journal: " << loaded->scan.Describe() << std::endl;
+  }
+  if (takes.empty()) std::cerr << kProgram << ": no unfinished take in " << dir << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+void RegisterExportSnapshotHook(ExportSnapshotHook hook) { SnapshotHook() = std::move(hook); }
+
+int RunExportCommand(int argc, char** argv) {
+  po::positional_options_description positional;
+  positional.add("take", 1);
+  const auto vm = ParseCommandLineOrExit(argc, argv, 1, kProgram,
+                                         "Usage: mocap-export TAKE_DIR [options]", Options(),
+                                         &positional);
+  if (!vm.count("take")) return UsageError(kProgram, "give the take folder (TAKE_DIR)");
+  const std::string dir = vm["take"].as<std::string>();
+  ExportOptions options;
+  const auto units = ParseLengthUnit(vm["units"].as<std::string>());
+  if (!units) return UsageError(kProgram, "--units: expected mm or m");
+  options.units = *units;
+  if (vm.count("calib")) options.calib_dir = vm["calib"].as<std::string>();
+  options.lowpass_hz = vm["lowpass"].as<double>();
+  if (options.lowpass_hz < 0) return UsageError(kProgram, "--lowpass must not be negative");
+  if (vm.count("max-gap")) {
+    options.max_gap = vm["max-gap"].as<int>();
+    if (options.max_gap <= 0) return UsageError(kProgram, "--max-gap must be positive");
+  }
+  if (vm.count("snapshot") && !SnapshotHook()) {
+    return UsageError(kProgram, "--snapshot: this build has no renderer");
+  }
+  if (vm["recover"].as<bool>()) return Recover(dir, options);
+
+  std::cerr << kProgram << ": reading " << dir << std::endl;
+  auto loaded = LoadTake(dir, options);
+  if (!loaded.ok()) return Fail(loaded.error());
+  std::cerr << kProgram << ": " << loaded->take.frame_count() << " frames of "
+            << loaded->take.marker_count() << " markers at " << loaded->take.frame_rate_hz
+            << " Hz; journal: " << loaded->scan.Describe() << std::endl;
+  for (const std::string& name : loaded->recalibrated) {
+    std::cerr << kProgram << ": camera " << name << " re-calibrated from --calib" << std::endl;
+  }
+  if (options.max_gap > 0) {
+    std::cerr << kProgram << ": filled " << loaded->filled_samples << " samples" << std::endl;
+  }
+  if (vm.count("snapshot")) {
+    SnapshotRequest request{vm["snapshot"].as<int>(), vm["view"].as<std::string>(),
+                            vm.count("-o") ? vm["-o"].as<std::string>() : ""};
+    return SnapshotHook()(*loaded, request);
+  }
+  bool any = false;
+  for (const std::string& format : ExportFormats()) {
+    if (!vm.count(format)) continue;
+    any = true;
+    const std::string path = vm[format].as<std::string>();
+    if (Status s = WriteTakeAs(format, path, *loaded); !s.ok()) return Fail(s.error());
+    std::cerr << kProgram << ": wrote " << path << std::endl;
+  }
+  if (!any) {
+    if (Status s = WriteTakeExports(*loaded, ExportFormats()); !s.ok()) return Fail(s.error());
+    std::cerr << kProgram << ": wrote take.trc, take.csv, take.c3d, take.bvh in " << dir
+              << std::endl;
+  }
+  return 0;
+}
+
+}  // namespace mocap

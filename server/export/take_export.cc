@@ -1,0 +1,229 @@
+#include "server/export/take_export.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include "common/camera/camera_io.h"
+#include "common/formats/bvh_writer.h"
+#include "common/formats/c3d_writer.h"
+#include "common/formats/csv_writer.h"
+#include "common/formats/trc_writer.h"
+#include "common/util/atomic_file.h"
+#include "server/export/filters.h"
+#include "server/group_triangulation.h"
+#include "server/take/journal_file.h"
+#include "server/take/take_folder.h"
+
+namespace mocap {
+namespace {
+
+constexpr int64_t kMaxRows = 10'000'000;  // a day at 120 Hz: guards against a wild sequence
+
+struct TakeFrame {
+  uint64_t sequence = 0;
+  int64_t t_ns = 0;
+  std::vector<Eigen::Vector3d> positions_m;  // NaN: missing
+};
+
+// Re-triangulates every group as the scanner delivers it.
+class Retriangulator : public take::JournalVisitor {
+ public:
+  Retriangulator(std::map<std::string, Camera> overrides, LoadedTake* out,
+                 std::function<void(uint64_t)> on_group)
+      : overrides_(std::move(overrides)), out_(out), on_group_(std::move(on_group)) {}
+
+  void OnInfo(const take::TakeInfo& info) override { out_->info = info; }
+  void OnCamera(const take::JournalCamera& c) override {
+    const size_t slot = static_cast<size_t>(c.slot);
+    if (cameras_.size() <= slot) {
+      cameras_.resize(slot + 1);
+      pointers_.resize(slot + 1, nullptr);
+      out_->camera_names.resize(slot + 1);
+    }
+    auto it = overrides_.find(c.name);
+    cameras_[slot] = std::make_unique<Camera>(it != overrides_.end() ? it->second : c.camera_m);
+    pointers_[slot] = cameras_[slot].get();
+    out_->camera_names[slot] = c.name;
+    if (it != overrides_.end() &&
+        std::find(out_->recalibrated.begin(), out_->recalibrated.end(), c.name) ==
+            out_->recalibrated.end()) {
+      out_->recalibrated.push_back(c.name);
+    }
+  }
+  void OnMarkerSet(const MarkerSet& set) override { marker_set_ = set; }
+  void OnGroup(const Group& group, const take::GroupEnd& end) override {
+    int count = marker_set_ ? marker_set_->size() : 0;
+    if (!marker_set_) {
+      for (const View& v : group.views) {
+        for (const auto& p : v.frame.points) max_label_ = std::max(max_label_, p.marker_index);
+      }
+      count = max_label_ + 1;
+    }
+    const Frame3D frame = TriangulateGroup(group, pointers_, count);
+    TakeFrame row{frame.sequence, frame.t_ns, {}};
+    row.positions_m.assign(frame.markers.size(), MarkerTake::Missing());
+    for (size_t m = 0; m < frame.markers.size(); ++m) {
+      if (frame.markers[m].position_m) row.positions_m[m] = *frame.markers[m].position_m;
+    }
+    frames_.push_back(std::move(row));
+    if (end.frame_period_ns > 0) period_ns_ = end.frame_period_ns;
+    if (on_group_) on_group_(frames_.size());
+  }
+  void OnTakeEnd(const take::TakeEnd& end) override {
+    if (end.frame_period_ns > 0) period_ns_ = end.frame_period_ns;
+  }
+
+  std::optional<MarkerSet> marker_set_;
+  int max_label_ = -1;
+  int64_t period_ns_ = 0;
+  std::vector<TakeFrame> frames_;
+
+ private:
+  std::map<std::string, Camera> overrides_;
+  LoadedTake* out_;
+  std::function<void(uint64_t)> on_group_;
+  std::vector<std::unique_ptr<Camera>> cameras_;
+  std::vector<const Camera*> pointers_;
+};
+
+double RateHz(int64_t period_ns) {
+  if (period_ns <= 0) return 0;
+  const double hz = 1e9 / static_cast<double>(period_ns);
+  const double whole = std::round(hz);
+  return std::abs(hz - whole) <= 0.01 * whole ? whole : hz;
+}
+
+MarkerTake BuildRows(const std::vector<TakeFrame>& frames, const std::vector<std::string>& names,
+                     double rate_hz, SyncMode mode, LengthUnit units) {
+  MarkerTake take;
+  take.marker_names = names;
+  take.frame_rate_hz = rate_hz;
+  take.units = units;
+  take.up_axis = UpAxis::kZ;
+  if (frames.empty()) return take;
+  const double scale = 1.0 / MetresPerUnit(units);
+  const double period_ns = rate_hz > 0 ? 1e9 / rate_hz : 1;
+  const int64_t first_seq = static_cast<int64_t>(frames.front().sequence);
+  const int64_t first_t = frames.front().t_ns;
+  auto row_of = [&](const TakeFrame& f) -> int64_t {
+    if (mode == SyncMode::kSequence || rate_hz <= 0) {
+      return static_cast<int64_t>(f.sequence) - first_seq;
+    }
+    return std::llround((f.t_ns - first_t) / period_ns);
+  };
+  int64_t rows = 0;
+  for (const TakeFrame& f : frames) rows = std::max(rows, row_of(f) + 1);
+  rows = std::min(rows, kMaxRows);
+  take.first_frame = mode == SyncMode::kSequence ? static_cast<int>(first_seq + 1) : 1;
+  const int markers = static_cast<int>(names.size());
+  take.positions.assign(rows, std::vector<Eigen::Vector3d>(markers, MarkerTake::Missing()));
+  std::vector<bool> taken(rows, false);
+  for (const TakeFrame& f : frames) {
+    const int64_t row = row_of(f);
+    if (row < 0 || row >= rows || taken[row]) continue;  // the first group of a row wins
+    taken[row] = true;
+    for (int m = 0; m < markers && m < static_cast<int>(f.positions_m.size()); ++m) {
+      if (std::isfinite(f.positions_m[m].x())) take.positions[row][m] = f.positions_m[m] * scale;
+    }
+  }
+  return take;
+}
+
+StatusOr<std::map<std::string, Camera>> ReadOverrides(const std::string& dir) {
+  std::map<std::string, Camera> overrides;
+  if (dir.empty()) return overrides;
+  auto rig = ReadRig(dir);
+  if (!rig.ok()) return Error{"--calib " + rig.error()};
+  for (const NamedCamera& c : *rig) overrides[c.name] = c.camera.InUnits(LengthUnit::kMetre);
+  return overrides;
+}
+
+}  // namespace
+
+StatusOr<LoadedTake> LoadTake(const std::string& take_dir, const ExportOptions& options) {
+  if (Status ok = take::CheckTakeFolder(take_dir); !ok.ok()) return Error{ok.error()};
+  auto overrides = ReadOverrides(options.calib_dir);
+  if (!overrides.ok()) return Error{overrides.error()};
+  auto file = take::MappedFile::Open(take::JournalPath(take_dir));
+  if (!file.ok()) return Error{file.error()};
+  LoadedTake loaded;
+  loaded.dir = take_dir;
+  const uint8_t* base = (*file)->data();
+  const size_t size = (*file)->size();
+  Retriangulator visitor(std::move(*overrides), &loaded, nullptr);
+  loaded.scan = take::ScanJournal(base, size, &visitor);
+  if (!loaded.scan.header_ok) {
+    return Error{take::JournalPath(take_dir) + ": " + loaded.scan.dropped->reason};
+  }
+  if (options.progress) options.progress(1.0);
+  if (visitor.marker_set_) {
+    loaded.marker_set = *visitor.marker_set_;
+  } else {
+    for (int i = 0; i <= visitor.max_label_; ++i) loaded.marker_set.names.push_back("M" + std::to_string(i));
+  }
+  const int64_t period = loaded.info.configured_period_ns > 0 ? loaded.info.configured_period_ns
+                                                              : visitor.period_ns_;
+  loaded.take = BuildRows(visitor.frames_, loaded.marker_set.names, RateHz(period),
+                          loaded.info.sync_mode, options.units);
+  if (options.max_gap > 0) {
+    loaded.filled = FillGaps(&loaded.take, options.max_gap);
+    for (const auto& row : loaded.filled) loaded.filled_samples += std::count(row.begin(), row.end(), true);
+  }
+  if (options.lowpass_hz > 0) {
+    Status filtered = LowpassButterworth(&loaded.take, options.lowpass_hz);
+    if (!filtered.ok()) return Error{filtered.error()};
+  }
+  return loaded;
+}
+
+const std::vector<std::string>& ExportFormats() {
+  static const std::vector<std::string> formats = {"trc", "csv", "c3d", "bvh"};
+  return formats;
+}
+
+Status WriteTakeAs(const std::string& format, const std::string& path, const LoadedTake& loaded) {
+  if (format == "trc") return WriteTrcFile(path, loaded.take);
+  if (format == "csv") return WriteCsvFile(path, loaded.take);
+  if (format == "c3d") return WriteC3dFile(path, loaded.take, C3dWriteOptions{loaded.filled});
+  if (format == "bvh") return WriteBvhFile(path, loaded.take, BvhOptions{loaded.marker_set.reference});
+  return Error{path + ": unknown export format '" + format + "' (trc, csv, c3d, bvh)"};
+}
+
+Status WriteTakeExports(const LoadedTake& loaded, const std::vector<std::string>& formats) {
+  for (const std::string& format : formats) {
+    const std::string path = (std::filesystem::path(loaded.dir) / ("take." + format)).string();
+    if (Status written = WriteTakeAs(format, path, loaded); !written.ok()) return written;
+  }
+  return OkStatus();
+}
+
+Status WriteTakeState(const LoadedTake& loaded, const std::string& state) {
+  nlohmann::json json;
+  json["state"] = state;
+  json["take"] = loaded.info.take_name;
+  json["frames"] = loaded.take.frame_count();
+  json["first_frame"] = loaded.take.first_frame;
+  json["markers"] = loaded.take.marker_names;
+  json["frame_rate_hz"] = loaded.take.frame_rate_hz;
+  json["sync"] = loaded.info.sync_mode == SyncMode::kSequence ? "seq" : "time";
+  json["cameras"] = loaded.camera_names;
+  json["groups"] = loaded.scan.groups;
+  json["journal_records"] = loaded.scan.records;
+  json["journal_good_bytes"] = loaded.scan.good_bytes;
+  json["journal_finished"] = loaded.scan.finished;
+  json["incomplete_group_views"] = loaded.scan.incomplete_views;
+  if (loaded.scan.dropped) {
+    json["dropped"] = {{"offset_bytes", loaded.scan.dropped->offset},
+                       {"bytes", loaded.scan.dropped->bytes},
+                       {"reason", loaded.scan.dropped->reason}};
+  }
+  const std::string path = (std::filesystem::path(loaded.dir) / take::kTakeStateFileName).string();
+  return WriteFileAtomically(path, json.dump(2) + "\n");
+}
+
+}  // namespace mocap

@@ -1,0 +1,60 @@
+// Export of a recorded take: reads the take folder's journal (up to its last good record),
+// re-triangulates every frame group with the server's own code (group_triangulation.h), and
+// writes TRC, C3D, BVH or CSV.
+//
+// Rows: seq sync: one row per sequence number from the first group to the last; time sync: one
+// row per frame period from the first group's time. A marker missing in a row (or a row no group
+// landed in) is NaN, written as each format's "missing". first_frame: first sequence + 1 (seq)
+// or 1 (time). Frame rate: the server's --rate when it had one, else its estimate in the journal
+// (rounded to whole Hz within 1 %).
+// Units and frames: world frame of the calibrations (Z up); positions in `options.units`.
+// --calib DIR: every camera whose name has DIR/NAME.yaml uses that calibration instead of the
+// journalled one (a better calibration, same 2D data).
+// Threading: reentrant. Failure: an Error naming the folder or file; a damaged journal is not an
+// error: LoadedTake::scan says what was read and what was dropped.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "common/formats/marker_take.h"
+#include "common/markers/marker_set.h"
+#include "common/util/status.h"
+#include "server/take/journal_format.h"
+
+namespace mocap {
+
+struct ExportOptions {
+  LengthUnit units = LengthUnit::kMillimetre;
+  std::string calib_dir;      // empty: the journal's calibrations
+  double lowpass_hz = 0;      // > 0: zero-phase 2nd-order Butterworth (filters.h)
+  int max_gap = 0;            // > 0: fill gaps up to this many frames with a cubic spline
+  // Called now and then with the fraction of the journal read (0..1).
+  std::function<void(double)> progress;
+};
+
+struct LoadedTake {
+  std::string dir;
+  take::TakeInfo info;
+  take::JournalScan scan;
+  MarkerSet marker_set;                   // names M0, M1, ... when the take had none
+  std::vector<std::string> camera_names;  // by slot
+  std::vector<std::string> recalibrated;  // cameras whose calibration came from --calib
+  MarkerTake take;                        // after the optional filters
+  std::vector<std::vector<bool>> filled;  // [frame][marker]: filled by --max-gap
+  int filled_samples = 0;
+};
+
+StatusOr<LoadedTake> LoadTake(const std::string& take_dir, const ExportOptions& options);
+
+// The formats, in the order the server writes them: trc, csv, c3d, bvh.
+const std::vector<std::string>& ExportFormats();
+// Writes `loaded.take` as `format` to `path` (atomically).
+Status WriteTakeAs(const std::string& format, const std::string& path, const LoadedTake& loaded);
+// Writes DIR/take.<format> for each format; returns the first error.
+Status WriteTakeExports(const LoadedTake& loaded, const std::vector<std::string>& formats);
+// Writes DIR/take.json: state, figures (frames, markers, rate, cameras, groups) and the scan.
+Status WriteTakeState(const LoadedTake& loaded, const std::string& state);
+
+}  // namespace mocap

@@ -1,0 +1,234 @@
+// ScanJournal (journal_format.h): the pure parser of take journals.
+#include <cstring>
+#include <sstream>
+
+#include "common/protocol/codec.h"
+#include "common/protocol/wire.h"
+#include "server/take/journal_format.h"
+
+#include <boost/crc.hpp>
+
+namespace mocap::take {
+namespace {
+
+using protocol::ByteReader;
+
+// Decodes exactly one wire frame filling data[at, size).
+template <typename T>
+bool GetWireFrame(const uint8_t* data, size_t size, size_t at, T* value, std::string* error) {
+  const protocol::DecodeResult d = protocol::Decode(data + at, size - at);
+  if (d.status != protocol::DecodeStatus::kComplete) {
+    *error = d.status == protocol::DecodeStatus::kBad ? "embedded wire frame: " + d.error
+                                                      : "embedded wire frame is truncated";
+    return false;
+  }
+  if (d.bytes_consumed != size - at) {
+    *error = "bytes left over after the embedded wire frame";
+    return false;
+  }
+  const T* typed = std::get_if<T>(&d.message);
+  if (typed == nullptr) {
+    *error = "embedded wire frame has the wrong message type";
+    return false;
+  }
+  *value = *typed;
+  return true;
+}
+
+class Scanner {
+ public:
+  Scanner(JournalVisitor* visitor, JournalScan* scan) : visitor_(visitor), scan_(scan) {}
+
+  // Parses one record payload and applies it; false with a reason when it is malformed.
+  bool Apply(RecordType type, const uint8_t* p, size_t n, std::string* error) {
+    ByteReader r(p, n);
+    switch (type) {
+      case RecordType::kInfo: return ApplyInfo(r, error);
+      case RecordType::kCamera: return ApplyCamera(r, p, n, error);
+      case RecordType::kMarkerSet: {
+        protocol::MarkerSetMessage m;
+        if (!GetWireFrame(p, n, 0, &m, error)) return false;
+        if (visitor_) visitor_->OnMarkerSet(m.marker_set);
+        return true;
+      }
+      case RecordType::kView: return ApplyView(r, p, n, error);
+      case RecordType::kGroupEnd: return ApplyGroupEnd(r, error);
+      case RecordType::kTakeEnd: return ApplyTakeEnd(r, error);
+    }
+    *error = "unknown record type " + std::to_string(static_cast<int>(type));
+    return false;
+  }
+  size_t pending_views() const { return pending_.views.size(); }
+
+ private:
+  bool Exact(ByteReader& r, std::string* error) {
+    if (!r.ok()) *error = "payload too short";
+    else if (r.remaining() != 0) *error = std::to_string(r.remaining()) + " bytes left over";
+    return r.ok() && r.remaining() == 0;
+  }
+  bool ApplyInfo(ByteReader& r, std::string* error) {
+    TakeInfo info;
+    uint8_t mode = 0;
+    r.GetString(&info.take_name, kMaxTakeNameBytes);
+    r.Get(&mode);
+    r.Get(&info.configured_period_ns);
+    r.Get(&info.start_unix_ns);
+    if (!Exact(r, error)) return false;
+    if (mode > 1 || info.configured_period_ns < 0) {
+      *error = "bad sync mode or frame period";
+      return false;
+    }
+    info.sync_mode = mode == 1 ? SyncMode::kSequence : SyncMode::kTime;
+    if (visitor_) visitor_->OnInfo(info);
+    return true;
+  }
+  bool ApplyCamera(ByteReader& r, const uint8_t* p, size_t n, std::string* error) {
+    JournalCamera camera;
+    int32_t slot = 0;
+    r.Get(&slot);
+    r.GetString(&camera.name, protocol::kMaxNameBytes);
+    if (!r.ok()) return Exact(r, error);
+    if (slot < 0 || slot >= kMaxCameraSlots) {
+      *error = "camera slot " + std::to_string(slot) + " out of range";
+      return false;
+    }
+    protocol::Calibration calibration;
+    if (!GetWireFrame(p, n, r.position(), &calibration, error)) return false;
+    camera.slot = slot;
+    camera.camera_m = calibration.camera;
+    camera.first_group = scan_->groups;
+    if (visitor_) visitor_->OnCamera(camera);
+    return true;
+  }
+  bool ApplyView(ByteReader& r, const uint8_t* p, size_t n, std::string* error) {
+    View view;
+    int32_t slot = 0;
+    r.Get(&slot);
+    r.Get(&view.capture_server_t_ns);
+    r.Get(&view.arrival_t_ns);
+    if (!r.ok()) return Exact(r, error);
+    if (slot < 0 || slot >= kMaxCameraSlots) {
+      *error = "camera slot " + std::to_string(slot) + " out of range";
+      return false;
+    }
+    if (pending_.views.size() >= kMaxViewsPerGroup) {
+      *error = "more than " + std::to_string(kMaxViewsPerGroup) + " views in one group";
+      return false;
+    }
+    if (!GetWireFrame(p, n, r.position(), &view.frame, error)) return false;
+    view.camera_slot = slot;
+    pending_.views.push_back(std::move(view));
+    return true;
+  }
+  bool ApplyGroupEnd(ByteReader& r, std::string* error) {
+    GroupEnd end;
+    r.Get(&end.sequence);
+    r.Get(&end.key);
+    r.Get(&end.views);
+    r.Get(&end.frame_period_ns);
+    if (!Exact(r, error)) return false;
+    if (end.views != pending_.views.size()) {
+      *error = "GroupEnd counts " + std::to_string(end.views) + " views, the journal holds " +
+               std::to_string(pending_.views.size());
+      return false;
+    }
+    pending_.key = end.key;
+    pending_.sequence = end.sequence;
+    ++scan_->groups;
+    if (visitor_) visitor_->OnGroup(pending_, end);
+    pending_.views.clear();
+    return true;
+  }
+  bool ApplyTakeEnd(ByteReader& r, std::string* error) {
+    TakeEnd end;
+    r.Get(&end.groups);
+    r.Get(&end.dropped_groups);
+    r.Get(&end.frame_period_ns);
+    r.Get(&end.stop_unix_ns);
+    if (!Exact(r, error)) return false;
+    scan_->finished = true;
+    if (visitor_) visitor_->OnTakeEnd(end);
+    return true;
+  }
+
+  JournalVisitor* visitor_;
+  JournalScan* scan_;
+  Group pending_;
+};
+
+uint32_t ReadU32(const uint8_t* p) {
+  return uint32_t{p[0]} | uint32_t{p[1]} << 8 | uint32_t{p[2]} << 16 | uint32_t{p[3]} << 24;
+}
+
+void Drop(JournalScan* scan, size_t offset, size_t size, const std::string& reason) {
+  scan->dropped = JournalDrop{offset, size - offset, reason};
+}
+
+bool CheckHeader(const uint8_t* data, size_t size, JournalScan* scan) {
+  if (size < kJournalHeaderBytes) {
+    Drop(scan, 0, size, "shorter than the " + std::to_string(kJournalHeaderBytes) +
+                            "-byte journal header");
+    return false;
+  }
+  if (std::memcmp(data, kJournalMagic, 8) != 0) {
+    Drop(scan, 0, size, "not a take journal (the file does not start with MOCAPJNL)");
+    return false;
+  }
+  const uint32_t version = ReadU32(data + 8);
+  if (version != kJournalVersion) {
+    Drop(scan, 0, size, "journal version " + std::to_string(version) + ", this build reads " +
+                            std::to_string(kJournalVersion));
+    return false;
+  }
+  scan->header_ok = true;
+  scan->good_bytes = kJournalHeaderBytes;
+  return true;
+}
+
+}  // namespace
+
+JournalScan ScanJournal(const uint8_t* data, size_t size, JournalVisitor* visitor) {
+  JournalScan scan;
+  if (!CheckHeader(data, size, &scan)) return scan;
+  Scanner scanner(visitor, &scan);
+  size_t pos = kJournalHeaderBytes;
+  while (pos < size) {
+    const size_t left = size - pos;
+    if (left < 5) {
+      Drop(&scan, pos, size, "truncated record header (" + std::to_string(left) + " bytes)");
+      break;
+    }
+    const uint8_t raw_type = data[pos];
+    const uint32_t length = ReadU32(data + pos + 1);
+    const RecordType type = static_cast<RecordType>(raw_type);
+    const std::string name = std::string(RecordTypeName(type)) + " record";
+    if (length > kMaxRecordPayloadBytes) {
+      Drop(&scan, pos, size, name + ": payload length " + std::to_string(length) +
+                                 " exceeds the limit of " + std::to_string(kMaxRecordPayloadBytes));
+      break;
+    }
+    if (left - 5 < size_t{length} + 4) {
+      Drop(&scan, pos, size, "truncated " + name + " (" + std::to_string(length) +
+                                 "-byte payload, " + std::to_string(left) + " bytes left)");
+      break;
+    }
+    boost::crc_32_type crc;
+    crc.process_bytes(data + pos, 5 + size_t{length});
+    if (crc.checksum() != ReadU32(data + pos + 5 + length)) {
+      Drop(&scan, pos, size, name + ": CRC mismatch (corrupted)");
+      break;
+    }
+    std::string error;
+    if (!scanner.Apply(type, data + pos + 5, length, &error)) {
+      Drop(&scan, pos, size, "bad " + name + ": " + error);
+      break;
+    }
+    ++scan.records;
+    pos += kRecordOverheadBytes + length;
+    scan.good_bytes = pos;
+  }
+  scan.incomplete_views = scanner.pending_views();
+  return scan;
+}
+
+}  // namespace mocap::take

@@ -1,0 +1,190 @@
+// The take journal: records round trip; every truncation and every flipped bit is survived,
+// with every complete record before the damage delivered and the drop reported.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "server/take/journal_format.h"
+#include "tests/testing/synthetic_cameras.h"
+
+namespace mocap::take {
+namespace {
+
+struct Built {
+  std::vector<uint8_t> bytes;
+  std::vector<size_t> boundaries;  // offset after the header and after each record
+  std::vector<size_t> group_ends;  // offset after each GroupEnd record
+};
+
+View MakeView(int slot, uint64_t sequence, int points) {
+  View v;
+  v.camera_slot = slot;
+  v.capture_server_t_ns = 1'000'000 * static_cast<int64_t>(sequence) + slot;
+  v.arrival_t_ns = v.capture_server_t_ns + 500;
+  v.frame.camera_id = static_cast<uint32_t>(slot);
+  v.frame.sequence = sequence;
+  v.frame.capture_t_ns = v.capture_server_t_ns - 7;
+  for (int p = 0; p < points; ++p) {
+    v.frame.points.push_back({p, 100.5 + p + slot, 200.25 - p, 9.5f});
+  }
+  return v;
+}
+
+Built BuildJournal(int groups) {
+  Built b;
+  AppendJournalHeader(&b.bytes);
+  b.boundaries.push_back(b.bytes.size());
+  auto mark = [&] { b.boundaries.push_back(b.bytes.size()); };
+  AppendInfo({"20261213-093012_001", SyncMode::kSequence, 8'333'333, 42}, &b.bytes), mark();
+  for (int slot = 0; slot < 2; ++slot) {
+    const Camera cam = testing::LookAtCamera({4.0 * slot - 2, -4, 2}, {0, 0, 1});
+    EXPECT_TRUE(AppendCamera(slot, "cam" + std::to_string(slot), cam, &b.bytes));
+    mark();
+  }
+  MarkerSet set;
+  set.names = {"A", "B", "C"};
+  set.bones = {{0, 1}};
+  EXPECT_TRUE(AppendMarkerSet(set, &b.bytes));
+  mark();
+  for (int g = 0; g < groups; ++g) {
+    for (int slot = 0; slot < 2; ++slot) {
+      EXPECT_TRUE(AppendView(MakeView(slot, g, 3), &b.bytes));
+      mark();
+    }
+    AppendGroupEnd({static_cast<uint64_t>(g), g, 2, 8'333'333}, &b.bytes), mark();
+    b.group_ends.push_back(b.bytes.size());
+  }
+  AppendTakeEnd({static_cast<uint64_t>(groups), 0, 8'333'333, 99}, &b.bytes), mark();
+  return b;
+}
+
+struct Recorder : JournalVisitor {
+  std::optional<TakeInfo> info;
+  std::vector<JournalCamera> cameras;
+  std::optional<MarkerSet> set;
+  std::vector<Group> groups;
+  std::optional<TakeEnd> end;
+  void OnInfo(const TakeInfo& i) override { info = i; }
+  void OnCamera(const JournalCamera& c) override { cameras.push_back(c); }
+  void OnMarkerSet(const MarkerSet& s) override { set = s; }
+  void OnGroup(const Group& g, const GroupEnd&) override { groups.push_back(g); }
+  void OnTakeEnd(const TakeEnd& e) override { end = e; }
+};
+
+size_t Count(const std::vector<size_t>& offsets, size_t limit) {
+  return static_cast<size_t>(std::upper_bound(offsets.begin(), offsets.end(), limit) - offsets.begin());
+}
+
+TEST(TakeJournal, RoundTrip) {
+  const Built b = BuildJournal(3);
+  Recorder r;
+  const JournalScan scan = ScanJournal(b.bytes.data(), b.bytes.size(), &r);
+  EXPECT_TRUE(scan.header_ok);
+  EXPECT_TRUE(scan.finished);
+  EXPECT_FALSE(scan.dropped) << scan.Describe();
+  EXPECT_EQ(scan.records, b.boundaries.size() - 1);
+  EXPECT_EQ(scan.good_bytes, b.bytes.size());
+  ASSERT_TRUE(r.info);
+  EXPECT_EQ(r.info->take_name, "20261213-093012_001");
+  EXPECT_EQ(r.info->sync_mode, SyncMode::kSequence);
+  ASSERT_EQ(r.cameras.size(), 2u);
+  EXPECT_EQ(r.cameras[1].name, "cam1");
+  EXPECT_NEAR((r.cameras[1].camera_m.CenterInWorld() - Eigen::Vector3d(2, -4, 2)).norm(), 0, 1e-12);
+  ASSERT_TRUE(r.set);
+  EXPECT_EQ(r.set->names, (std::vector<std::string>{"A", "B", "C"}));
+  ASSERT_EQ(r.groups.size(), 3u);
+  const Group& g = r.groups[2];
+  EXPECT_EQ(g.sequence, 2u);
+  ASSERT_EQ(g.views.size(), 2u);
+  const View expected = MakeView(1, 2, 3);
+  EXPECT_EQ(g.views[1].camera_slot, 1);
+  EXPECT_EQ(g.views[1].capture_server_t_ns, expected.capture_server_t_ns);
+  EXPECT_EQ(g.views[1].arrival_t_ns, expected.arrival_t_ns);
+  ASSERT_EQ(g.views[1].frame.points.size(), 3u);
+  EXPECT_EQ(g.views[1].frame.points[2].x, expected.frame.points[2].x);
+  ASSERT_TRUE(r.end);
+  EXPECT_EQ(r.end->groups, 3u);
+}
+
+TEST(TakeJournal, CutAtEveryByte) {
+  const Built b = BuildJournal(3);
+  for (size_t cut = 0; cut < b.bytes.size(); ++cut) {
+    Recorder r;
+    const JournalScan scan = ScanJournal(b.bytes.data(), cut, &r);
+    if (cut < kJournalHeaderBytes) {
+      EXPECT_FALSE(scan.header_ok);
+      ASSERT_TRUE(scan.dropped);
+      continue;
+    }
+    const size_t boundary = b.boundaries[Count(b.boundaries, cut) - 1];
+    EXPECT_EQ(scan.good_bytes, boundary) << "cut " << cut;
+    EXPECT_EQ(scan.records, Count(b.boundaries, cut) - 1) << "cut " << cut;
+    EXPECT_EQ(r.groups.size(), Count(b.group_ends, cut)) << "cut " << cut;
+    EXPECT_FALSE(scan.finished);
+    EXPECT_EQ(scan.dropped.has_value(), cut != boundary) << "cut " << cut;
+    if (scan.dropped) {
+      EXPECT_EQ(scan.dropped->offset, boundary);
+      EXPECT_EQ(scan.dropped->bytes, cut - boundary);
+      EXPECT_NE(scan.dropped->reason.find("truncated"), std::string::npos) << scan.dropped->reason;
+    }
+  }
+}
+
+TEST(TakeJournal, FlippedBitStopsAtItsRecord) {
+  const Built b = BuildJournal(2);
+  std::mt19937 rng(7);
+  for (size_t pos = kJournalHeaderBytes; pos < b.bytes.size(); ++pos) {
+    std::vector<uint8_t> bytes = b.bytes;
+    bytes[pos] ^= static_cast<uint8_t>(1u << (rng() % 8));
+    Recorder r;
+    const JournalScan scan = ScanJournal(bytes.data(), bytes.size(), &r);
+    const size_t record_start = b.boundaries[Count(b.boundaries, pos) - 1];
+    ASSERT_TRUE(scan.dropped) << "byte " << pos;
+    EXPECT_EQ(scan.dropped->offset, record_start) << "byte " << pos << ": " << scan.dropped->reason;
+    EXPECT_EQ(scan.good_bytes, record_start);
+    EXPECT_EQ(r.groups.size(), Count(b.group_ends, record_start)) << "byte " << pos;
+  }
+}
+
+TEST(TakeJournal, NotAJournal) {
+  const std::string text = "PathFileType\t4\t(X/Y/Z)\ttake.trc\n";
+  const JournalScan scan =
+      ScanJournal(reinterpret_cast<const uint8_t*>(text.data()), text.size(), nullptr);
+  EXPECT_FALSE(scan.header_ok);
+  ASSERT_TRUE(scan.dropped);
+  EXPECT_NE(scan.dropped->reason.find("not a take journal"), std::string::npos);
+  EXPECT_FALSE(ScanJournal(nullptr, 0, nullptr).header_ok);
+}
+
+TEST(TakeJournal, WrongVersionIsNamed) {
+  Built b = BuildJournal(1);
+  b.bytes[8] = 9;
+  const JournalScan scan = ScanJournal(b.bytes.data(), b.bytes.size(), nullptr);
+  ASSERT_TRUE(scan.dropped);
+  EXPECT_NE(scan.dropped->reason.find("version 9"), std::string::npos) << scan.dropped->reason;
+}
+
+TEST(TakeJournal, OversizedLengthIsRejectedBeforeReading) {
+  Built b = BuildJournal(1);
+  const size_t at = b.boundaries[0];
+  b.bytes[at + 1] = 0xff, b.bytes[at + 2] = 0xff, b.bytes[at + 3] = 0xff, b.bytes[at + 4] = 0x7f;
+  const JournalScan scan = ScanJournal(b.bytes.data(), b.bytes.size(), nullptr);
+  ASSERT_TRUE(scan.dropped);
+  EXPECT_NE(scan.dropped->reason.find("exceeds the limit"), std::string::npos);
+  EXPECT_EQ(scan.records, 0u);
+}
+
+TEST(TakeJournal, ViewsWithoutGroupEndAreReportedNotDelivered) {
+  const Built b = BuildJournal(2);
+  // Up to and including the first view of group 1 (after group 0's GroupEnd).
+  const size_t cut = b.boundaries[Count(b.boundaries, b.group_ends[0])];
+  Recorder r;
+  const JournalScan scan = ScanJournal(b.bytes.data(), cut, &r);
+  EXPECT_FALSE(scan.dropped);
+  EXPECT_EQ(r.groups.size(), 1u);
+  EXPECT_EQ(scan.incomplete_views, 1u);
+  EXPECT_NE(scan.Describe().find("incomplete group"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mocap::take

@@ -78,6 +78,27 @@ int MarkerTracker::SearchRadius(int i) const {
   return std::clamp(static_cast<int>(std::ceil(radius)), 3, search_radius_px_);
 }
 
+// Asks the memory system for the image and label rows of marker i's expected blob, for all
+// markers before any is searched: a camera frame is not in cache, and the misses then overlap
+// instead of stalling each flood fill in turn.
+void MarkerTracker::PrefetchAround(const cv::Mat& grey, int i) {
+  const Eigen::Vector2d& p = predicted_[i];
+  const int r = 2 + static_cast<int>(std::sqrt(motion_[i].usual_area_px / M_PI));
+  if (!(p.x() >= 0 && p.y() >= 0 && p.x() < grey.cols && p.y() < grey.rows)) return;
+  const int x0 = std::max(0, static_cast<int>(p.x()) - r);
+  const int x1 = std::min(grey.cols - 1, static_cast<int>(p.x()) + r);
+  const int y0 = std::max(0, static_cast<int>(p.y()) - r);
+  const int y1 = std::min(grey.rows - 1, static_cast<int>(p.y()) + r);
+  for (int y = y0; y <= y1; ++y) {
+    const uint8_t* row = grey.ptr<uint8_t>(y);
+    __builtin_prefetch(row + x0);
+    __builtin_prefetch(row + x1);
+    uint32_t* stamps = visits_.Row(y);
+    for (int x = x0; x <= x1; x += 16) __builtin_prefetch(stamps + x, 1);
+    __builtin_prefetch(stamps + x1, 1);
+  }
+}
+
 // A lone claim is believed when the blob is not much larger than the marker usually is and its
 // centroid is within max_innovation_px of the prediction (markers with a measured velocity).
 bool MarkerTracker::Plausible(int i, const Blob& blob) const {
@@ -259,6 +280,9 @@ const std::vector<TrackedMarker>& MarkerTracker::TrackWithin(const cv::Mat& grey
   BeginFrame(grey);
   const int n = static_cast<int>(markers_.size());
   bool any_lost = false;
+  for (int i = 0; i < n; ++i) {
+    if (Searchable(i)) PrefetchAround(grey, i);
+  }
   for (int i = 0; i < n; ++i) {
     if (Searchable(i)) ClaimNearestBlob(grey, i, /*skip_claimed=*/false);
   }

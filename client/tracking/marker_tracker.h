@@ -97,6 +97,7 @@ class MarkerTracker {
   Eigen::Vector2d Predict(int i) const;
   bool Searchable(int i) const;
   bool Plausible(int i, const Blob& blob) const;
+  void PrefetchAround(const cv::Mat& grey, int i);
   int SearchRadius(int i) const;
   bool TrackableBlob(const Blob& blob) const;
   // Ring search + flood fill for marker i; records the claim. Returns the blob index or -1.

@@ -132,7 +132,8 @@ Status V4l2Source::SetFormat() {
     parm.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
     parm.parm.capture.timeperframe.numerator = 1000;
     parm.parm.capture.timeperframe.denominator = static_cast<uint32_t>(settings_.fps * 1000);
-    if (Xioctl(fd_, VIDIOC_S_PARM, &parm) < 0) return Fail("set the frame rate of");
+    // Not every camera lets the rate be set: keep its own rate then (read back below).
+    Xioctl(fd_, VIDIOC_S_PARM, &parm);
   }
   v4l2_streamparm parm{};
   parm.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;

@@ -1,4 +1,6 @@
 // A webcam through V4L2: `v4l2:/dev/videoN[?width=W&height=H&fps=F]`.
+// width/height (default 640x480) and fps are requests: the driver may pick the nearest mode it
+// has, and width()/height()/frame_rate_hz() report what it chose.
 //
 // Opened with libv4l2 (v4l2_open / v4l2_ioctl / v4l2_mmap), which converts YUYV, MJPEG and other
 // camera formats in user space, so every UVC webcam works. The source asks for GREY and, failing

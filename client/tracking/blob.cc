@@ -221,6 +221,14 @@ int FindFirstAbove(const uint8_t* row, int n, uint8_t threshold) {
   auto none_above = [&](__m128i v) {  // max(v, level) == level in every byte
     return _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_max_epu8(v, level), level)) == 0xFFFF;
   };
+  for (; i + 128 <= n; i += 128) {
+    const auto* p = reinterpret_cast<const __m128i*>(row + i);
+    const __m128i a = _mm_max_epu8(_mm_max_epu8(_mm_loadu_si128(p), _mm_loadu_si128(p + 1)),
+                                   _mm_max_epu8(_mm_loadu_si128(p + 2), _mm_loadu_si128(p + 3)));
+    const __m128i b = _mm_max_epu8(_mm_max_epu8(_mm_loadu_si128(p + 4), _mm_loadu_si128(p + 5)),
+                                   _mm_max_epu8(_mm_loadu_si128(p + 6), _mm_loadu_si128(p + 7)));
+    if (!none_above(_mm_max_epu8(a, b))) break;  // found by the loops below, in these 128 bytes
+  }
   for (; i + 64 <= n; i += 64) {
     const auto* p = reinterpret_cast<const __m128i*>(row + i);
     const __m128i m = _mm_max_epu8(_mm_max_epu8(_mm_loadu_si128(p), _mm_loadu_si128(p + 1)),

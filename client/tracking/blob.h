@@ -82,7 +82,7 @@ std::optional<Eigen::Vector2i> RingSearch(const cv::Mat& grey, uint8_t threshold
                                           const VisitMap* visits = nullptr,
                                           const std::vector<char>* skip_claimed = nullptr);
 
-// Offset of the first byte of row[0, n) greater than `threshold`, or -1. SSE2, 64 bytes a step.
+// Offset of the first byte of row[0, n) greater than `threshold`, or -1. SSE2, 128 bytes a step.
 int FindFirstAbove(const uint8_t* row, int n, uint8_t threshold);
 
 }  // namespace mocap

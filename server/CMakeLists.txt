@@ -18,10 +18,10 @@ add_library(mocap_server
   export/filters.cc
   export/take_export.cc
 )
-target_link_libraries(mocap_server PUBLIC mocap_common nlohmann_json::nlohmann_json)
+target_link_libraries(mocap_server PUBLIC mocap_common mocap_render nlohmann_json::nlohmann_json)
 
 add_executable(mocap-server main.cpp)
 target_link_libraries(mocap-server PRIVATE mocap_server)
 
-add_executable(mocap-export export_main.cpp)
+add_executable(mocap-export export_main.cpp render/export_snapshot.cc)
 target_link_libraries(mocap-export PRIVATE mocap_server)

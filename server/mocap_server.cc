@@ -79,6 +79,13 @@ class MocapServer::Impl : public SessionHost {
     return marker_set_;
   }
 
+  std::vector<NamedCamera> Cameras() const {
+    std::lock_guard<std::mutex> lock(mu_);
+    std::vector<NamedCamera> by_slot(cameras_.size());
+    for (const auto& [name, c] : cameras_) by_slot[c.slot] = NamedCamera{name, c.camera_m};
+    return by_slot;
+  }
+
   bool AllCamerasDone() const {
     std::lock_guard<std::mutex> lock(mu_);
     if (cameras_.empty()) return false;
@@ -107,6 +114,7 @@ class MocapServer::Impl : public SessionHost {
         it->second.slot = static_cast<int>(cameras_.size()) - 1;
       }
       it->second.session = session;
+      it->second.camera_m = camera_m;
       it->second.ended = false;
       slot = it->second.slot;
     }
@@ -194,6 +202,7 @@ class MocapServer::Impl : public SessionHost {
  private:
   struct CameraEntry {
     int slot = 0;
+    Camera camera_m;
     std::shared_ptr<Session> session;  // null while disconnected
     bool ended = false;
     std::chrono::steady_clock::time_point left_at;
@@ -260,6 +269,7 @@ void MocapServer::SetFrameCallback(std::function<void(const Frame3D&)> callback)
 ServerStats& MocapServer::stats() { return impl_->pipeline().stats(); }
 std::optional<MarkerSet> MocapServer::marker_set() const { return impl_->CurrentMarkerSet(); }
 bool MocapServer::AllCamerasDone() const { return impl_->AllCamerasDone(); }
+std::vector<NamedCamera> MocapServer::Cameras() const { return impl_->Cameras(); }
 double MocapServer::FrameRateHz() const { return impl_->pipeline().FrameRateHz(); }
 
 }  // namespace mocap

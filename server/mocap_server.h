@@ -18,6 +18,7 @@
 #include <optional>
 #include <string>
 
+#include "common/camera/camera_io.h"
 #include "common/formats/marker_take.h"
 #include "common/markers/marker_set.h"
 #include "common/util/status.h"
@@ -64,6 +65,8 @@ class MocapServer {
   // been gone for longer than `drop_grace` without reconnecting.
   bool AllCamerasDone() const;
   double FrameRateHz() const;
+  // Every camera that connected so far (by slot order), calibration in metres; for the renderer.
+  std::vector<NamedCamera> Cameras() const;
 
  private:
   class Impl;

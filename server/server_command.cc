@@ -12,6 +12,7 @@
 #include "common/util/cli.h"
 #include "server/mocap_server.h"
 #include "server/pipeline.h"
+#include "server/render/server_display.h"
 #include "server/export/take_export.h"
 #include "server/take_recorder.h"
 
@@ -55,7 +56,14 @@ po::options_description Options() {
        "formats exported into the take folder when a take stops")
       ("units", po::value<std::string>()->default_value("mm"), "export units: mm or m")
       ("stats", po::value<std::string>(), "write the figures as JSON here at exit")
-      ("headless", po::bool_switch(), "no window (rendering comes with a later issue)")
+      ("headless", po::bool_switch(), "no window, no display needed (snapshots still work)")
+      ("snapshot-every", po::value<int>()->default_value(0),
+       "write PNG snapshots every N frame groups (needs --snapshot-dir)")
+      ("snapshot-dir", po::value<std::string>(),
+       "folder for PNG snapshots: <view>_<sequence>.png, and final_<view>.png at exit")
+      ("view", po::value<std::string>()->default_value("free"),
+       "free or a camera name; for snapshots a comma list (free,cam0); the window starts there")
+      ("snapshot-size", po::value<std::string>()->default_value("1280x720"), "snapshot size WxH")
       ("exit-when-done", po::bool_switch(),
        "exit once every camera sent EndOfStream (or dropped for > 3 s)")
       ("duration", po::value<double>()->default_value(0), "exit after this many seconds (0: run)")
@@ -89,6 +97,42 @@ std::string ReadOptions(const po::variables_map& vm, ServerOptions* options) {
   options->quiet = vm["quiet"].as<bool>();
   if (vm["record"].as<bool>() && !vm.count("out")) return "--record needs --out DIR";
   return {};
+}
+
+// The window (unless --headless) and the snapshots (with --snapshot-dir), reading `server`.
+Status MakeDisplay(const po::variables_map& vm, MocapServer* server, TakeRecorder* recorder,
+                   std::unique_ptr<ServerDisplay>* display) {
+  DisplayOptions options;
+  options.window = !vm["headless"].as<bool>();
+  options.snapshot_every = vm["snapshot-every"].as<int>();
+  if (options.snapshot_every < 0) return Error{"--snapshot-every must not be negative"};
+  if (vm.count("snapshot-dir")) options.snapshot_dir = vm["snapshot-dir"].as<std::string>();
+  if (options.snapshot_every > 0 && options.snapshot_dir.empty()) {
+    return Error{"--snapshot-every needs --snapshot-dir DIR"};
+  }
+  options.snapshot_views = SplitCommas(vm["view"].as<std::string>());
+  if (options.snapshot_views.empty()) options.snapshot_views = {"free"};
+  auto size = ParseSnapshotSize(vm["snapshot-size"].as<std::string>());
+  if (!size.ok()) return Error{size.error()};
+  options.snapshot_size = *size;
+  if (!options.window && options.snapshot_dir.empty()) return OkStatus();
+  DisplaySource source;
+  source.latest_frame = [server] { return server->LatestFrame(); };
+  source.marker_set = [server] { return server->marker_set(); };
+  source.cameras = [server] { return server->Cameras(); };
+  source.groups_processed = [server] { return server->stats().groups_processed(); };
+  DisplayHooks hooks;
+  if (recorder != nullptr) {
+    source.recording_state = [recorder] { return recorder->recording() ? "REC" : "not recording"; };
+    hooks.start_recording = [recorder] { recorder->StartTake(); };
+    hooks.stop_and_export = [recorder] { recorder->StopTake(); };
+  } else {
+    source.recording_state = [] { return std::string("not recording (no --out)"); };
+  }
+  auto made = ServerDisplay::Create(options, source, hooks);
+  if (!made.ok()) return Error{made.error()};
+  *display = std::move(*made);
+  return OkStatus();
 }
 
 }  // namespace
@@ -133,6 +177,11 @@ int RunServerCommand(int argc, char** argv) {
     options.recorder = recorder.get();
   }
   MocapServer server(options);
+  std::unique_ptr<ServerDisplay> display;
+  if (Status made = MakeDisplay(vm, &server, recorder.get(), &display); !made.ok()) {
+    std::cerr << kProgram << ": " << made.error() << std::endl;
+    return 1;
+  }
   if (Status started = server.Start(); !started.ok()) {
     std::cerr << kProgram << ": " << started.error() << std::endl;
     return 1;
@@ -148,6 +197,7 @@ int RunServerCommand(int argc, char** argv) {
   const bool exit_when_done = vm["exit-when-done"].as<bool>();
   while (g_signal == 0) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (display && !display->Tick()) break;  // Esc or the window was closed
     const auto now = std::chrono::steady_clock::now();
     if (now >= next_status) {
       std::cerr << kProgram << ": " << server.stats().StatusLine(SteadyNowNs()) << std::endl;
@@ -158,6 +208,14 @@ int RunServerCommand(int argc, char** argv) {
   }
   if (g_signal != 0) std::cerr << kProgram << ": signal " << g_signal << ", shutting down" << std::endl;
   server.Stop();
+  if (display) {
+    if (Status final_shots = display->Finish(); !final_shots.ok()) {
+      std::cerr << kProgram << ": final snapshot: " << final_shots.error() << std::endl;
+    } else if (display->snapshots_written() > 0) {
+      std::cerr << kProgram << ": wrote " << display->snapshots_written() << " snapshots to "
+                << vm["snapshot-dir"].as<std::string>() << std::endl;
+    }
+  }
 
   int status = 0;
   if (vm.count("stats")) {

@@ -34,7 +34,7 @@ struct SceneMarker {
 };
 
 struct HudInfo {
-  double fps = 0;            // 3D frame groups per second processed by the server
+  double fps = 0;            // frame groups per second (live: processed by the server)
   int markers_tracked = 0;   // triangulated in the frame shown
   int markers_total = 0;     // markers in the set
   double latency_ms = -1;    // capture of the last view to 3D result; < 0: unknown

@@ -84,7 +84,7 @@ void ServerDisplay::HandleKeys() {
       if (hook) {
         hook();
       } else {
-        Log(std::string(what) + ": not available in this build");
+        Log(std::string(what) + ": not available (start the server with --out DIR)");
       }
     };
     switch (command) {

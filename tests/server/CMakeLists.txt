@@ -6,3 +6,4 @@ mocap_add_test(server render_offscreen SOURCES render_offscreen_test.cc LIBS moc
 mocap_add_test(server take_journal SOURCES take_journal_test.cc LIBS mocap_server)
 mocap_add_test(server render_window SOURCES render_window_test.cc LIBS mocap_render)
 mocap_add_test(server render_display SOURCES render_display_test.cc LIBS mocap_render)
+mocap_add_test(server take_recorder SOURCES take_recorder_test.cc LIBS mocap_server)

@@ -1,0 +1,225 @@
+// The recorder end to end without a network: cameras, marker set and groups of projected known
+// points go in; the take folder, its journal and its exports come out, re-triangulated.
+#include "server/take_recorder.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/camera/camera_io.h"
+#include "common/formats/c3d_reader.h"
+#include "common/formats/csv_reader.h"
+#include "common/formats/trc_reader.h"
+#include "server/take/take_folder.h"
+#include "tests/testing/synthetic_cameras.h"
+
+namespace mocap {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::vector<Eigen::Vector3d> kPoints = {{0, 0, 1}, {0.3, -0.2, 1.4}, {-0.4, 0.1, 0.6}};
+
+Camera RingCamera(int i) {
+  const double a = 2 * M_PI * i / 3;
+  return testing::LookAtCamera({5 * std::cos(a), 5 * std::sin(a), 2}, {0, 0, 1});
+}
+
+// The points moved by 1 mm per frame along x.
+Eigen::Vector3d PointAt(int m, uint64_t sequence) {
+  return kPoints[m] + Eigen::Vector3d(0.001 * static_cast<double>(sequence), 0, 0);
+}
+
+Group MakeGroup(uint64_t sequence, const std::vector<Camera>& cameras, int skip_marker = -1) {
+  Group g;
+  g.key = static_cast<int64_t>(sequence);
+  g.sequence = sequence;
+  for (int slot = 0; slot < static_cast<int>(cameras.size()); ++slot) {
+    View v;
+    v.camera_slot = slot;
+    v.capture_server_t_ns = static_cast<int64_t>(sequence) * 10'000'000;
+    v.frame.camera_id = static_cast<uint32_t>(slot);
+    v.frame.sequence = sequence;
+    for (int m = 0; m < static_cast<int>(kPoints.size()); ++m) {
+      if (m == skip_marker) continue;
+      const auto px = cameras[slot].ProjectToPixel(PointAt(m, sequence));
+      v.frame.points.push_back({m, px->x(), px->y(), 10.f});
+    }
+    g.views.push_back(std::move(v));
+  }
+  return g;
+}
+
+struct TempDir {
+  fs::path path = fs::temp_directory_path() /
+                  ("mocap_take_" + std::to_string(getpid()) + "_" +
+                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  TempDir() { fs::remove_all(path); }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+TakeRecorderOptions Options(const TempDir& dir) {
+  TakeRecorderOptions o;
+  o.out_dir = dir.path.string();
+  o.sync_mode = SyncMode::kSequence;
+  o.configured_period_ns = 10'000'000;  // 100 Hz
+  o.log = [](const std::string&) {};
+  return o;
+}
+
+void Feed(TakeRecorder& recorder, const std::vector<Camera>& cameras, int groups) {
+  for (int slot = 0; slot < 3; ++slot) recorder.OnCamera(slot, "cam" + std::to_string(slot), cameras[slot]);
+  MarkerSet set;
+  set.names = {"A", "B", "C"};
+  set.reference = 1;
+  recorder.OnMarkerSet(set);
+  for (int g = 0; g < groups; ++g) {
+    EXPECT_TRUE(recorder.OnGroup(MakeGroup(100 + g, cameras, g == 3 ? 2 : -1), 10'000'000));
+  }
+}
+
+TEST(TakeRecorder, RecordsJournalsAndExportsEveryFormat) {
+  TempDir dir;
+  const std::vector<Camera> cameras = {RingCamera(0), RingCamera(1), RingCamera(2)};
+  TakeRecorder recorder(Options(dir));
+  recorder.Start();
+  Feed(recorder, cameras, 0);  // known before the take starts: journalled at its start
+  recorder.StartTake();
+  EXPECT_TRUE(recorder.recording());
+  for (int g = 0; g < 10; ++g) {
+    recorder.OnGroup(MakeGroup(100 + g, cameras, g == 3 ? 2 : -1), 10'000'000);
+  }
+  recorder.StopTake();
+  recorder.WaitIdle();
+  const auto takes = recorder.finished_takes();
+  ASSERT_EQ(takes.size(), 1u);
+  const std::string take_dir = takes[0].dir;
+  EXPECT_EQ(takes[0].groups, 10u);
+  EXPECT_TRUE(fs::exists(fs::path(take_dir) / "journal.mcj"));
+  EXPECT_EQ(take::ReadTakeState(take_dir), "finished");
+  EXPECT_NE(fs::path(take_dir).filename().string().find("_001"), std::string::npos);
+
+  auto trc = ReadTrcFile(take_dir + "/take.trc");
+  ASSERT_TRUE(trc.ok()) << trc.error();
+  ASSERT_EQ(trc->frame_count(), 10);
+  EXPECT_EQ(trc->first_frame, 101);
+  EXPECT_DOUBLE_EQ(trc->frame_rate_hz, 100);
+  EXPECT_EQ(trc->marker_names, (std::vector<std::string>{"A", "B", "C"}));
+  for (int f = 0; f < 10; ++f) {
+    for (int m = 0; m < 3; ++m) {
+      if (f == 3 && m == 2) {
+        EXPECT_FALSE(trc->IsVisible(f, m));
+        continue;
+      }
+      EXPECT_LT((trc->positions[f][m] - PointAt(m, 100 + f) * 1000).norm(), 1e-3) << f << " " << m;
+    }
+  }
+  auto c3d = ReadC3dFile(take_dir + "/take.c3d");
+  ASSERT_TRUE(c3d.ok()) << c3d.error();
+  EXPECT_EQ(c3d->frame_count(), 10);
+  EXPECT_FALSE(c3d->IsVisible(3, 2));
+  auto csv = ReadCsvFile(take_dir + "/take.csv");
+  ASSERT_TRUE(csv.ok()) << csv.error();
+  EXPECT_EQ(csv->frame_count(), 10);
+  EXPECT_FALSE(csv->IsVisible(3, 2));
+  EXPECT_TRUE(fs::exists(take_dir + "/take.bvh"));
+
+  // A second take gets the next number.
+  recorder.StartTake();
+  recorder.OnGroup(MakeGroup(500, cameras), 10'000'000);
+  recorder.StopTake();
+  recorder.WaitIdle();
+  ASSERT_EQ(recorder.finished_takes().size(), 2u);
+  EXPECT_NE(recorder.finished_takes()[1].dir.find("_002"), std::string::npos);
+}
+
+TEST(TakeRecorder, GroupsOutsideATakeAreNotKept) {
+  TempDir dir;
+  const std::vector<Camera> cameras = {RingCamera(0), RingCamera(1), RingCamera(2)};
+  TakeRecorder recorder(Options(dir));
+  recorder.Start();
+  Feed(recorder, cameras, 5);
+  recorder.WaitIdle();
+  EXPECT_TRUE(recorder.finished_takes().empty());
+  EXPECT_TRUE(take::ListTakes(dir.path.string()).empty());
+}
+
+TEST(TakeRecorder, UnfinishedTakeIsRecoveredAtTheNextStart) {
+  TempDir dir;
+  const std::vector<Camera> cameras = {RingCamera(0), RingCamera(1), RingCamera(2)};
+  std::string take_dir;
+  {
+    TakeRecorder recorder(Options(dir));
+    recorder.Start();
+    recorder.StartTake();
+    Feed(recorder, cameras, 8);
+    recorder.Shutdown();
+    take_dir = recorder.finished_takes().at(0).dir;
+  }
+  // Make it look like a crash: no take.json, the journal cut inside its last records.
+  fs::remove(fs::path(take_dir) / "take.json");
+  const fs::path journal = fs::path(take_dir) / "journal.mcj";
+  fs::resize_file(journal, fs::file_size(journal) - 700);
+  TakeRecorder again(Options(dir));
+  again.Start();
+  again.WaitIdle();
+  const auto takes = again.finished_takes();
+  ASSERT_EQ(takes.size(), 1u);
+  EXPECT_TRUE(takes[0].recovered);
+  EXPECT_EQ(take::ReadTakeState(take_dir), "recovered");
+  EXPECT_GE(takes[0].groups, 5u);
+  EXPECT_LT(takes[0].groups, 8u);
+  auto trc = ReadTrcFile(take_dir + "/take.trc");
+  ASSERT_TRUE(trc.ok()) << trc.error();
+  EXPECT_EQ(trc->frame_count(), static_cast<int>(takes[0].groups));
+  std::ifstream state(fs::path(take_dir) / "take.json");
+  const std::string text((std::istreambuf_iterator<char>(state)), {});
+  EXPECT_NE(text.find("\"dropped\""), std::string::npos) << text;
+}
+
+TEST(TakeExport, CalibFolderReplacesTheJournalledCameras) {
+  TempDir dir;
+  const std::vector<Camera> truth = {RingCamera(0), RingCamera(1), RingCamera(2)};
+  std::vector<Camera> wrong = truth;
+  wrong[1].translation_cam_from_world += Eigen::Vector3d(0.05, 0, 0);  // a bad calibration
+  std::string take_dir;
+  {
+    TakeRecorder recorder(Options(dir));
+    recorder.Start();
+    for (int slot = 0; slot < 3; ++slot) recorder.OnCamera(slot, "cam" + std::to_string(slot), wrong[slot]);
+    recorder.StartTake();
+    for (int g = 0; g < 4; ++g) recorder.OnGroup(MakeGroup(g, truth), 10'000'000);
+    recorder.Shutdown();
+    take_dir = recorder.finished_takes().at(0).dir;
+  }
+  const fs::path rig = dir.path / "rig";
+  fs::create_directories(rig);
+  ASSERT_TRUE(WriteCameraFile((rig / "cam1.yaml").string(), truth[1]).ok());
+  auto bad = LoadTake(take_dir, {});
+  ExportOptions options;
+  options.calib_dir = rig.string();
+  auto good = LoadTake(take_dir, options);
+  ASSERT_TRUE(bad.ok() && good.ok());
+  EXPECT_EQ(good->recalibrated, std::vector<std::string>{"cam1"});
+  const double bad_error = (bad->take.positions[0][0] - PointAt(0, 0) * 1000).norm();
+  const double good_error = (good->take.positions[0][0] - PointAt(0, 0) * 1000).norm();
+  EXPECT_GT(bad_error, 1.0);   // mm
+  EXPECT_LT(good_error, 1e-3);
+}
+
+TEST(TakeExport, NotATakeFolderIsAClearError) {
+  TempDir dir;
+  fs::create_directories(dir.path);
+  auto loaded = LoadTake(dir.path.string(), {});
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_NE(loaded.error().find("not a take folder: no journal.mcj"), std::string::npos)
+      << loaded.error();
+  std::ofstream(dir.path / "journal.mcj") << "hello";
+  loaded = LoadTake(dir.path.string(), {});
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_NE(loaded.error().find("journal header"), std::string::npos) << loaded.error();
+}
+
+}  // namespace
+}  // namespace mocap

@@ -7,3 +7,5 @@ mocap_add_test(server take_journal SOURCES take_journal_test.cc LIBS mocap_serve
 mocap_add_test(server render_window SOURCES render_window_test.cc LIBS mocap_render)
 mocap_add_test(server render_display SOURCES render_display_test.cc LIBS mocap_render)
 mocap_add_test(server take_recorder SOURCES take_recorder_test.cc LIBS mocap_server)
+mocap_add_test(server take_kill SOURCES take_kill_test.cc LIBS mocap_server)
+add_dependencies(test_server_take_kill mocap-server)

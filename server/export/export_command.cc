@@ -90,6 +90,13 @@ int RunExportCommand(int argc, char** argv) {
   if (vm["recover"].as<bool>()) return Recover(dir, options);
 
   std::cerr << kProgram << ": reading " << dir << std::endl;
+  int shown = 0;  // long exports: a line every 10 % of the journal
+  options.progress = [&shown](double fraction) {
+    const int tenth = static_cast<int>(fraction * 10);
+    if (tenth <= shown) return;
+    shown = tenth;
+    std::cerr << kProgram << ": " << tenth * 10 << "% of the journal read" << std::endl;
+  };
   auto loaded = LoadTake(dir, options);
   if (!loaded.ok()) return Fail(loaded.error());
   std::cerr << kProgram << ": " << loaded->take.frame_count() << " frames of "

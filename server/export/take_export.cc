@@ -74,6 +74,13 @@ class Retriangulator : public take::JournalVisitor {
     if (end.frame_period_ns > 0) period_ns_ = end.frame_period_ns;
     if (on_group_) on_group_(frames_.size());
   }
+  void OnProgress(uint64_t offset) override {
+    if (progress_ && size_ > 0) progress_(static_cast<double>(offset) / static_cast<double>(size_));
+  }
+  void SetProgress(std::function<void(double)> progress, size_t size) {
+    progress_ = std::move(progress);
+    size_ = size;
+  }
   void OnTakeEnd(const take::TakeEnd& end) override {
     if (end.frame_period_ns > 0) period_ns_ = end.frame_period_ns;
   }
@@ -89,6 +96,8 @@ class Retriangulator : public take::JournalVisitor {
   std::function<void(uint64_t)> on_group_;
   std::vector<std::unique_ptr<Camera>> cameras_;
   std::vector<const Camera*> pointers_;
+  std::function<void(double)> progress_;
+  size_t size_ = 0;
 };
 
 double RateHz(int64_t period_ns) {
@@ -156,11 +165,11 @@ StatusOr<LoadedTake> LoadTake(const std::string& take_dir, const ExportOptions& 
   const uint8_t* base = (*file)->data();
   const size_t size = (*file)->size();
   Retriangulator visitor(std::move(*overrides), &loaded, nullptr);
+  visitor.SetProgress(options.progress, size);
   loaded.scan = take::ScanJournal(base, size, &visitor);
   if (!loaded.scan.header_ok) {
     return Error{take::JournalPath(take_dir) + ": " + loaded.scan.dropped->reason};
   }
-  if (options.progress) options.progress(1.0);
   if (visitor.marker_set_) {
     loaded.marker_set = *visitor.marker_set_;
   } else {

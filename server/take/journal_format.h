@@ -96,7 +96,10 @@ class JournalVisitor {
   // A complete group: its views (slots, server times, 2D points) and its GroupEnd record.
   virtual void OnGroup(const Group&, const GroupEnd&) {}
   virtual void OnTakeEnd(const TakeEnd&) {}
+  // Called about every kProgressBytes of good records, with the offset reached.
+  virtual void OnProgress(uint64_t) {}
 };
+constexpr uint64_t kProgressBytes = 1u << 20;
 
 struct JournalDrop {
   uint64_t offset = 0;  // byte offset in the file where reading stopped

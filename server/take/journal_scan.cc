@@ -225,6 +225,7 @@ JournalScan ScanJournal(const uint8_t* data, size_t size, JournalVisitor* visito
     }
     ++scan.records;
     pos += kRecordOverheadBytes + length;
+    if (visitor && pos / kProgressBytes != scan.good_bytes / kProgressBytes) visitor->OnProgress(pos);
     scan.good_bytes = pos;
   }
   scan.incomplete_views = scanner.pending_views();

@@ -5,6 +5,7 @@ add_library(mocap_server
   server_command.cc
   frame_synchronizer.cc
   group_triangulation.cc
+  marker_labeller.cc
   mocap_server.cc
   pipeline.cc
   server_stats.cc

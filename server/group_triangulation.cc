@@ -1,6 +1,6 @@
 #include "server/group_triangulation.h"
 
-#include "common/geometry/triangulation.h"
+#include "common/geometry/robust_triangulation.h"
 
 namespace mocap {
 
@@ -31,11 +31,20 @@ Frame3D TriangulateGroup(const Group& group, const std::vector<const Camera*>& c
   }
   for (int m = 0; m < marker_count; ++m) {
     Marker3D& marker = result.markers[m];
-    if (observations[m].size() < 2) continue;
-    const auto point = TriangulateDlt(observations[m]);
-    if (!point) continue;
-    marker.position_m = point->point_in_world;
-    marker.rms_reprojection_px = point->rms_reprojection_error_px;
+    if (observations[m].size() < 2) {
+      marker.camera_slots.clear();
+      continue;
+    }
+    const auto robust = TriangulateRobust(observations[m]);
+    if (!robust) {
+      marker.camera_slots.clear();
+      continue;
+    }
+    marker.position_m = robust->point.point_in_world;
+    marker.rms_reprojection_px = robust->point.rms_reprojection_error_px;
+    std::vector<int> inlier_slots;
+    for (int i : robust->inliers) inlier_slots.push_back(marker.camera_slots[i]);
+    marker.camera_slots = std::move(inlier_slots);
   }
   return result;
 }

@@ -1,5 +1,7 @@
 // Turns one synchronized group of 2D views into a Frame3D: every labelled marker seen by two or
-// more calibrated cameras is triangulated with TriangulateDlt (which undistorts the pixels).
+// more calibrated cameras is triangulated with TriangulateRobust (undistorted N-view DLT,
+// outlier views rejected by RANSAC over view pairs, Gauss-Newton refinement); camera_slots
+// lists the inlier views only. Two views that disagree leave the marker missing.
 //
 // Units: cameras in metres (the server converts them on receipt), so positions are in metres.
 // A camera that saw the same label twice contributes its first point only; labels outside

@@ -119,7 +119,10 @@ void Pipeline::Handle(Event& event) {
 
 void Pipeline::Process(const Group& group) {
   const int marker_count = marker_set_ ? marker_set_->size() : max_label_seen_ + 1;
-  Frame3D frame = TriangulateGroup(group, camera_ptrs_, marker_count);
+  Group labelled = group;
+  labeller_.Relabel(&labelled, camera_ptrs_, marker_count);
+  Frame3D frame = TriangulateGroup(labelled, camera_ptrs_, marker_count);
+  labeller_.Update(frame);
   frame.available_t_ns = SteadyNowNs();
   auto shared = std::make_shared<const Frame3D>(std::move(frame));
   {

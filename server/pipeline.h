@@ -26,6 +26,7 @@
 #include "common/markers/marker_set.h"
 #include "server/frame3d.h"
 #include "server/frame_synchronizer.h"
+#include "server/marker_labeller.h"
 #include "server/server_stats.h"
 #include "server/take_recorder.h"
 
@@ -95,6 +96,7 @@ class Pipeline {
   std::vector<std::unique_ptr<Camera>> cameras_;  // by slot
   std::vector<const Camera*> camera_ptrs_;
   std::optional<MarkerSet> marker_set_;
+  MarkerLabeller labeller_;  // 3D tracks -> 2D labels (pipeline thread)
   int max_label_seen_ = -1;
   std::function<void(const Frame3D&)> callback_;
 

@@ -72,7 +72,7 @@ Evaluation EvaluateTake(const MarkerTake& truth_in, const MarkerTake& result_in,
   std::vector<int> lost_per_marker(truth.marker_count(), 0);
   std::vector<bool> was_mislabelled(truth.marker_count(), false);
   for (int f = 0; f < truth.frame_count(); ++f) {
-    const int row = truth.first_frame + f - result.first_frame;
+    const int row = f + 1 - result.first_frame;  // the result numbers take frame index i as i + 1
     const bool has_row = row >= 0 && row < result.frame_count();
     ev.result_frames_matched += has_row;
     const auto drawn = DrawnObservations(cameras, truth.positions[f], f, options);

@@ -50,8 +50,10 @@ struct Evaluation {
   std::vector<MarkerError> per_marker;
 };
 
-// `truth` and `result` in any units/up axis (converted with TakeToWorldMetres); the result's
-// frame numbers (first_frame + i) are matched to the truth's (first_frame + i).
+// `truth` and `result` in any units/up axis (converted with TakeToWorldMetres). The synthetic
+// cameras send the truth's 0-based frame index as the frame sequence and the server numbers its
+// rows sequence + 1, so truth frame index i is matched to the result's frame number i + 1
+// (whatever the truth file's own first frame number, e.g. 235 for CMU 07_01).
 Evaluation EvaluateTake(const MarkerTake& truth, const MarkerTake& result,
                         const std::vector<NamedCamera>& rig, const EvaluationOptions& options);
 

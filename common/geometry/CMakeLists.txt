@@ -1,1 +1,1 @@
-target_sources(mocap_common PRIVATE triangulation.cc)
+target_sources(mocap_common PRIVATE triangulation.cc robust_triangulation.cc)

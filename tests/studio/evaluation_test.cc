@@ -22,7 +22,7 @@ MarkerTake Truth() {
   MarkerTake take;
   take.marker_names = {"A", "B"};
   take.frame_rate_hz = 100;
-  take.first_frame = 1;
+  take.first_frame = 235;  // as CMU 07_01: the result is numbered from 1 all the same
   for (int f = 0; f < 20; ++f)
     take.positions.push_back({{-200.0 + 20 * f, 0, 1000}, {200.0 - 20 * f, 300, 1000}});
   return take;
@@ -30,7 +30,9 @@ MarkerTake Truth() {
 
 TEST(EvaluateTake, PerfectResult) {
   const MarkerTake truth = Truth();
-  const Evaluation ev = EvaluateTake(truth, truth, Rig(), {});
+  MarkerTake result = truth;
+  result.first_frame = 1;
+  const Evaluation ev = EvaluateTake(truth, result, Rig(), {});
   EXPECT_EQ(ev.truth_frames, 20);
   EXPECT_EQ(ev.result_frames_matched, 20);
   EXPECT_EQ(ev.samples, 40);
@@ -44,6 +46,7 @@ TEST(EvaluateTake, PerfectResult) {
 TEST(EvaluateTake, CountsErrorLostAndSwaps) {
   const MarkerTake truth = Truth();
   MarkerTake result = truth;
+  result.first_frame = 1;
   result.positions[3][0].x() += 2.0;                       // 2 mm error
   result.positions[5][1] = MarkerTake::Missing();          // lost
   for (int f = 10; f < 13; ++f) std::swap(result.positions[f][0], result.positions[f][1]);
@@ -71,7 +74,9 @@ TEST(EvaluateTake, ResultInMetresWithOffsetFrameNumbers) {
 TEST(EvaluateTake, IdealBaselineGrowsWithNoise) {
   EvaluationOptions options;
   options.view.noise_px = 0.5;
-  const Evaluation ev = EvaluateTake(Truth(), Truth(), Rig(), options);
+  MarkerTake result = Truth();
+  result.first_frame = 1;
+  const Evaluation ev = EvaluateTake(Truth(), result, Rig(), options);
   EXPECT_GT(ev.ideal_rms_mm, 1.0);
   EXPECT_LT(ev.ideal_rms_mm, 20.0);
 }

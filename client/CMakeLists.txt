@@ -29,5 +29,17 @@ target_sources(mocap_client PRIVATE
   gui/init_window.cc
 )
 
+# Facial performance capture: colour markers, CamShift, BVH/CSV takes (engineer F: client/face/).
+target_sources(mocap_client PRIVATE
+  face/face_command.cc
+  face/face_input.cc
+  face/face_markers.cc
+  face/face_take.cc
+  face/face_tracker.cc
+  face/head_compensation.cc
+)
+
 add_executable(mocap-client main.cpp)
 target_link_libraries(mocap-client PRIVATE mocap_client)
+add_executable(mocap-face face_main.cpp)
+target_link_libraries(mocap-face PRIVATE mocap_client)

@@ -40,6 +40,7 @@ TEST_P(CommandLine, UnknownFlagExitsTwoWithOneLine) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Executables, CommandLine,
-                         ::testing::Values("mocap-server", "mocap-client", "mocap-calib", "mocap-studio"));
+                         ::testing::Values("mocap-server", "mocap-client", "mocap-calib", "mocap-studio",
+                                           "mocap-face"));
 
 }  // namespace

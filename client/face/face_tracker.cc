@@ -1,0 +1,115 @@
+#include "client/face/face_tracker.h"
+
+#include <algorithm>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+namespace mocap {
+namespace {
+
+cv::Rect CentredRect(cv::Point2f centre, int side) {
+  return {cvRound(centre.x - side / 2.0), cvRound(centre.y - side / 2.0), side, side};
+}
+
+double Mass(const cv::Mat& back_projection, const cv::Rect& window) {
+  const cv::Rect inside = window & cv::Rect(0, 0, back_projection.cols, back_projection.rows);
+  if (inside.area() == 0) return 0;
+  return cv::sum(back_projection(inside))[0] / 255.0;
+}
+
+}  // namespace
+
+cv::Mat FaceTracker::Mask(const cv::Mat& hsv) const {
+  cv::Mat mask;
+  cv::inRange(hsv, cv::Scalar(0, options_.min_saturation, options_.min_value),
+              cv::Scalar(180, 256, 256), mask);
+  return mask;
+}
+
+cv::Mat FaceTracker::BackProject(const cv::Mat& hsv, const cv::Mat& mask,
+                                 const cv::Mat& histogram) const {
+  const int channels[] = {0};
+  const float hue_range[] = {0, 180};
+  const float* ranges[] = {hue_range};
+  cv::Mat back_projection;
+  cv::calcBackProject(&hsv, 1, channels, histogram, back_projection, ranges);
+  back_projection &= mask;
+  return back_projection;
+}
+
+Status FaceTracker::Init(const cv::Mat& first_bgr, const std::vector<FaceMarker>& markers) {
+  states_.clear();
+  cv::Mat hsv;
+  cv::cvtColor(first_bgr, hsv, cv::COLOR_BGR2HSV);
+  const cv::Mat mask = Mask(hsv);
+  const cv::Rect frame(0, 0, first_bgr.cols, first_bgr.rows);
+  const int channels[] = {0};
+  const int bins[] = {options_.hue_bins};
+  const float hue_range[] = {0, 180};
+  const float* ranges[] = {hue_range};
+  for (const FaceMarker& marker : markers) {
+    const cv::Rect sample = CentredRect(marker.first_px, 2 * options_.sample_radius_px + 1);
+    if ((sample & frame) != sample) {
+      return Error{"marker '" + marker.name + "': its sample window is outside the first frame"};
+    }
+    const cv::Mat roi_hsv = hsv(sample);
+    const cv::Mat roi_mask = mask(sample);
+    if (cv::countNonZero(roi_mask) == 0) {
+      return Error{"marker '" + marker.name +
+                   "': no coloured pixel around its position (grey, dark or white spot)"};
+    }
+    MarkerState state;
+    state.name = marker.name;
+    cv::calcHist(&roi_hsv, 1, channels, roi_mask, state.histogram, 1, bins, ranges);
+    double peak = 0;
+    cv::minMaxLoc(state.histogram, nullptr, &peak);
+    cv::threshold(state.histogram, state.histogram, options_.min_bin_fraction * peak, 0,
+                  cv::THRESH_TOZERO);
+    cv::normalize(state.histogram, state.histogram, 0, 255, cv::NORM_MINMAX);
+    state.window = CentredRect(marker.first_px, options_.initial_window_px) & frame;
+    const cv::Mat back_projection = BackProject(hsv, mask, state.histogram);
+    state.first_mass = Mass(back_projection, state.window);
+    states_.push_back(state);
+  }
+  // Settle every window on the first frame so the first Track starts from converged windows.
+  for (MarkerState& state : states_) {
+    cv::Mat back_projection = BackProject(hsv, mask, state.histogram);
+    TrackOne(state, back_projection);
+    state.first_mass = std::max(state.first_mass, Mass(back_projection, state.window));
+  }
+  return OkStatus();
+}
+
+std::optional<cv::Point2f> FaceTracker::TrackOne(MarkerState& state,
+                                                 const cv::Mat& back_projection) const {
+  const cv::Rect frame(0, 0, back_projection.cols, back_projection.rows);
+  if (Mass(back_projection, state.window) < options_.min_mass_fraction * state.first_mass) {
+    return std::nullopt;
+  }
+  cv::Rect window = state.window;
+  const cv::TermCriteria criteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 20, 0.05);
+  const cv::RotatedRect region = cv::CamShift(back_projection, window, criteria);
+  if (window.area() == 0 || region.size.area() <= 0) return std::nullopt;
+  state.window = window & frame;
+  if (!frame.contains(cv::Point(cvFloor(region.center.x), cvFloor(region.center.y)))) {
+    return std::nullopt;
+  }
+  if (Mass(back_projection, state.window) < options_.min_mass_fraction * state.first_mass) {
+    return std::nullopt;
+  }
+  return region.center;
+}
+
+std::vector<std::optional<cv::Point2f>> FaceTracker::Track(const cv::Mat& bgr) {
+  cv::Mat hsv;
+  cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+  const cv::Mat mask = Mask(hsv);
+  std::vector<std::optional<cv::Point2f>> positions;
+  positions.reserve(states_.size());
+  for (MarkerState& state : states_) {
+    positions.push_back(TrackOne(state, BackProject(hsv, mask, state.histogram)));
+  }
+  return positions;
+}
+
+}  // namespace mocap

@@ -17,6 +17,19 @@ double Mass(const cv::Mat& back_projection, const cv::Rect& window) {
   return cv::sum(back_projection(inside))[0] / 255.0;
 }
 
+// CamShift rounds its RotatedRect centre to whole pixels: the centre of the tracked region is
+// the back-projection centroid over CamShift's final window (plus a margin), in sub-pixels.
+cv::Point2f SubPixelCentre(const cv::Mat& back_projection, const cv::Rect& window) {
+  constexpr int kMarginPx = 2;
+  const cv::Rect area = cv::Rect(window.x - kMarginPx, window.y - kMarginPx,
+                                 window.width + 2 * kMarginPx, window.height + 2 * kMarginPx) &
+                        cv::Rect(0, 0, back_projection.cols, back_projection.rows);
+  const cv::Moments m = cv::moments(back_projection(area));
+  if (m.m00 <= 0) return {area.x + area.width / 2.0f, area.y + area.height / 2.0f};
+  // Pixel centres are at integer coordinates (pixel (0,0) covers -0.5..0.5).
+  return {static_cast<float>(area.x + m.m10 / m.m00), static_cast<float>(area.y + m.m01 / m.m00)};
+}
+
 }  // namespace
 
 cv::Mat FaceTracker::Mask(const cv::Mat& hsv) const {
@@ -97,7 +110,7 @@ std::optional<cv::Point2f> FaceTracker::TrackOne(MarkerState& state,
   if (Mass(back_projection, state.window) < options_.min_mass_fraction * state.first_mass) {
     return std::nullopt;
   }
-  return region.center;
+  return SubPixelCentre(back_projection, state.window);
 }
 
 std::vector<std::optional<cv::Point2f>> FaceTracker::Track(const cv::Mat& bgr) {

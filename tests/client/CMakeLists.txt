@@ -12,3 +12,5 @@ mocap_add_test(client client_command SOURCES client_command_test.cc LIBS mocap_c
 add_dependencies(test_client_client_command mocap-client)
 # Facial capture (engineer F: client/face/).
 mocap_add_test(client face_tracking SOURCES face_tracking_test.cc LIBS mocap_client)
+mocap_add_test(client face_command SOURCES face_command_test.cc LIBS mocap_client)
+add_dependencies(test_client_face_command mocap-face)

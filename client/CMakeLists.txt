@@ -37,6 +37,7 @@ target_sources(mocap_client PRIVATE
   face/face_take.cc
   face/face_tracker.cc
   face/head_compensation.cc
+  face/one_euro.cc
 )
 
 add_executable(mocap-client main.cpp)

@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include "client/face/face_input.h"
@@ -9,6 +10,7 @@
 #include "client/face/face_take.h"
 #include "client/face/face_tracker.h"
 #include "client/face/head_compensation.h"
+#include "client/face/one_euro.h"
 #include "common/util/cli.h"
 
 namespace mocap {
@@ -17,7 +19,7 @@ namespace {
 constexpr const char* kProgram = "mocap-face";
 constexpr const char* kUsage =
     "Usage: mocap-face --source URI --markers FILE.yaml --headless [--frames N] --out DIR\n"
-    "                  [--scale S] [--fps F]\n"
+    "                  [--scale S] [--fps F] [--smooth [--smooth-min-cutoff HZ] [--smooth-beta B]]\n"
     "Facial performance capture: tracks coloured face markers (CamShift on each marker's hue),\n"
     "positions relative to the first marker (the nose), x right, y up; writes DIR/take_NNN.bvh\n"
     "and DIR/take_NNN.csv. Markers named rigid_* (or with rigid: 1), three or more, enable head\n"
@@ -28,7 +30,20 @@ struct FaceOptions {
   bool headless = false;
   long frames = 0;  // 0: the whole source
   double scale = 1, fps = 0;
+  std::optional<OneEuroOptions> smooth;
 };
+
+// The take with each marker's track One-Euro smoothed (the nose stays at the origin).
+FaceTake SmoothTake(const FaceTake& take, const OneEuroOptions& options) {
+  FaceTake out = take;
+  for (size_t m = 1; m < take.marker_names.size(); ++m) {
+    std::vector<std::optional<cv::Point2f>> track;
+    for (const auto& frame : take.positions) track.push_back(frame[m]);
+    const auto smoothed = SmoothTrack(track, take.time_s, options);
+    for (size_t f = 0; f < smoothed.size(); ++f) out.positions[f][m] = smoothed[f];
+  }
+  return out;
+}
 
 bool HasDisplay() {
   return std::getenv("DISPLAY") != nullptr || std::getenv("WAYLAND_DISPLAY") != nullptr;
@@ -60,7 +75,9 @@ int RunHeadless(const FaceOptions& o) {
     take.time_s.push_back(t_s);
     take.positions.push_back(RelativeToNose(head.Compensate(tracker.Track(bgr)), o.scale));
   } while ((o.frames == 0 || take.frame_count() < o.frames) && (*input)->Read(&bgr, &t_s));
-  StatusOr<std::string> stem = SaveFaceTake(o.out_dir, take);
+  std::optional<FaceTake> smoothed;
+  if (o.smooth) smoothed = SmoothTake(take, *o.smooth);
+  StatusOr<std::string> stem = SaveFaceTake(o.out_dir, take, smoothed ? &*smoothed : nullptr);
   if (!stem.ok()) return std::cerr << kProgram << ": " << stem.error() << "\n", 1;
   std::cout << kProgram << ": " << take.frame_count() << " frames -> " << *stem << ".bvh, "
             << *stem << ".csv\n";
@@ -78,7 +95,10 @@ int RunFaceCommand(int argc, char** argv) {
       "out", po::value<std::string>()->default_value("."), "folder of the take_NNN files")(
       "scale", po::value<double>()->default_value(1.0), "units per pixel of the positions")(
       "fps", po::value<double>()->default_value(0),
-      "frame rate of image sequences (0: the source's, else 30)");
+      "frame rate of image sequences (0: the source's, else 30)")(
+      "smooth", po::bool_switch(), "One-Euro smoothing: BVH and take_NNN.smooth.csv (CSV raw)")(
+      "smooth-min-cutoff", po::value<double>()->default_value(1.0), "One-Euro min cutoff, Hz")(
+      "smooth-beta", po::value<double>()->default_value(0.05), "One-Euro speed coefficient");
   const auto vm = ParseCommandLineOrExit(argc, argv, 1, kProgram, kUsage, options);
   FaceOptions o;
   o.source = vm["source"].as<std::string>();
@@ -90,6 +110,15 @@ int RunFaceCommand(int argc, char** argv) {
   if (o.frames < 0) return UsageError(kProgram, "--frames: expected N >= 0 (try --help)");
   if (!(o.scale > 0)) return UsageError(kProgram, "--scale: expected S > 0 (try --help)");
   if (o.fps < 0) return UsageError(kProgram, "--fps: expected F >= 0 (try --help)");
+  if (vm["smooth"].as<bool>()) {
+    OneEuroOptions smooth;
+    smooth.min_cutoff_hz = vm["smooth-min-cutoff"].as<double>();
+    smooth.beta = vm["smooth-beta"].as<double>();
+    if (!(smooth.min_cutoff_hz > 0) || !(smooth.beta >= 0)) {
+      return UsageError(kProgram, "--smooth-min-cutoff must be > 0, --smooth-beta >= 0 (try --help)");
+    }
+    o.smooth = smooth;
+  }
   if (!o.headless) {
     if (!HasDisplay()) {
       std::cerr << kProgram << ": the interactive mode needs a display (DISPLAY is not set); "

@@ -95,18 +95,26 @@ StatusOr<std::string> NextTakeStem(const std::string& dir) {
   return Error{dir + ": take_001 to take_999 all exist"};
 }
 
-StatusOr<std::string> SaveFaceTake(const std::string& dir, const FaceTake& take) {
+StatusOr<std::string> SaveFaceTake(const std::string& dir, const FaceTake& take,
+                                   const FaceTake* smoothed) {
   if (take.frame_count() == 0) return Error{dir + ": the take has no frame, nothing written"};
   StatusOr<std::string> stem = NextTakeStem(dir);
   if (!stem.ok()) return stem;
-  std::ostringstream csv;
-  WriteFaceCsv(csv, take);
-  if (Status s = WriteFileAtomically(stem.value() + ".csv", csv.str()); !s.ok()) {
-    return Error{s.error()};
+  auto write_csv = [](const std::string& path, const FaceTake& t) {
+    std::ostringstream csv;
+    WriteFaceCsv(csv, t);
+    return WriteFileAtomically(path, csv.str());
+  };
+  if (Status s = write_csv(stem.value() + ".csv", take); !s.ok()) return Error{s.error()};
+  if (smoothed) {
+    if (Status s = write_csv(stem.value() + ".smooth.csv", *smoothed); !s.ok()) {
+      return Error{s.error()};
+    }
   }
   BvhOptions options;
   options.reference_marker = 0;
-  if (Status s = WriteBvhFile(stem.value() + ".bvh", ToBvhTake(take), options); !s.ok()) {
+  const FaceTake& animated = smoothed ? *smoothed : take;
+  if (Status s = WriteBvhFile(stem.value() + ".bvh", ToBvhTake(animated), options); !s.ok()) {
     return Error{s.error()};
   }
   return stem;

@@ -3,7 +3,8 @@
 //
 // Files (docs/face.md): DIR/take_NNN.csv with the header `frame,time_s,<name>_x,<name>_y,...`,
 // one row per frame, empty cells where a marker was lost (every cell when the nose was lost);
-// DIR/take_NNN.bvh: root joint = the nose (always 0 0 0), one translating JOINT per other marker,
+// with --smooth also DIR/take_NNN.smooth.csv (same columns, One-Euro smoothed);
+// DIR/take_NNN.bvh (smoothed when asked): root joint = the nose (always 0 0 0), one translating JOINT per other marker,
 // every frame, Frame Time = the mean period of the capture timestamps, z = 0. BVH cannot say
 // "lost": a lost marker keeps its last position there (its first-frame position before it is
 // first seen), so the channel count never changes.
@@ -46,7 +47,10 @@ MarkerTake ToBvhTake(const FaceTake& take);
 
 // "DIR/take_NNN" (no extension): the first number whose .bvh and .csv are both free.
 StatusOr<std::string> NextTakeStem(const std::string& dir);
-// Writes STEM.csv and STEM.bvh in the next free number under `dir`; returns the stem.
-StatusOr<std::string> SaveFaceTake(const std::string& dir, const FaceTake& take);
+// Writes STEM.csv and STEM.bvh in the next free number under `dir`; returns the stem. With
+// `smoothed` (same frames), the CSV stays raw, STEM.smooth.csv holds the smoothed positions and
+// the BVH is written from them.
+StatusOr<std::string> SaveFaceTake(const std::string& dir, const FaceTake& take,
+                                   const FaceTake* smoothed = nullptr);
 
 }  // namespace mocap

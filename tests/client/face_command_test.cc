@@ -149,6 +149,19 @@ TEST_F(FaceCommand, TakesAreNumberedAndNeverOverwritten) {
   EXPECT_NE(ReadText(dir_ / "out/take_002.bvh").find("Frames: 5\n"), std::string::npos);
 }
 
+TEST_F(FaceCommand, SmoothWritesASmoothCsvAndKeepsTheRawOne) {
+  const std::string args = WriteScene(FaceScene(), 12);
+  ASSERT_EQ(RunFace(args).exit_code, 0);
+  const CommandRun run = RunFace(args + " --smooth");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(ReadText(dir_ / "out/take_002.csv"), ReadText(dir_ / "out/take_001.csv"));
+  const auto smooth = ReadCsv(dir_ / "out/take_002.smooth.csv");
+  ASSERT_EQ(smooth.size(), 13u);
+  EXPECT_EQ(smooth[0], ReadCsv(dir_ / "out/take_001.csv")[0]);
+  EXPECT_NE(ReadText(dir_ / "out/take_002.smooth.csv"), ReadText(dir_ / "out/take_002.csv"));
+  EXPECT_NE(ReadText(dir_ / "out/take_002.bvh"), ReadText(dir_ / "out/take_001.bvh"));
+}
+
 TEST_F(FaceCommand, AMarkerLeavingTheFrameHasEmptyCells) {
   FaceScene scene;
   scene.rotation_amplitude_rad = 0;

@@ -1,0 +1,41 @@
+// One-Euro filter (Casiez, Roussel, Vogel, CHI 2012): a low-pass filter whose cutoff rises with
+// the speed, so slow jitter is smoothed while fast motion keeps little lag.
+//   cutoff_hz = min_cutoff_hz + beta * |filtered derivative|  (derivative low-passed at d_cutoff)
+// Used by mocap-face --smooth on each coordinate of each marker, with the real frame times.
+// A gap (a lost marker) restarts the filter at the next sample.
+// Units: values in any unit, times in seconds, beta in 1/(unit) so that beta*speed is in Hz.
+// Threading: one instance per thread. Failure: none (a non-increasing time repeats the last value).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <opencv2/core/types.hpp>
+
+namespace mocap {
+
+struct OneEuroOptions {
+  double min_cutoff_hz = 1.0;
+  double beta = 0.05;
+  double d_cutoff_hz = 1.0;
+};
+
+class OneEuroFilter {
+ public:
+  explicit OneEuroFilter(OneEuroOptions options = {}) : options_(options) {}
+  double Filter(double value, double t_s);
+  void Reset() { has_last_ = false; }
+
+ private:
+  OneEuroOptions options_;
+  bool has_last_ = false;
+  double last_t_s_ = 0, last_value_ = 0, last_derivative_ = 0;
+};
+
+// Smooths a whole track (one optional point per frame); nullopt frames stay nullopt and restart
+// the filter.
+std::vector<std::optional<cv::Point2f>> SmoothTrack(
+    const std::vector<std::optional<cv::Point2f>>& track, const std::vector<double>& time_s,
+    const OneEuroOptions& options);
+
+}  // namespace mocap

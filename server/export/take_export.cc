@@ -16,6 +16,7 @@
 #include "common/util/atomic_file.h"
 #include "server/export/filters.h"
 #include "server/group_triangulation.h"
+#include "server/marker_labeller.h"
 #include "server/take/journal_file.h"
 #include "server/take/take_folder.h"
 
@@ -64,7 +65,12 @@ class Retriangulator : public take::JournalVisitor {
       }
       count = max_label_ + 1;
     }
-    const Frame3D frame = TriangulateGroup(group, pointers_, count);
+    // The live pipeline's steps, in the same order: server-side labelling by the 3D tracks, then
+    // triangulation (the journal keeps the clients' raw labels).
+    Group labelled = group;
+    labeller_.Relabel(&labelled, pointers_, count);
+    const Frame3D frame = TriangulateGroup(labelled, pointers_, count);
+    labeller_.Update(frame);
     TakeFrame row{frame.sequence, frame.t_ns, {}};
     row.positions_m.assign(frame.markers.size(), MarkerTake::Missing());
     for (size_t m = 0; m < frame.markers.size(); ++m) {
@@ -98,6 +104,7 @@ class Retriangulator : public take::JournalVisitor {
   std::vector<const Camera*> pointers_;
   std::function<void(double)> progress_;
   size_t size_ = 0;
+  MarkerLabeller labeller_;
 };
 
 double RateHz(int64_t period_ns) {

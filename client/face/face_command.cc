@@ -64,7 +64,7 @@ int RunHeadless(const FaceOptions& o) {
   if (Status s = tracker.Init(bgr, *markers); !s.ok()) {
     return std::cerr << kProgram << ": " << o.markers_path << ": " << s.error() << "\n", 1;
   }
-  const HeadCompensation head(*markers);
+  HeadCompensation head(*markers);
   if (head.rigid_count() > 0 && !head.Enabled()) {
     std::cerr << kProgram << ": " << head.rigid_count()
               << " rigid marker(s): head compensation needs 3 or more, it is off\n";

@@ -9,6 +9,9 @@
 // A marker is lost for a frame when the back-projection mass in its window is below
 // `min_mass_fraction` of its first-frame mass, or its centre leaves the frame; a lost marker keeps
 // searching from its last window (it is found again when it comes back near there).
+// Sub-pixel centre: CamShift rounds its own centre to whole pixels, so the reported centre is the
+// saturation-weighted centroid, in CamShift's final window, of the pixels whose hue falls in the
+// marker's histogram widened by one bin (this also evens out anti-aliased and JPEG-blurred rims).
 //
 // Units and frames: image pixels, x right, y down. Frames are BGR CV_8UC3.
 // Threading: one instance per thread.
@@ -30,7 +33,7 @@ struct FaceTrackerOptions {
   int sample_radius_px = 4;        // histogram window half size
   int initial_window_px = 24;      // CamShift's first window (side)
   int hue_bins = 30;
-  int min_saturation = 60;         // mask of the histogram and back-projection
+  int min_saturation = 140;         // mask of the histogram and back-projection
   int min_value = 40;
   double min_bin_fraction = 0.25;  // hue bins below this fraction of the peak are dropped
   double min_mass_fraction = 0.3;  // lost below this fraction of the first-frame mass
@@ -49,13 +52,15 @@ class FaceTracker {
  private:
   struct MarkerState {
     std::string name;
-    cv::Mat histogram;
+    cv::Mat histogram;         // hue, CV_32F, 0..255: CamShift's back-projection
+    cv::Mat centre_histogram;  // its bins widened by one: the sub-pixel centre's pixels
     cv::Rect window;
     double first_mass = 0;
   };
   cv::Mat Mask(const cv::Mat& hsv) const;
   cv::Mat BackProject(const cv::Mat& hsv, const cv::Mat& mask, const cv::Mat& histogram) const;
-  std::optional<cv::Point2f> TrackOne(MarkerState& state, const cv::Mat& back_projection) const;
+  std::optional<cv::Point2f> TrackOne(MarkerState& state, const cv::Mat& hsv,
+                                      const cv::Mat& mask) const;
 
   FaceTrackerOptions options_;
   std::vector<MarkerState> states_;

@@ -14,8 +14,14 @@ HeadCompensation::HeadCompensation(const std::vector<FaceMarker>& markers) {
 }
 
 std::vector<std::optional<cv::Point2f>> HeadCompensation::Compensate(
-    const std::vector<std::optional<cv::Point2f>>& image_px) const {
+    const std::vector<std::optional<cv::Point2f>>& image_px) {
   if (!Enabled()) return image_px;
+  if (!reference_tracked_) {
+    for (size_t i = 0; i < rigid_.size(); ++i) {
+      if (image_px[rigid_[i]]) reference_px_[i] = *image_px[rigid_[i]];
+    }
+    reference_tracked_ = true;
+  }
   std::vector<cv::Point2f> from, to;
   for (size_t i = 0; i < rigid_.size(); ++i) {
     if (!image_px[rigid_[i]]) continue;

@@ -1,7 +1,9 @@
 // Head motion compensation: removes the head's translation, rotation and uniform scale from the
 // face markers, so that only the expression remains.
 //
-// The rigid markers' first-frame layout is the reference. Each frame, the similarity transform
+// The reference is the rigid markers' tracked positions in the first frame given to Compensate
+// (not the clicked/YAML positions, which are never exactly the centres; a rigid marker not seen
+// then keeps its YAML position). Each frame, the similarity transform
 // (cv::estimateAffinePartial2D, least squares over every rigid marker seen: no RANSAC, the
 // markers are few and known) mapping the reference layout to the rigid markers' current
 // positions is estimated, and its inverse is applied to every marker seen that frame: the
@@ -30,11 +32,12 @@ class HeadCompensation {
   int rigid_count() const { return static_cast<int>(rigid_.size()); }
 
   std::vector<std::optional<cv::Point2f>> Compensate(
-      const std::vector<std::optional<cv::Point2f>>& image_px) const;
+      const std::vector<std::optional<cv::Point2f>>& image_px);
 
  private:
   std::vector<int> rigid_;                 // marker indices
   std::vector<cv::Point2f> reference_px_;  // their first-frame positions
+  bool reference_tracked_ = false;
 };
 
 }  // namespace mocap

@@ -136,6 +136,32 @@ TEST_F(FaceCommand, HeadlessTakeMatchesTheTruthWithinOnePixel) {
   EXPECT_EQ(frame_lines, kFrames);
 }
 
+TEST_F(FaceCommand, WithoutRigidMarkersPositionsFollowTheImageWithinOnePixel) {
+  FaceScene scene;  // moving head, no compensation: relative to the nose in the image
+  for (auto& marker : scene.markers) {
+    if (marker.name.rfind("rigid_", 0) == 0) marker.name = marker.name.substr(6);
+  }
+  constexpr int kFrames = 40;
+  const CommandRun run = RunFace(WriteScene(scene, kFrames) + " --scale 0.5");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const auto rows = ReadCsv(dir_ / "out/take_001.csv");
+  ASSERT_EQ(rows.size(), kFrames + 1u);
+  EXPECT_EQ(rows[0][4], "forehead_x");
+  double worst_px = 0;
+  for (int f = 0; f < kFrames; ++f) {
+    for (size_t m = 0; m < scene.markers.size(); ++m) {
+      const cv::Point2d truth(scene.Truth(f, m).x - scene.Truth(f, 0).x,
+                              scene.Truth(f, 0).y - scene.Truth(f, m).y);
+      const auto& row = rows[f + 1];
+      ASSERT_FALSE(row[2 + 2 * m].empty()) << "frame " << f << " " << scene.markers[m].name;
+      const cv::Point2d got(std::stod(row[2 + 2 * m]) / 0.5, std::stod(row[3 + 2 * m]) / 0.5);
+      worst_px = std::max(worst_px, cv::norm(got - truth));
+    }
+  }
+  EXPECT_LT(worst_px, 1.0);
+  std::cout << "MJPG video, uncompensated, worst error: " << worst_px << " px\n";
+}
+
 TEST_F(FaceCommand, TakesAreNumberedAndNeverOverwritten) {
   const std::string args = WriteScene(FaceScene(), 12);
   ASSERT_EQ(RunFace(args).exit_code, 0);

@@ -57,7 +57,7 @@ TEST(FaceTracker, ScaleMultipliesPositionsAndYIsUp) {
 TEST(HeadCompensation, RemovesAKnownHeadRotationWithinOnePixel) {
   const FaceScene scene;  // rotation up to 0.15 rad, translation 20 px, scale 5 %
   const std::vector<FaceMarker> markers = SceneMarkers(scene);
-  const HeadCompensation head(markers);
+  HeadCompensation head(markers);
   ASSERT_TRUE(head.Enabled());
   EXPECT_EQ(head.rigid_count(), 3);
   FaceTracker tracker;
@@ -91,7 +91,7 @@ TEST(HeadCompensation, OffWithFewerThanThreeRigidMarkers) {
   EXPECT_FALSE((*markers)[0].rigid);
   EXPECT_TRUE((*markers)[1].rigid);
   EXPECT_TRUE((*markers)[2].rigid);
-  const HeadCompensation head(*markers);
+  HeadCompensation head(*markers);
   EXPECT_FALSE(head.Enabled());
   const std::vector<std::optional<cv::Point2f>> image = {cv::Point2f(3, 4), std::nullopt,
                                                          cv::Point2f(7, 8)};

@@ -51,6 +51,14 @@ nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options
   j["latency_p50_ms"] = NumberOr(run.server_stats, "latency_p50_ms", -1);
   j["latency_p99_ms"] = NumberOr(run.server_stats, "latency_p99_ms", -1);
   j["wall_time_s"] = run.wall_time_s;
+  // The synthetic studio's accuracy targets: noise-free, RMS <= 0.5 mm; with noise, RMS within
+  // 20% of the ideal DLT of the same drawn centres. Always 0 swaps and no marker lost.
+  const bool noise_free = options.view.noise_px == 0;
+  const double rms_bound = noise_free ? 0.5 : 1.2 * ev.ideal_rms_mm;
+  j["targets"] = std::string(noise_free ? "RMS <= 0.5 mm" : "RMS <= 1.2 x ideal") +
+                 ", 0 identity swaps, 0 markers lost, 0 frames lost";
+  j["targets_met"] = ev.rms_mm <= rms_bound && ev.identity_swaps == 0 && ev.lost == 0 &&
+                     ev.result_frames_matched == ev.truth_frames;
   nlohmann::json per_marker = nlohmann::json::array();
   for (const MarkerError& m : ev.per_marker)
     per_marker.push_back({{"name", m.name}, {"rms_error_mm", m.rms_mm}, {"samples", m.samples},
@@ -78,6 +86,8 @@ std::string ReportTable(const nlohmann::json& r) {
   out << Row("latency p50 / p99 (ms)", Fixed(r["latency_p50_ms"].get<double>(), 3) + " / " +
                                            Fixed(r["latency_p99_ms"].get<double>(), 3));
   out << Row("wall time (s)", Fixed(r["wall_time_s"].get<double>(), 1));
+  out << Row("targets (issue 6)", r["targets_met"].get<bool>() ? "met" : "NOT met: " +
+                                      r["targets"].get<std::string>());
   return out.str();
 }
 

@@ -35,7 +35,7 @@ struct TrackerOptions {
   double reacquire_radius_px = 20;  // detector re-acquisition: distance to the last fix
   double init_radius_px = 30;       // Initialize: distance from the given position
   double merge_area_ratio = 1.5;    // a blob this much larger than usual holds two markers
-  double max_innovation_px = 1.5;   // centroid vs constant-velocity prediction, else suspect
+  double max_innovation_px = 6.0;   // centroid vs constant-velocity prediction, else suspect
   bool detect_every_frame = false;  // run the detector each frame (for unclaimed blobs)
   DetectorOptions detector;
 };

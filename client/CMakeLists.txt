@@ -36,6 +36,7 @@ target_sources(mocap_client PRIVATE
   face/face_markers.cc
   face/face_take.cc
   face/face_tracker.cc
+  face/face_window.cc
   face/head_compensation.cc
   face/one_euro.cc
 )

@@ -9,6 +9,7 @@
 #include "client/face/face_markers.h"
 #include "client/face/face_take.h"
 #include "client/face/face_tracker.h"
+#include "client/face/face_window.h"
 #include "client/face/head_compensation.h"
 #include "client/face/one_euro.h"
 #include "common/util/cli.h"
@@ -23,7 +24,10 @@ constexpr const char* kUsage =
     "Facial performance capture: tracks coloured face markers (CamShift on each marker's hue),\n"
     "positions relative to the first marker (the nose), x right, y up; writes DIR/take_NNN.bvh\n"
     "and DIR/take_NNN.csv. Markers named rigid_* (or with rigid: 1), three or more, enable head\n"
-    "motion compensation. Sources: video:FILE, images:PATTERN, v4l2:/dev/videoN.";
+    "motion compensation. Sources: video:FILE, images:PATTERN, v4l2:/dev/videoN.\n"
+    "Without --headless: windows Original and Trackbar; keys 1 calibration, 2 start, 3 stop and\n"
+    "save, H help, Esc quit; left click selects a marker (first: nose, names from --markers),\n"
+    "right click removes the nearest.";
 
 struct FaceOptions {
   std::string source, markers_path, out_dir;
@@ -32,18 +36,6 @@ struct FaceOptions {
   double scale = 1, fps = 0;
   std::optional<OneEuroOptions> smooth;
 };
-
-// The take with each marker's track One-Euro smoothed (the nose stays at the origin).
-FaceTake SmoothTake(const FaceTake& take, const OneEuroOptions& options) {
-  FaceTake out = take;
-  for (size_t m = 1; m < take.marker_names.size(); ++m) {
-    std::vector<std::optional<cv::Point2f>> track;
-    for (const auto& frame : take.positions) track.push_back(frame[m]);
-    const auto smoothed = SmoothTrack(track, take.time_s, options);
-    for (size_t f = 0; f < smoothed.size(); ++f) out.positions[f][m] = smoothed[f];
-  }
-  return out;
-}
 
 bool HasDisplay() {
   return std::getenv("DISPLAY") != nullptr || std::getenv("WAYLAND_DISPLAY") != nullptr;
@@ -76,7 +68,7 @@ int RunHeadless(const FaceOptions& o) {
     take.positions.push_back(RelativeToNose(head.Compensate(tracker.Track(bgr)), o.scale));
   } while ((o.frames == 0 || take.frame_count() < o.frames) && (*input)->Read(&bgr, &t_s));
   std::optional<FaceTake> smoothed;
-  if (o.smooth) smoothed = SmoothTake(take, *o.smooth);
+  if (o.smooth) smoothed = SmoothFaceTake(take, *o.smooth);
   StatusOr<std::string> stem = SaveFaceTake(o.out_dir, take, smoothed ? &*smoothed : nullptr);
   if (!stem.ok()) return std::cerr << kProgram << ": " << stem.error() << "\n", 1;
   std::cout << kProgram << ": " << take.frame_count() << " frames -> " << *stem << ".bvh, "
@@ -125,9 +117,19 @@ int RunFaceCommand(int argc, char** argv) {
                 << "use --headless --markers FILE.yaml\n";
       return 1;
     }
-    std::cerr << kProgram << ": the interactive mode is not implemented yet; "
-              << "use --headless --markers FILE.yaml\n";
-    return 1;
+    FaceWindowOptions w;
+    w.source = o.source;
+    w.out_dir = o.out_dir;
+    w.scale = o.scale;
+    w.fps = o.fps;
+    w.frames = o.frames;
+    w.smooth = o.smooth;
+    if (vm.count("markers")) {
+      StatusOr<std::vector<FaceMarker>> names = ReadFaceMarkersFile(vm["markers"].as<std::string>());
+      if (!names.ok()) return std::cerr << kProgram << ": " << names.error() << "\n", 1;
+      w.names = *names;
+    }
+    return RunFaceWindow(w);
   }
   if (!vm.count("markers")) {
     return UsageError(kProgram, "--headless needs --markers FILE.yaml (try --help)");

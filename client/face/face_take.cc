@@ -82,6 +82,17 @@ MarkerTake ToBvhTake(const FaceTake& take) {
   return bvh;
 }
 
+FaceTake SmoothFaceTake(const FaceTake& take, const OneEuroOptions& options) {
+  FaceTake out = take;
+  for (size_t m = 1; m < take.marker_names.size(); ++m) {
+    std::vector<std::optional<cv::Point2f>> track;
+    for (const auto& frame : take.positions) track.push_back(frame[m]);
+    const auto smoothed = SmoothTrack(track, take.time_s, options);
+    for (size_t f = 0; f < smoothed.size(); ++f) out.positions[f][m] = smoothed[f];
+  }
+  return out;
+}
+
 StatusOr<std::string> NextTakeStem(const std::string& dir) {
   namespace fs = std::filesystem;
   std::error_code error;

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "client/face/one_euro.h"
 #include "common/formats/marker_take.h"
 #include "common/util/status.h"
 
@@ -44,6 +45,9 @@ double MeanFramePeriod(const std::vector<double>& time_s);
 void WriteFaceCsv(std::ostream& out, const FaceTake& take);
 // The take as translating joints (lost markers hold their last position), Y up, for WriteBvh.
 MarkerTake ToBvhTake(const FaceTake& take);
+
+// The take with each marker's track One-Euro smoothed (the nose stays at the origin).
+FaceTake SmoothFaceTake(const FaceTake& take, const OneEuroOptions& options);
 
 // "DIR/take_NNN" (no extension): the first number whose .bvh and .csv are both free.
 StatusOr<std::string> NextTakeStem(const std::string& dir);

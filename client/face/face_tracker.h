@@ -48,6 +48,15 @@ class FaceTracker {
   std::vector<std::optional<cv::Point2f>> Track(const cv::Mat& bgr);
 
   int marker_count() const { return static_cast<int>(states_.size()); }
+  // The marker's current CamShift window (image pixels), for drawing.
+  cv::Rect window(int marker) const { return states_[marker].window; }
+  // The saturation/value mask of histograms and back-projections (the "Trackbar" sliders); takes
+  // effect at the next Init (histograms) and Track (back-projections).
+  void SetMask(int min_saturation, int min_value) {
+    options_.min_saturation = min_saturation;
+    options_.min_value = min_value;
+  }
+  const FaceTrackerOptions& options() const { return options_; }
 
  private:
   struct MarkerState {

@@ -15,3 +15,5 @@ mocap_add_test(client face_tracking SOURCES face_tracking_test.cc LIBS mocap_cli
 mocap_add_test(client face_command SOURCES face_command_test.cc LIBS mocap_client)
 add_dependencies(test_client_face_command mocap-face)
 mocap_add_test(client face_smoothing SOURCES face_smoothing_test.cc LIBS mocap_client)
+mocap_add_test(client face_blender SOURCES face_blender_test.cc
+  LIBS mocap_client nlohmann_json::nlohmann_json LABELS interop)

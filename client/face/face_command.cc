@@ -26,8 +26,8 @@ constexpr const char* kUsage =
     "and DIR/take_NNN.csv. Markers named rigid_* (or with rigid: 1), three or more, enable head\n"
     "motion compensation. Sources: video:FILE, images:PATTERN, v4l2:/dev/videoN.\n"
     "Without --headless: windows Original and Trackbar; keys 1 calibration, 2 start, 3 stop and\n"
-    "save, H help, Esc quit; left click selects a marker (first: nose, names from --markers),\n"
-    "right click removes the nearest.";
+    "save, H help, Esc quit; --markers preselects; left click selects a marker (the first is the\n"
+    "nose), right click removes the nearest.";
 
 struct FaceOptions {
   std::string source, markers_path, out_dir;

@@ -33,11 +33,13 @@ void OnMouse(int event, int x, int y, int /*flags*/, void* user) {
 
 class FaceSession {
  public:
-  explicit FaceSession(const FaceWindowOptions& options) : options_(options) {}
+  explicit FaceSession(const FaceWindowOptions& options)
+      : options_(options), markers_(options.names) {}
 
   // One frame: apply the pending click, track, record when capturing, draw.
   void Step(const cv::Mat& bgr, double t_s, Click* click) {
     tracker_.SetMask(saturation_, value_);
+    if (!initialized_) InitSelection(bgr);
     if (click->event >= 0 && !capturing_) ApplyClick(bgr, *click);
     click->event = -1;
     const auto image_px = markers_.empty() ? std::vector<std::optional<cv::Point2f>>{}
@@ -80,6 +82,16 @@ class FaceSession {
   int* value() { return &value_; }
 
  private:
+  // The markers of --markers, selected on the first frame (dropped with a message if they
+  // cannot be tracked there).
+  void InitSelection(const cv::Mat& bgr) {
+    initialized_ = true;
+    if (markers_.empty()) return;
+    if (Status s = tracker_.Init(bgr, markers_); !s.ok()) {
+      std::cerr << kProgram << ": " << s.error() << "; starting with no marker\n";
+      markers_.clear();
+    }
+  }
   void ApplyClick(const cv::Mat& bgr, const Click& click) {
     if (click.event == cv::EVENT_RBUTTONDOWN && !markers_.empty()) {
       size_t nearest = 0;
@@ -93,11 +105,7 @@ class FaceSession {
     } else if (click.event == cv::EVENT_LBUTTONDOWN && static_cast<int>(markers_.size()) <
                                                             kMaxFaceMarkers) {
       FaceMarker marker;
-      if (next_name_ < options_.names.size()) {
-        marker = options_.names[next_name_];
-      } else {
-        marker.name = markers_.empty() ? "nose" : "marker_" + std::to_string(next_name_);
-      }
+      marker.name = markers_.empty() ? "nose" : "marker_" + std::to_string(next_name_);
       ++next_name_;
       marker.first_px = click.at;
       markers_.push_back(marker);
@@ -140,10 +148,10 @@ class FaceSession {
   const FaceWindowOptions& options_;
   FaceTracker tracker_;
   std::vector<FaceMarker> markers_;
-  size_t next_name_ = 0;
+  size_t next_name_ = 1;
   std::unique_ptr<HeadCompensation> head_;
   FaceTake take_;
-  bool capturing_ = false, help_ = true, failed_ = false;
+  bool initialized_ = false, capturing_ = false, help_ = true, failed_ = false;
   double capture_start_s_ = 0;
   int saturation_ = 60, value_ = 40;
 };
@@ -172,7 +180,10 @@ int RunFaceWindow(const FaceWindowOptions& options) {
     *session.value() = cv::getTrackbarPos("V min", kTrackbar);
     session.Step(bgr, t_s, &click);
     const int key = cv::waitKey(wait_ms);
-    if (key >= 0 && !session.Key(key & 0xFF, bgr)) break;
+    if (key >= 0 && !session.Key(key & 0xFF, bgr)) {
+      std::cout << kProgram << ": quit (Esc)\n";
+      break;
+    }
   }
   session.Stop();
   cv::destroyAllWindows();

@@ -17,3 +17,5 @@ add_dependencies(test_client_face_command mocap-face)
 mocap_add_test(client face_smoothing SOURCES face_smoothing_test.cc LIBS mocap_client)
 mocap_add_test(client face_blender SOURCES face_blender_test.cc
   LIBS mocap_client nlohmann_json::nlohmann_json LABELS interop)
+mocap_add_test(client face_window SOURCES face_window_test.cc LIBS mocap_client)
+add_dependencies(test_client_face_window mocap-face)

@@ -1,0 +1,127 @@
+// mocap-face's interactive mode under an Xvfb of its own: windows open, --markers preselects,
+// keys 2 (start) and 3 (stop and save) through xdotool write a take with every marker, Esc quits.
+// Skipped (with the reason) without Xvfb or xdotool.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/videoio.hpp>
+#include <sstream>
+#include <thread>
+
+#include "tests/client/face_scene.h"
+
+namespace mocap {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool HaveProgram(const std::string& name) {
+  return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0;
+}
+
+// An Xvfb on a display number of our own, reported through -displayfd; stopped at the end.
+class Xvfb {
+ public:
+  Xvfb() {
+    for (int attempt = 0; attempt < 8 && display_.empty(); ++attempt) {
+      Start(300 + static_cast<int>((getpid() * 11 + attempt * 17) % 600));
+    }
+  }
+  ~Xvfb() { Stop(); }
+  const std::string& display() const { return display_; }
+
+ private:
+  void Start(int number) {
+    int fds[2];
+    if (pipe(fds) != 0) return;
+    pid_ = fork();
+    if (pid_ == 0) {
+      close(fds[0]);
+      const std::string display = ":" + std::to_string(number), fd = std::to_string(fds[1]);
+      execlp("Xvfb", "Xvfb", display.c_str(), "-displayfd", fd.c_str(), "-screen", "0",
+             "1024x768x24", "-nolisten", "tcp", "-noreset", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    close(fds[1]);
+    std::string reported;
+    char c = 0;
+    while (reported.size() < 16 && read(fds[0], &c, 1) == 1 && c != '\n') reported += c;
+    close(fds[0]);
+    if (c == '\n' && std::atoi(reported.c_str()) == number) {
+      display_ = ":" + std::to_string(number);
+      return;
+    }
+    Stop();
+  }
+  void Stop() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGTERM);
+    waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
+  pid_t pid_ = -1;
+  std::string display_;
+};
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(FaceWindow, KeysStartAndStopATakeThenEscapeQuits) {
+  if (!HaveProgram("Xvfb") || !HaveProgram("xdotool")) {
+    GTEST_SKIP() << "Xvfb or xdotool is not installed (scripts/setup installs them)";
+  }
+  Xvfb xvfb;
+  if (xvfb.display().empty()) GTEST_SKIP() << "Xvfb did not start";
+  const fs::path dir = fs::temp_directory_path() / ("mocap_face_window_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "out");
+  const testing::FaceScene scene;
+  {
+    cv::VideoWriter writer((dir / "face.avi").string(), cv::CAP_OPENCV_MJPEG,
+                           cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25,
+                           cv::Size(scene.width, scene.height));
+    ASSERT_TRUE(writer.isOpened());
+    for (int f = 0; f < 400; ++f) writer.write(scene.Render(f % scene.period_frames));
+  }
+  std::ofstream(dir / "markers.yaml") << scene.MarkersYaml();
+  const std::string env = "DISPLAY=" + xvfb.display() + " ";
+  const std::string face = env + MOCAP_BIN_DIR "/mocap-face --source video:" +
+                           (dir / "face.avi").string() + " --markers " +
+                           (dir / "markers.yaml").string() + " --out " + (dir / "out").string() +
+                           " > " + (dir / "log.txt").string() + " 2>&1";
+  int face_status = -1;
+  std::thread run([&] { face_status = std::system(face.c_str()); });
+  const std::string key = env + "xdotool search --sync --name '^Original$' key --window %1 ";
+  EXPECT_EQ(std::system((key + "2").c_str()), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  EXPECT_EQ(std::system((key + "3").c_str()), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Not checked: the window may vanish while xdotool still talks to it (BadWindow).
+  (void)std::system((key + "Escape 2>/dev/null").c_str());
+  run.join();
+  const std::string log = ReadText(dir / "log.txt");
+  EXPECT_NE(log.find("quit (Esc)"), std::string::npos) << log;
+  EXPECT_TRUE(WIFEXITED(face_status) && WEXITSTATUS(face_status) == 0) << log;
+  const std::string csv = ReadText(dir / "out/take_001.csv");
+  ASSERT_FALSE(csv.empty()) << log;
+  std::string header = "frame,time_s";
+  for (const auto& m : scene.markers) header += "," + m.name + "_x," + m.name + "_y";
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), header);
+  EXPECT_GE(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;  // a header and some frames
+  EXPECT_NE(ReadText(dir / "out/take_001.bvh").find("ROOT nose"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "out/take_002.csv"));  // Esc after 3: nothing more to save
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace mocap

@@ -20,7 +20,8 @@ namespace {
 constexpr const char* kProgram = "mocap-face";
 constexpr const char* kUsage =
     "Usage: mocap-face --source URI --markers FILE.yaml --headless [--frames N] --out DIR\n"
-    "                  [--scale S] [--fps F] [--smooth [--smooth-min-cutoff HZ] [--smooth-beta B]]\n"
+    "                  [--scale S] [--fps F] [--smooth [--smooth-min-cutoff HZ] [--smooth-beta "
+    "B]]\n"
     "Facial performance capture: tracks coloured face markers (CamShift on each marker's hue),\n"
     "positions relative to the first marker (the nose), x right, y up; writes DIR/take_NNN.bvh\n"
     "and DIR/take_NNN.csv. Markers named rigid_* (or with rigid: 1), three or more, enable head\n"
@@ -71,8 +72,8 @@ int RunHeadless(const FaceOptions& o) {
   if (o.smooth) smoothed = SmoothFaceTake(take, *o.smooth);
   StatusOr<std::string> stem = SaveFaceTake(o.out_dir, take, smoothed ? &*smoothed : nullptr);
   if (!stem.ok()) return std::cerr << kProgram << ": " << stem.error() << "\n", 1;
-  std::cout << kProgram << ": " << take.frame_count() << " frames -> " << *stem << ".bvh, "
-            << *stem << ".csv\n";
+  std::cout << kProgram << ": " << take.frame_count() << " frames -> " << *stem << ".bvh, " << *stem
+            << ".csv\n";
   return 0;
 }
 
@@ -107,7 +108,8 @@ int RunFaceCommand(int argc, char** argv) {
     smooth.min_cutoff_hz = vm["smooth-min-cutoff"].as<double>();
     smooth.beta = vm["smooth-beta"].as<double>();
     if (!(smooth.min_cutoff_hz > 0) || !(smooth.beta >= 0)) {
-      return UsageError(kProgram, "--smooth-min-cutoff must be > 0, --smooth-beta >= 0 (try --help)");
+      return UsageError(kProgram,
+                        "--smooth-min-cutoff must be > 0, --smooth-beta >= 0 (try --help)");
     }
     o.smooth = smooth;
   }
@@ -125,7 +127,8 @@ int RunFaceCommand(int argc, char** argv) {
     w.frames = o.frames;
     w.smooth = o.smooth;
     if (vm.count("markers")) {
-      StatusOr<std::vector<FaceMarker>> names = ReadFaceMarkersFile(vm["markers"].as<std::string>());
+      StatusOr<std::vector<FaceMarker>> names =
+          ReadFaceMarkersFile(vm["markers"].as<std::string>());
       if (!names.ok()) return std::cerr << kProgram << ": " << names.error() << "\n", 1;
       w.names = *names;
     }

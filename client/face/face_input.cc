@@ -10,8 +10,7 @@ namespace mocap {
 namespace {
 
 double SteadyNowS() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 StatusOr<int> DeviceIndex(const SourceUri& uri) {
@@ -37,9 +36,9 @@ StatusOr<cv::VideoCapture> OpenCamera(const SourceUri& uri) {
   if (!index.ok()) return Error{index.error()};
   cv::VideoCapture capture(*index, cv::CAP_V4L2);
   if (!capture.isOpened()) return Error{"source '" + uri.text + "': cannot open the camera"};
-  const std::pair<const char*, int> properties[] = {
-      {"width", cv::CAP_PROP_FRAME_WIDTH}, {"height", cv::CAP_PROP_FRAME_HEIGHT},
-      {"fps", cv::CAP_PROP_FPS}};
+  const std::pair<const char*, int> properties[] = {{"width", cv::CAP_PROP_FRAME_WIDTH},
+                                                    {"height", cv::CAP_PROP_FRAME_HEIGHT},
+                                                    {"fps", cv::CAP_PROP_FPS}};
   for (const auto& [key, property] : properties) {
     StatusOr<double> value = QueryNumber(uri, key, 0, 0, 1e5);
     if (!value.ok()) return Error{value.error()};

@@ -35,8 +35,7 @@ StatusOr<std::vector<FaceMarker>> ParseList(cv::FileStorage& fs, const std::stri
   int index = 0;
   for (const cv::FileNode& node : list) {
     const std::string where = source + ": markers[" + std::to_string(index++) + "]";
-    if (!node.isMap() || !node["name"].isString() || !IsNumber(node["x"]) ||
-        !IsNumber(node["y"])) {
+    if (!node.isMap() || !node["name"].isString() || !IsNumber(node["x"]) || !IsNumber(node["y"])) {
       return Error{where + ": expected {name: text, x: pixels, y: pixels}"};
     }
     FaceMarker m;

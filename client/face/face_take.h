@@ -4,11 +4,11 @@
 // Files (docs/face.md): DIR/take_NNN.csv with the header `frame,time_s,<name>_x,<name>_y,...`,
 // one row per frame, empty cells where a marker was lost (every cell when the nose was lost);
 // with --smooth also DIR/take_NNN.smooth.csv (same columns, One-Euro smoothed);
-// DIR/take_NNN.bvh (smoothed when asked): root joint = the nose (always 0 0 0), one translating JOINT per other marker,
-// every frame, Frame Time = the mean period of the capture timestamps, z = 0. BVH cannot say
-// "lost": a lost marker keeps its last position there (its first-frame position before it is
-// first seen), so the channel count never changes.
-// NNN is the first number from 001 whose .bvh and .csv do not exist: a take is never overwritten.
+// DIR/take_NNN.bvh (smoothed when asked): root joint = the nose (always 0 0 0), one translating
+// JOINT per other marker, every frame, Frame Time = the mean period of the capture timestamps, z =
+// 0. BVH cannot say "lost": a lost marker keeps its last position there (its first-frame position
+// before it is first seen), so the channel count never changes. NNN is the first number from 001
+// whose .bvh and .csv do not exist: a take is never overwritten.
 //
 // Threading: not thread-safe.
 // Failure: SaveFaceTake returns an Error naming the file (folder missing, not writable, no frame).

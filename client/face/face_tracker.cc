@@ -105,9 +105,9 @@ Status FaceTracker::Init(const cv::Mat& first_bgr, const std::vector<FaceMarker>
   for (MarkerState& state : states_) {
     TrackOne(state, hsv, mask);
     const cv::Rect around = state.window & frame;
-    state.first_mass = std::max(
-        state.first_mass, Mass(BackProject(hsv(around), mask(around), state.histogram),
-                               cv::Rect(0, 0, around.width, around.height)));
+    state.first_mass =
+        std::max(state.first_mass, Mass(BackProject(hsv(around), mask(around), state.histogram),
+                                        cv::Rect(0, 0, around.width, around.height)));
   }
   return OkStatus();
 }

@@ -30,10 +30,10 @@
 namespace mocap {
 
 struct FaceTrackerOptions {
-  int sample_radius_px = 4;        // histogram window half size
-  int initial_window_px = 24;      // CamShift's first window (side)
+  int sample_radius_px = 4;    // histogram window half size
+  int initial_window_px = 24;  // CamShift's first window (side)
   int hue_bins = 30;
-  int min_saturation = 140;         // mask of the histogram and back-projection
+  int min_saturation = 140;  // mask of the histogram and back-projection
   int min_value = 40;
   double min_bin_fraction = 0.25;  // hue bins below this fraction of the peak are dropped
   double min_mass_fraction = 0.3;  // lost below this fraction of the first-frame mass

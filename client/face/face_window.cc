@@ -42,8 +42,8 @@ class FaceSession {
     if (!initialized_) InitSelection(bgr);
     if (click->event >= 0 && !capturing_) ApplyClick(bgr, *click);
     click->event = -1;
-    const auto image_px = markers_.empty() ? std::vector<std::optional<cv::Point2f>>{}
-                                           : tracker_.Track(bgr);
+    const auto image_px =
+        markers_.empty() ? std::vector<std::optional<cv::Point2f>>{} : tracker_.Track(bgr);
     for (size_t m = 0; m < image_px.size(); ++m) {
       if (image_px[m]) markers_[m].first_px = *image_px[m];  // the selection follows the face
     }
@@ -102,8 +102,8 @@ class FaceSession {
         }
       }
       markers_.erase(markers_.begin() + static_cast<long>(nearest));
-    } else if (click.event == cv::EVENT_LBUTTONDOWN && static_cast<int>(markers_.size()) <
-                                                            kMaxFaceMarkers) {
+    } else if (click.event == cv::EVENT_LBUTTONDOWN &&
+               static_cast<int>(markers_.size()) < kMaxFaceMarkers) {
       FaceMarker marker;
       marker.name = markers_.empty() ? "nose" : "marker_" + std::to_string(next_name_);
       ++next_name_;
@@ -131,13 +131,14 @@ class FaceSession {
       cv::putText(view, markers_[m].name, markers_[m].first_px + cv::Point2f(8, -8),
                   cv::FONT_HERSHEY_SIMPLEX, 0.4, colour, 1, cv::LINE_AA);
     }
-    const std::string state = capturing_ ? "CAPTURE " + std::to_string(take_.frame_count())
-                                         : "CALIBRATION";
+    const std::string state =
+        capturing_ ? "CAPTURE " + std::to_string(take_.frame_count()) : "CALIBRATION";
     cv::putText(view, state, {10, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 255, 255}, 2);
     if (help_) {
       int y = 45;
-      for (const char* line : {"1 calibration  2 start capture  3 stop and save", "H help  Esc quit",
-                               "left click: select (first = nose)  right click: remove nearest"}) {
+      for (const char* line :
+           {"1 calibration  2 start capture  3 stop and save", "H help  Esc quit",
+            "left click: select (first = nose)  right click: remove nearest"}) {
         cv::putText(view, line, {10, y}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1);
         y += 18;
       }
@@ -173,9 +174,8 @@ int RunFaceWindow(const FaceWindowOptions& options) {
   cv::Mat bgr;
   double t_s = 0;
   const int wait_ms = options.source.rfind("v4l2:", 0) == 0 ? 1 : 30;
-  for (long frame = 0; (options.frames == 0 || frame < options.frames) &&
-                       (*input)->Read(&bgr, &t_s);
-       ++frame) {
+  for (long frame = 0;
+       (options.frames == 0 || frame < options.frames) && (*input)->Read(&bgr, &t_s); ++frame) {
     *session.saturation() = cv::getTrackbarPos("S min", kTrackbar);
     *session.value() = cv::getTrackbarPos("V min", kTrackbar);
     session.Step(bgr, t_s, &click);

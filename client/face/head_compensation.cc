@@ -40,11 +40,11 @@ std::vector<std::optional<cv::Point2f>> HeadCompensation::Compensate(
   for (size_t m = 0; m < image_px.size(); ++m) {
     if (!image_px[m]) continue;
     const cv::Point2f p = *image_px[m];
-    out[m] = cv::Point2f(
-        static_cast<float>(inverse.at<double>(0, 0) * p.x + inverse.at<double>(0, 1) * p.y +
-                           inverse.at<double>(0, 2)),
-        static_cast<float>(inverse.at<double>(1, 0) * p.x + inverse.at<double>(1, 1) * p.y +
-                           inverse.at<double>(1, 2)));
+    out[m] =
+        cv::Point2f(static_cast<float>(inverse.at<double>(0, 0) * p.x +
+                                       inverse.at<double>(0, 1) * p.y + inverse.at<double>(0, 2)),
+                    static_cast<float>(inverse.at<double>(1, 0) * p.x +
+                                       inverse.at<double>(1, 1) * p.y + inverse.at<double>(1, 2)));
   }
   return out;
 }

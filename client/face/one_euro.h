@@ -7,10 +7,9 @@
 // Threading: one instance per thread. Failure: none (a non-increasing time repeats the last value).
 #pragma once
 
+#include <opencv2/core/types.hpp>
 #include <optional>
 #include <vector>
-
-#include <opencv2/core/types.hpp>
 
 namespace mocap {
 

@@ -40,11 +40,12 @@ TEST(FaceBlender, ImportsAFaceTake) {
   for (int f = 0; f < kFrames; ++f) {
     take.time_s.push_back(f * 0.04);
     const float s = static_cast<float>(std::sin(f * 0.2));
-    take.positions.push_back({cv::Point2f(0, 0), cv::Point2f(2 * s, -120 + 10 * s),
-                              cv::Point2f(-60 + 5 * s, -70)});
+    take.positions.push_back(
+        {cv::Point2f(0, 0), cv::Point2f(2 * s, -120 + 10 * s), cv::Point2f(-60 + 5 * s, -70)});
   }
   take.positions[20][1] = std::nullopt;  // lost: the BVH keeps frame 19's position
-  const fs::path dir = fs::temp_directory_path() / ("mocap_face_blender_" + std::to_string(getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("mocap_face_blender_" + std::to_string(getpid()));
   fs::create_directories(dir);
   StatusOr<std::string> stem = SaveFaceTake(dir.string(), take);
   ASSERT_TRUE(stem.ok()) << stem.error();
@@ -56,7 +57,8 @@ TEST(FaceBlender, ImportsAFaceTake) {
   expected["joints"] = take.marker_names;
   for (int f : {0, 7, 20, kFrames - 1}) {
     for (int m : {1, 2}) {
-      const cv::Point2f p = take.positions[f][m] ? *take.positions[f][m] : *take.positions[f - 1][m];
+      const cv::Point2f p =
+          take.positions[f][m] ? *take.positions[f][m] : *take.positions[f - 1][m];
       // BVH (x, y up, 0) -> Blender's Z up: (x, 0, y).
       expected["positions"].push_back(
           {{"frame", f}, {"joint", take.marker_names[m]}, {"xyz", {p.x, 0.0, p.y}}});
@@ -67,7 +69,8 @@ TEST(FaceBlender, ImportsAFaceTake) {
   std::string output;
   const int status =
       RunCommand("blender -b --factory-startup --python-exit-code 1 --python " MOCAP_SOURCE_DIR
-                 "/tests/interop/blender_bvh.py -- " + *stem + ".bvh " + expected_path,
+                 "/tests/interop/blender_bvh.py -- " +
+                     *stem + ".bvh " + expected_path,
                  &output);
   EXPECT_EQ(status, 0) << output;
   std::istringstream lines(output);

@@ -39,7 +39,8 @@ struct FaceScene {
     const double s = 1 + scale_amplitude * Phase(frame);
     const double a = rotation_amplitude_rad * Phase(frame);
     const double c = std::cos(2 * M_PI * frame / period_frames);
-    const cv::Point2d t(translation_amplitude_px * Phase(frame), 0.5 * translation_amplitude_px * (1 - c));
+    const cv::Point2d t(translation_amplitude_px * Phase(frame),
+                        0.5 * translation_amplitude_px * (1 - c));
     return {width / 2.0 + t.x + s * (std::cos(a) * p.x - std::sin(a) * p.y),
             height / 2.0 + t.y + s * (std::sin(a) * p.x + std::cos(a) * p.y)};
   }

@@ -78,8 +78,8 @@ TEST(HeadCompensation, RemovesAKnownHeadRotationWithinOnePixel) {
   }
   EXPECT_LT(worst_px, 1.0);
   EXPECT_GT(worst_uncompensated_px, 10.0);  // the head motion is really there
-  std::cout << "worst error after head compensation: " << worst_px << " px (without: "
-            << worst_uncompensated_px << " px)\n";
+  std::cout << "worst error after head compensation: " << worst_px
+            << " px (without: " << worst_uncompensated_px << " px)\n";
 }
 
 TEST(HeadCompensation, OffWithFewerThanThreeRigidMarkers) {

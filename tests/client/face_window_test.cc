@@ -82,7 +82,8 @@ TEST(FaceWindow, KeysStartAndStopATakeThenEscapeQuits) {
   }
   Xvfb xvfb;
   if (xvfb.display().empty()) GTEST_SKIP() << "Xvfb did not start";
-  const fs::path dir = fs::temp_directory_path() / ("mocap_face_window_" + std::to_string(getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("mocap_face_window_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "out");
   const testing::FaceScene scene;
@@ -95,10 +96,10 @@ TEST(FaceWindow, KeysStartAndStopATakeThenEscapeQuits) {
   }
   std::ofstream(dir / "markers.yaml") << scene.MarkersYaml();
   const std::string env = "DISPLAY=" + xvfb.display() + " ";
-  const std::string face = env + MOCAP_BIN_DIR "/mocap-face --source video:" +
-                           (dir / "face.avi").string() + " --markers " +
-                           (dir / "markers.yaml").string() + " --out " + (dir / "out").string() +
-                           " > " + (dir / "log.txt").string() + " 2>&1";
+  const std::string face =
+      env + MOCAP_BIN_DIR "/mocap-face --source video:" + (dir / "face.avi").string() +
+      " --markers " + (dir / "markers.yaml").string() + " --out " + (dir / "out").string() + " > " +
+      (dir / "log.txt").string() + " 2>&1";
   int face_status = -1;
   std::thread run([&] { face_status = std::system(face.c_str()); });
   const std::string key = env + "xdotool search --sync --name '^Original$' key --window %1 ";

@@ -89,8 +89,10 @@ struct Fixture {
     o.calibration = RingCamera(i, n);
     return o;
   }
-  MocapServer server;
+  // The collector is declared first so that it outlives the server, whose pipeline thread calls
+  // into it until the server is destroyed.
   Collector collector;
+  MocapServer server;
 };
 
 bool WaitConnected(const ServerLink& link) {

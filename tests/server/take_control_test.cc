@@ -69,8 +69,8 @@ TEST(TakeControl, ControlMessagesStartAndStopATake) {
   options.quiet = true;
   options.sync.mode = SyncMode::kSequence;
   options.recorder = &recorder;
+  std::atomic<int> groups{0};  // before the server: its pipeline thread counts into it until destroyed
   MocapServer server(options);
-  std::atomic<int> groups{0};
   server.SetFrameCallback([&groups](const Frame3D&) { ++groups; });
   ASSERT_TRUE(server.Start().ok());
   auto wait_groups = [&groups](int n) {

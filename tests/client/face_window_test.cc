@@ -106,7 +106,9 @@ TEST(FaceWindow, KeysStartAndStopATakeThenEscapeQuits) {
   EXPECT_EQ(std::system((key + "2").c_str()), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
   EXPECT_EQ(std::system((key + "3").c_str()), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Wait for the take to be written (a loaded machine may take a while) before Esc.
+  for (int i = 0; i < 200 && !fs::exists(dir / "out/take_001.bvh"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   // Not checked: the window may vanish while xdotool still talks to it (BadWindow).
   (void)std::system((key + "Escape 2>/dev/null").c_str());
   run.join();

@@ -1,5 +1,6 @@
 // The mocap-calib executable end to end: sub-commands, --json, bad input (clear error naming
 // the file, non-zero exit, no output file left behind).
+#include "tests/testing/run_command.h"
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -17,21 +18,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int exit_code;
-  std::string output;
-};
+using mocap::testing::CommandResult;
 
 CommandResult Calib(const std::string& args, bool with_stderr = true) {
   const std::string command = std::string(MOCAP_BIN_DIR) + "/mocap-calib " + args +
                               (with_stderr ? " 2>&1" : " 2>/dev/null");
-  std::array<char, 4096> buffer;
-  std::string output;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return {-1, ""};
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+  return mocap::testing::RunCommand(command);
 }
 
 class CalibCli : public ::testing::Test {

@@ -1,5 +1,6 @@
 // mocap-client as a process: its error paths (missing calibration or source: exit 1 naming what
 // is missing; bad flags: exit 2 with one line), before any server is needed.
+#include "tests/testing/run_command.h"
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -12,20 +13,11 @@
 
 namespace {
 
-struct CommandResult {
-  int exit_code;
-  std::string output;
-};
+using mocap::testing::CommandResult;
 
 CommandResult RunClient(const std::string& args) {
   const std::string command = std::string(MOCAP_BIN_DIR) + "/mocap-client " + args + " 2>&1";
-  std::array<char, 4096> buffer;
-  std::string output;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return {-1, ""};
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+  return mocap::testing::RunCommand(command);
 }
 
 int Lines(const std::string& text) { return int(std::count(text.begin(), text.end(), '\n')); }

@@ -1,5 +1,6 @@
 // mocap-face end to end: a synthetic face video (MJPG .avi) through the headless command, the
 // take files it writes (CSV cells, BVH frames and joints), take numbering, errors.
+#include "tests/testing/run_command.h"
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -20,21 +21,12 @@ namespace {
 namespace fs = std::filesystem;
 using testing::FaceScene;
 
-struct CommandRun {
-  int exit_code;
-  std::string output;
-};
+using CommandRun = mocap::testing::CommandResult;
 
 CommandRun RunFace(const std::string& args) {
   const std::string command = "env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(MOCAP_BIN_DIR) +
                               "/mocap-face " + args + " 2>&1";
-  std::array<char, 4096> buffer;
-  std::string output;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return {-1, ""};
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+  return mocap::testing::RunCommand(command);
 }
 
 std::string ReadText(const fs::path& path) {

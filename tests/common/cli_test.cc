@@ -8,39 +8,31 @@
 #include <cstdio>
 #include <string>
 
+#include "tests/testing/run_command.h"
+
 namespace {
 
-struct CommandResult {
-  int exit_code;
-  std::string output;
-};
-
-CommandResult RunCommand(const std::string& command) {
-  std::array<char, 4096> buffer;
-  std::string output;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return {-1, ""};
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using mocap::testing::CommandResult;
+using mocap::testing::RunCommand;
 
 class CommandLine : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(CommandLine, HelpExitsZero) {
-  const CommandResult run = RunCommand(std::string(MOCAP_BIN_DIR) + "/" + GetParam() + " --help");
+  const CommandResult run =
+      RunCommand(std::string(MOCAP_BIN_DIR) + "/" + GetParam() + " --help 2>&1");
   EXPECT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("sage"), std::string::npos) << run.output;
 }
 
 TEST_P(CommandLine, UnknownFlagExitsTwoWithOneLine) {
-  const CommandResult run = RunCommand(std::string(MOCAP_BIN_DIR) + "/" + GetParam() + " --no-such-flag");
+  const CommandResult run =
+      RunCommand(std::string(MOCAP_BIN_DIR) + "/" + GetParam() + " --no-such-flag 2>&1");
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1) << run.output;
 }
 
 INSTANTIATE_TEST_SUITE_P(Executables, CommandLine,
-                         ::testing::Values("mocap-server", "mocap-client", "mocap-calib", "mocap-studio",
-                                           "mocap-face"));
+                         ::testing::Values("mocap-server", "mocap-client", "mocap-calib",
+                                           "mocap-studio", "mocap-face"));
 
 }  // namespace

@@ -12,7 +12,7 @@ namespace {
 constexpr const char* kUsage =
     "Usage: mocap-client --server HOST:PORT --camera-id N --calib CAM.yaml --source URI\n"
     "                    [--name NAME] [--init FILE.yaml | --auto-init] [--gui] [--fps F]\n"
-    "                    [--threshold T] [--token T] [--send-unlabeled]\n"
+    "                    [--threshold T] [--token T] [--tracked-only]\n"
     "Tracks the markers seen by one camera and streams them to mocap-server.\n"
     "Sources: v4l2:/dev/videoN[?width=W&height=H&fps=F], video:FILE, images:PATTERN,\n"
     "         synth:TAKE.c3d|TAKE.trc[?marker_mm=25&noise=0.2&dropout=0.1&seed=1]";
@@ -49,7 +49,8 @@ int RunClientCommand(int argc, char** argv) {
       "fps", po::value<double>()->default_value(0), "pace file/synthetic sources (0: flat out)")(
       "threshold", po::value<int>(), "fixed grey threshold 0..254 (default: automatic)")(
       "token", po::value<std::string>()->default_value(""), "server access token")(
-      "send-unlabeled", po::bool_switch(), "also send blobs no marker claims")(
+      "tracked-only", po::bool_switch(),
+      "send only the tracked markers, not the blobs no marker claims (default: all blobs)")(
       "marker-set-wait", po::value<double>()->default_value(10),
       "seconds to wait for the server's marker set before streaming");
   const auto vm = ParseCommandLineOrExit(argc, argv, 1, "mocap-client", kUsage, options);
@@ -67,7 +68,7 @@ int RunClientCommand(int argc, char** argv) {
   o.gui = vm["gui"].as<bool>();
   o.fps = vm["fps"].as<double>();
   o.token = vm["token"].as<std::string>();
-  o.send_unlabeled = vm["send-unlabeled"].as<bool>();
+  o.send_unlabeled = !vm["tracked-only"].as<bool>();
   o.marker_set_wait_s = vm["marker-set-wait"].as<double>();
   if (vm.count("threshold")) {
     o.threshold = vm["threshold"].as<int>();

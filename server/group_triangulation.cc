@@ -3,6 +3,17 @@
 #include "common/geometry/robust_triangulation.h"
 
 namespace mocap {
+namespace {
+
+// A view is an outlier beyond 1 px: well above centroid noise (0.05 px noise-free, 0.2-0.3 px
+// for a webcam), well below the bias of a merged blob or a neighbour's blob (1-5 px).
+RobustTriangulationOptions ServerTriangulationOptions() {
+  RobustTriangulationOptions options;
+  options.inlier_threshold_px = 1.0;
+  return options;
+}
+
+}  // namespace
 
 Frame3D TriangulateGroup(const Group& group, const std::vector<const Camera*>& cameras_by_slot,
                          int marker_count) {
@@ -35,7 +46,7 @@ Frame3D TriangulateGroup(const Group& group, const std::vector<const Camera*>& c
       marker.camera_slots.clear();
       continue;
     }
-    const auto robust = TriangulateRobust(observations[m]);
+    const auto robust = TriangulateRobust(observations[m], ServerTriangulationOptions());
     if (!robust) {
       marker.camera_slots.clear();
       continue;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/geometry/triangulation.h"
+
 namespace mocap {
 namespace {
 
@@ -15,68 +17,328 @@ struct Candidate {
 }  // namespace
 
 void MarkerLabeller::Relabel(Group* group, const std::vector<const Camera*>& cameras_by_slot,
-                             int marker_count) const {
+                             int marker_count) {
+  if (static_cast<int>(tracks_.size()) < marker_count) tracks_.resize(marker_count);
+  std::vector<ViewLabels> views;
   for (View& view : group->views) {
     const int slot = view.camera_slot;
     if (slot < 0 || slot >= static_cast<int>(cameras_by_slot.size())) continue;
     if (cameras_by_slot[slot] == nullptr) continue;
-    RelabelView(&view, *cameras_by_slot[slot], group->sequence, marker_count);
+    views.push_back(LabelByLiveTracks(&view, *cameras_by_slot[slot], group->sequence, marker_count));
+  }
+  Reacquire(&views, group->sequence, marker_count);
+  for (ViewLabels& v : views) LabelByClient(&v, marker_count);
+  for (ViewLabels& v : views) {
+    for (size_t p = 0; p < v.label.size(); ++p) v.view->frame.points[p].marker_index = v.label[p];
   }
 }
 
-void MarkerLabeller::RelabelView(View* view, const Camera& camera, uint64_t sequence,
-                                 int marker_count) const {
-  std::vector<protocol::Point2D>& points = view->frame.points;
-  const int tracked = std::min(marker_count, static_cast<int>(tracks_.size()));
-  // Predicted pixel of every live track in this camera.
-  std::vector<Eigen::Vector2d> predicted(tracked);
-  std::vector<bool> predicts(tracked, false);
-  for (int m = 0; m < tracked; ++m) {
-    const Track& t = tracks_[m];
-    const int64_t ahead = static_cast<int64_t>(sequence) - static_cast<int64_t>(t.sequence);
-    if (!t.live || ahead < 0 || ahead > options_.max_coast_groups) continue;
-    const auto pixel =
-        camera.ProjectToPixel(t.position_m + static_cast<double>(ahead) * t.velocity_m_per_group);
+bool MarkerLabeller::LooksMerged(const Track& track, float size) const {
+  return track.usual_size > 0 && size > options_.merge_area_ratio * track.usual_size;
+}
+
+void MarkerLabeller::LearnSize(Track& track, float size) {
+  constexpr size_t kSamplesForMedian = 9;
+  if (!(size > 0)) return;
+  if (track.usual_size == 0) {
+    track.size_samples.push_back(size);
+    if (track.size_samples.size() < kSamplesForMedian) return;
+    std::nth_element(track.size_samples.begin(),
+                     track.size_samples.begin() + kSamplesForMedian / 2, track.size_samples.end());
+    track.usual_size = track.size_samples[kSamplesForMedian / 2];
+    track.size_samples.clear();
+    track.size_samples.shrink_to_fit();
+  } else if (size < 1.3f * track.usual_size) {
+    track.usual_size = 0.98f * track.usual_size + 0.02f * size;
+  }
+}
+
+bool MarkerLabeller::IsLive(const Track& track, uint64_t sequence) const {
+  const int64_t ahead = static_cast<int64_t>(sequence) - static_cast<int64_t>(track.sequence);
+  return track.live && ahead >= 0 && ahead <= options_.max_coast_groups;
+}
+
+Eigen::Vector3d MarkerLabeller::Predict(const Track& track, uint64_t sequence) const {
+  const int64_t ahead = static_cast<int64_t>(sequence) - static_cast<int64_t>(track.sequence);
+  return track.position_m + static_cast<double>(ahead) * track.velocity_m_per_group;
+}
+
+MarkerLabeller::ViewLabels MarkerLabeller::LabelByLiveTracks(View* view, const Camera& camera,
+                                                             uint64_t sequence, int marker_count) {
+  const std::vector<protocol::Point2D>& points = view->frame.points;
+  ViewLabels out{view, &camera, {}, std::vector<bool>(points.size(), false),
+                 std::vector<bool>(marker_count, false)};
+  out.label.assign(points.size(), protocol::kUnlabeled);
+  // Predicted pixel (and depth) of every live track in this camera.
+  std::vector<Eigen::Vector2d> predicted(marker_count);
+  std::vector<bool> predicts(marker_count, false);
+  std::vector<double> depth_m(marker_count, 0);
+  for (int m = 0; m < marker_count; ++m) {
+    if (!IsLive(tracks_[m], sequence)) continue;
+    const Eigen::Vector3d position_m = Predict(tracks_[m], sequence);
+    const auto pixel = camera.ProjectToPixel(position_m);
     if (!pixel) continue;
     predicted[m] = *pixel;
+    depth_m[m] = camera.PointInCam(position_m).z();
     predicts[m] = true;
   }
-  // Candidates within the gate; a point two predictions reach almost equally is ambiguous.
+  // Candidates within the gate. A merged blob: the nearest point of two predictions, within the
+  // blob's radius (+ margin) of both.
   std::vector<Candidate> candidates;
-  std::vector<bool> ambiguous(points.size(), false);
+  std::vector<int> nearest_point(marker_count, -1);
+  std::vector<double> nearest_px(marker_count, INFINITY);
   for (size_t p = 0; p < points.size(); ++p) {
     const Eigen::Vector2d at(points[p].x, points[p].y);
-    double nearest = INFINITY, second = INFINITY;
-    for (int m = 0; m < tracked; ++m) {
+    for (int m = 0; m < marker_count; ++m) {
       if (!predicts[m]) continue;
       const double d = (predicted[m] - at).norm();
-      if (d < nearest) second = nearest, nearest = d;
-      else if (d < second) second = d;
+      if (d < nearest_px[m]) nearest_px[m] = d, nearest_point[m] = static_cast<int>(p);
       if (d <= options_.gate_px) candidates.push_back({d, m, static_cast<int>(p)});
     }
-    ambiguous[p] = second <= nearest + options_.ambiguity_margin_px && second <= options_.gate_px;
   }
+  std::vector<int> on_blob(points.size(), 0);
+  for (int m = 0; m < marker_count; ++m) {
+    const int p = nearest_point[m];
+    if (p < 0) continue;
+    const double merge_radius =
+        std::sqrt(std::max(0.0f, points[p].area_px) / M_PI) + options_.merge_margin_px;
+    on_blob[p] += nearest_px[m] <= merge_radius;
+  }
+  std::vector<bool> merged(points.size(), false);
+  for (size_t p = 0; p < points.size(); ++p) merged[p] = on_blob[p] >= 2;
   std::sort(candidates.begin(), candidates.end(),
             [](const Candidate& a, const Candidate& b) { return a.distance_px < b.distance_px; });
-  std::vector<int> label_of_point(points.size(), protocol::kUnlabeled);
-  std::vector<bool> marker_taken(marker_count, false), point_taken(points.size(), false);
+  const double focal_px = camera.intrinsics.fx;
   for (const Candidate& c : candidates) {
-    if (marker_taken[c.marker] || point_taken[c.point]) continue;
-    point_taken[c.point] = true;  // claimed: by this marker, or by nobody if ambiguous
-    if (ambiguous[c.point]) continue;
-    marker_taken[c.marker] = true;
-    label_of_point[c.point] = c.marker;
+    if (out.marker_taken[c.marker] || out.point_taken[c.point]) continue;
+    out.point_taken[c.point] = true;    // claimed: by this marker, or by nobody if merged
+    out.marker_taken[c.marker] = true;  // a merged blob hides the marker in this camera
+    const double scale = depth_m[c.marker] / focal_px;
+    const float size = static_cast<float>(points[c.point].area_px * scale * scale);
+    if (merged[c.point] || LooksMerged(tracks_[c.marker], size)) continue;
+    out.label[c.point] = c.marker;
+    LearnSize(tracks_[c.marker], size);
   }
-  // Markers without a live track keep the client's label on unclaimed points.
+  return out;
+}
+
+void MarkerLabeller::Reacquire(std::vector<ViewLabels>* views, uint64_t sequence,
+                               int marker_count) {
+  std::vector<int> lost;
+  std::vector<std::optional<Eigen::Vector3d>> live_positions(marker_count);
+  for (int m = 0; m < marker_count; ++m) {
+    if (IsLive(tracks_[m], sequence)) live_positions[m] = Predict(tracks_[m], sequence);
+    else if (tracks_[m].ever_measured) lost.push_back(m);
+  }
+  // Every lost marker's best hypothesis on the unclaimed points; the most confirmed and then
+  // the best fitting (distance relative to how far it may have gone) is accepted first, its
+  // points removed, and the others are searched again, until none is left.
+  std::vector<bool> done(marker_count, false);
+  while (true) {
+    int best_marker = -1;
+    Reacquisition best;
+    for (int m : lost) {
+      if (done[m]) continue;
+      auto r = BestReacquisition(*views, tracks_[m], sequence, live_positions);
+      if (!r) {
+        done[m] = true;  // nothing now; taking points away will not make one appear
+        continue;
+      }
+      if (best_marker < 0 || r->Better(best)) best = std::move(*r), best_marker = m;
+    }
+    if (best_marker < 0) break;
+    for (const auto& [v, p] : best.points) {
+      ViewLabels& view = (*views)[v];
+      view.label[p] = best_marker;
+      view.point_taken[p] = true;
+      view.marker_taken[best_marker] = true;
+    }
+    live_positions[best_marker] = best.position_m;
+    done[best_marker] = true;
+  }
+}
+
+bool MarkerLabeller::Reacquisition::Better(const Reacquisition& other) const {
+  // Nearest to where the marker should be first: two lost neighbours then each take their own
+  // blob (a greedy approximation of the assignment with the smallest total distance).
+  constexpr double kSameFit = 0.05;
+  if (std::abs(fit - other.fit) > kSameFit) return fit < other.fit;
+  if (points.size() != other.points.size()) return points.size() > other.points.size();
+  return fit < other.fit;
+}
+
+std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
+    const std::vector<ViewLabels>& views, const Track& track, uint64_t sequence,
+    const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const {
+  // Where the marker can be: near the segment from its last position to where its last velocity
+  // would have carried it (it kept moving, or it stopped), within a radius growing with time.
+  const double since = static_cast<double>(sequence - track.sequence);
+  const double radius_m =
+      std::min(options_.reacquire_radius_m + options_.reacquire_growth_m_per_group * since,
+               options_.max_reacquire_radius_m);
+  const Eigen::Vector3d from_m = track.position_m;
+  const Eigen::Vector3d to_m =
+      track.position_m + std::min(since, static_cast<double>(options_.max_extrapolation_groups)) *
+                             track.velocity_m_per_group;
+  auto distance_to_path = [&](const Eigen::Vector3d& x) {
+    const Eigen::Vector3d d = to_m - from_m;
+    const double s = d.squaredNorm() > 0 ? std::clamp((x - from_m).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+    return (x - (from_m + s * d)).norm();
+  };
+  // Unclaimed points of each camera that could be this marker.
+  std::vector<std::vector<int>> near(views.size());
+  int cameras_with_points = 0;
+  for (size_t v = 0; v < views.size(); ++v) {
+    const ViewLabels& view = views[v];
+    if (view.marker_taken[&track - tracks_.data()]) continue;
+    const auto a = view.camera->ProjectToPixel(from_m);
+    const auto b = view.camera->ProjectToPixel(to_m);
+    if (!a || !b) continue;
+    const double depth = view.camera->PointInCam(from_m).z();
+    const double radius_px = radius_m * view.camera->intrinsics.fx / depth + options_.gate_px;
+    const Eigen::Vector2d ab = *b - *a;
+    const auto& points = view.view->frame.points;
+    for (size_t p = 0; p < points.size(); ++p) {
+      if (view.point_taken[p]) continue;
+      const Eigen::Vector2d at(points[p].x, points[p].y);
+      const double s = ab.squaredNorm() > 0 ? std::clamp((at - *a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+      if ((at - (*a + s * ab)).norm() <= radius_px) near[v].push_back(static_cast<int>(p));
+    }
+    cameras_with_points += !near[v].empty();
+  }
+  if (cameras_with_points < 2) return std::nullopt;
+
+  auto pixel_of = [&](size_t v, int p) {
+    const auto& point = views[v].view->frame.points[p];
+    return Eigen::Vector2d(point.x, point.y);
+  };
+  std::optional<Reacquisition> best;
+  for (size_t a = 0; a < views.size(); ++a) {
+    for (size_t b = a + 1; b < views.size(); ++b) {
+      for (int pa : near[a]) {
+        for (int pb : near[b]) {
+          const auto pair = TriangulateDlt({{views[a].camera, pixel_of(a, pa)},
+                                            {views[b].camera, pixel_of(b, pb)}});
+          if (!pair || pair->rms_reprojection_error_px > options_.reacquire_inlier_px) continue;
+          const Eigen::Vector3d& x = pair->point_in_world;
+          const double distance = distance_to_path(x);
+          if (distance > radius_m) continue;
+          const auto rigid_support = RigidSupport(track, x, live_positions);
+          if (!rigid_support) continue;
+          // Support: the nearest unclaimed point of every other camera within the inlier bound.
+          Reacquisition r{{{a, pa}, {b, pb}}, x, distance / radius_m, *rigid_support};
+          for (size_t v = 0; v < views.size(); ++v) {
+            if (v == a || v == b) continue;
+            const auto projected = views[v].camera->ProjectToPixel(x);
+            if (!projected) continue;
+            int nearest = -1;
+            double nearest_px = options_.reacquire_inlier_px;
+            for (int p : near[v]) {
+              const double d = (pixel_of(v, p) - *projected).norm();
+              if (d <= nearest_px) nearest_px = d, nearest = p;
+            }
+            if (nearest >= 0) r.points.push_back({v, nearest});
+          }
+          if (r.points.size() < 3 && r.rigid_support < options_.min_rigid_support_two_views) continue;
+          if (!best || r.Better(*best)) best = std::move(r);
+        }
+      }
+    }
+  }
+  return best;
+}
+
+std::optional<bool> MarkerLabeller::PairFits(size_t m, size_t n, double distance_m) const {
+  if (m >= pair_stride_ || n >= pair_stride_) return std::nullopt;
+  const PairDistance& pair = pair_distances_[PairIndex(m, n)];
+  double tolerance_m = options_.rigid_tolerance_m;
+  if (pair.bone && pair.frames >= options_.bone_min_frames &&
+      pair.deviation_m <= options_.bone_max_deviation_m) {
+    tolerance_m = options_.bone_tolerance_m;
+  } else if (pair.frames < options_.rigid_min_frames ||
+             pair.deviation_m > options_.rigid_max_deviation_m) {
+    return std::nullopt;  // not known to move together
+  }
+  return std::abs(distance_m - pair.mean_m) <= tolerance_m + 2 * pair.deviation_m;
+}
+
+std::optional<int> MarkerLabeller::RigidSupport(
+    const Track& track, const Eigen::Vector3d& x,
+    const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const {
+  for (const auto& live : live_positions) {  // on a live marker: its leftover blobs
+    if (live && (x - *live).norm() < options_.min_marker_separation_m) return std::nullopt;
+  }
+  // At the distance it always had from the live markers it moves rigidly with (its limb).
+  const size_t m = static_cast<size_t>(&track - tracks_.data());
+  int support = 0;
+  for (size_t n = 0; n < live_positions.size(); ++n) {
+    if (n == m || !live_positions[n]) continue;
+    const auto fits = PairFits(m, n, (x - *live_positions[n]).norm());
+    if (!fits) continue;
+    if (!*fits) return std::nullopt;
+    ++support;
+  }
+  return support;
+}
+
+void MarkerLabeller::LabelByClient(ViewLabels* view, int marker_count) {
+  // Markers never measured yet keep the client's label (the user's or the truth's
+  // initialization) on points nothing else claimed.
+  const auto& points = view->view->frame.points;
   for (size_t p = 0; p < points.size(); ++p) {
     const int client_label = points[p].marker_index;
-    if (point_taken[p] || client_label < 0 || client_label >= marker_count) continue;
-    const bool has_track = client_label < tracked && predicts[client_label];
-    if (has_track || marker_taken[client_label]) continue;
-    marker_taken[client_label] = true;
-    label_of_point[p] = client_label;
+    if (view->point_taken[p] || client_label < 0 || client_label >= marker_count) continue;
+    if (tracks_[client_label].ever_measured || view->marker_taken[client_label]) continue;
+    view->marker_taken[client_label] = true;
+    view->label[p] = client_label;
   }
-  for (size_t p = 0; p < points.size(); ++p) points[p].marker_index = label_of_point[p];
+}
+
+int MarkerLabeller::RigidViolations(const Frame3D& frame, size_t m, int* checked) const {
+  int violations = 0;
+  *checked = 0;
+  const Eigen::Vector3d& x = *frame.markers[m].position_m;
+  for (size_t n = 0; n < frame.markers.size(); ++n) {
+    if (n == m || !frame.markers[n].position_m) continue;
+    const auto fits = PairFits(m, n, (x - *frame.markers[n].position_m).norm());
+    if (!fits) continue;
+    ++*checked;
+    violations += !*fits;
+  }
+  return violations;
+}
+
+int MarkerLabeller::Validate(Frame3D* frame) const {
+  int rejected = 0;
+  auto reject = [&](size_t m) {
+    frame->markers[m].position_m.reset();
+    frame->markers[m].camera_slots.clear();
+    ++rejected;
+  };
+  // A live track cannot jump: beyond the jump bound from its prediction it took other blobs.
+  for (size_t m = 0; m < frame->markers.size() && m < tracks_.size(); ++m) {
+    if (!frame->markers[m].position_m || !IsLive(tracks_[m], frame->sequence)) continue;
+    const double since = static_cast<double>(frame->sequence - tracks_[m].sequence);
+    const double bound = options_.max_jump_m + options_.reacquire_growth_m_per_group * (since - 1);
+    if ((*frame->markers[m].position_m - Predict(tracks_[m], frame->sequence)).norm() > bound)
+      reject(m);
+  }
+  // Rigid partners: the marker that breaks most of its distances (and more than half) goes
+  // first, then the others are checked again without it.
+  if (pair_stride_ < frame->markers.size()) return rejected;
+  while (true) {
+    int worst = -1, worst_violations = 0;
+    for (size_t m = 0; m < frame->markers.size(); ++m) {
+      if (!frame->markers[m].position_m) continue;
+      int checked = 0;
+      const int violations = RigidViolations(*frame, m, &checked);
+      if (violations > 0 && 2 * violations > checked && violations > worst_violations)
+        worst = static_cast<int>(m), worst_violations = violations;
+    }
+    if (worst < 0) break;
+    reject(worst);
+  }
+  return rejected;
 }
 
 void MarkerLabeller::Update(const Frame3D& frame) {
@@ -89,18 +351,68 @@ void MarkerLabeller::Update(const Frame3D& frame) {
       if (t.live && since > options_.max_coast_groups) t.live = false;
       continue;
     }
-    // A track starts only from a point that 3+ cameras agree on: two views alone can agree on a
-    // wrong pair of blobs (near the epipolar line), and a wrong track would perpetuate itself.
     if (!t.live && static_cast<int>(marker.camera_slots.size()) < options_.min_views_to_start)
       continue;
     const int64_t gap = static_cast<int64_t>(frame.sequence) - static_cast<int64_t>(t.sequence);
-    if (t.live && gap > 0 && gap <= options_.max_coast_groups)
-      t.velocity_m_per_group = (*marker.position_m - t.position_m) / static_cast<double>(gap);
-    else
+    if (t.live && gap > 0 && gap <= options_.max_coast_groups) {
+      const Eigen::Vector3d measured = (*marker.position_m - t.position_m) / static_cast<double>(gap);
+      t.velocity_m_per_group = options_.velocity_smoothing * measured +
+                               (1 - options_.velocity_smoothing) * t.velocity_m_per_group;
+    } else
       t.velocity_m_per_group.setZero();
     t.position_m = *marker.position_m;
     t.sequence = frame.sequence;
     t.live = true;
+    t.ever_measured = true;
+  }
+  UpdatePairDistances(frame);
+}
+
+size_t MarkerLabeller::PairIndex(size_t a, size_t b) const {
+  return a * pair_stride_ + b;
+}
+
+void MarkerLabeller::SetBones(const std::vector<Bone>& bones) {
+  bones_ = bones;
+  MarkBones();
+}
+
+void MarkerLabeller::MarkBones() {
+  for (const Bone& b : bones_) {
+    const size_t from = static_cast<size_t>(b.from), to = static_cast<size_t>(b.to);
+    if (from >= pair_stride_ || to >= pair_stride_) continue;
+    pair_distances_[PairIndex(from, to)].bone = true;
+    pair_distances_[PairIndex(to, from)].bone = true;
+  }
+}
+
+void MarkerLabeller::UpdatePairDistances(const Frame3D& frame) {
+  const size_t count = frame.markers.size();
+  if (pair_stride_ < count) {
+    pair_stride_ = count;
+    pair_distances_.assign(count * count, PairDistance{});  // a bigger set: start again
+    MarkBones();
+  }
+  std::vector<int> measured;
+  for (size_t m = 0; m < count; ++m) {
+    if (frame.markers[m].position_m && tracks_[m].sequence == frame.sequence)
+      measured.push_back(static_cast<int>(m));
+  }
+  for (size_t i = 0; i < measured.size(); ++i) {
+    for (size_t j = i + 1; j < measured.size(); ++j) {
+      const size_t a = measured[i], b = measured[j];
+      const float d = static_cast<float>(
+          (*frame.markers[a].position_m - *frame.markers[b].position_m).norm());
+      for (PairDistance* p : {&pair_distances_[PairIndex(a, b)], &pair_distances_[PairIndex(b, a)]}) {
+        ++p->frames;
+        // Running mean and mean absolute deviation: a plain average at first, then exponential
+        // (a few wrong measurements fade instead of widening it for good).
+        const float weight = std::max(1.0f / static_cast<float>(p->frames), 0.02f);
+        if (p->frames == 1) p->mean_m = d;
+        p->deviation_m += weight * (std::abs(d - p->mean_m) - p->deviation_m);
+        p->mean_m += weight * (d - p->mean_m);
+      }
+    }
   }
 }
 

@@ -5,8 +5,14 @@
 // Per group, for every marker with a live 3D track (measured within `max_coast_groups`), its
 // constant-velocity prediction is projected into each camera; each camera's points (labelled
 // or not) are then assigned to the predicted markers by ascending pixel distance within
-// `gate_px`, one point per marker and one marker per point. A point that two predictions reach
-// almost equally (a merged blob) is given to neither. Markers without a live track keep the
+// `gate_px`, one point per marker and one marker per point. A merged blob (two markers whose
+// images touch) has a centroid between them, off by up to a marker radius: it is given to
+// neither marker when two predictions fall within the blob's radius (+ `merge_margin_px`) of
+// it, or when its area exceeds `merge_area_ratio` times the area the marker should have at its
+// predicted depth in that camera. That expected area comes from the marker's physical size,
+// learnt from the blobs it was given (area x (depth / focal length)^2 is the same in every
+// camera for a sphere: the median of its first samples, then a slow average of the clean ones).
+// A camera with a merged blob simply does not see the marker this frame. Markers without a live track keep the
 // client's labels (as initialized by the user or the synthetic truth) on the points no track
 // claimed. After triangulation, Update() feeds the results back into the tracks.
 //
@@ -17,19 +23,52 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "common/camera/camera.h"
+#include "common/markers/marker_set.h"
 #include "server/frame3d.h"
 #include "server/frame_synchronizer.h"
 
 namespace mocap {
 
 struct MarkerLabellerOptions {
-  double gate_px = 4.0;          // a point farther than this from a prediction is not that marker
-  double ambiguity_margin_px = 1.0;  // second-nearest prediction within nearest + this: ambiguous
+  // A point farther than this from a prediction is not that marker. Constant velocity at 120 Hz
+  // predicts a walking actor's markers within ~0.2 px here; 2.5 px leaves room for 0.2 px noise
+  // on the velocity, a sprinting foot and 30 Hz cameras, and keeps neighbours 3 px away out.
+  double gate_px = 2.5;
+  double merge_margin_px = 1.0;   // two predictions within blob radius + this: a merged blob
+  double merge_area_ratio = 1.5;  // blob area / usual area above this: a merged blob
   int max_coast_groups = 5;      // a track predicts this many groups past its last measurement
   int min_views_to_start = 2;    // inlier views needed to start a track
+  // Re-acquisition of a lost marker: unclaimed points of two cameras that triangulate within
+  // reacquire_inlier_px, within a radius of its last position growing with the time lost, not on
+  // a live marker; the pair that the most other cameras confirm (then the nearest) wins.
+  double reacquire_radius_m = 0.03;
+  double reacquire_growth_m_per_group = 0.04;  // 4.8 m/s at 120 Hz: a foot in swing
+  double max_reacquire_radius_m = 0.6;
+  int max_extrapolation_groups = 30;  // the last velocity carries it this far at most
+  double reacquire_inlier_px = 1.0;
+  double min_marker_separation_m = 0.012;  // closer to a live marker than this: that marker
+  // ... and, from every live marker it has so far moved rigidly with (the mean absolute deviation
+  // of the distance between the two at most rigid_max_deviation_m over at least rigid_min_frames
+  // groups: the same limb), at that mean distance +- (rigid_tolerance_m + 2 deviations). Two
+  // cameras alone can agree on a wrong pair of blobs (along the epipolar line): they
+  // re-acquire a marker only when min_rigid_support_two_views such partners confirm it (one
+  // distance alone only puts it on a sphere).
+  int rigid_min_frames = 30;
+  double rigid_max_deviation_m = 0.008;
+  int min_rigid_support_two_views = 2;
+  double rigid_tolerance_m = 0.012;
+  // The marker set's bones count from the first groups on, with a wider tolerance (a bone
+  // between joint markers stretches a little as the joint turns).
+  int bone_min_frames = 3;
+  double max_jump_m = 0.03;          // measured vs predicted, one group on (Validate)
+  double velocity_smoothing = 0.7;   // weight of the newest velocity measurement
+  double bone_tolerance_m = 0.015;
+  double bone_max_deviation_m = 0.01;  // a bone that varies more is not used
 };
 
 class MarkerLabeller {
@@ -37,22 +76,75 @@ class MarkerLabeller {
   explicit MarkerLabeller(MarkerLabellerOptions options = {}) : options_(options) {}
 
   // Rewrites the marker_index of every point of `group` (see the header comment).
-  void Relabel(Group* group, const std::vector<const Camera*>& cameras_by_slot,
-               int marker_count) const;
+  // Learns each marker's usual blob area per camera from the points it is given.
+  void Relabel(Group* group, const std::vector<const Camera*>& cameras_by_slot, int marker_count);
+  // The marker set's bones (marker index pairs): rigid-ish pairs known before any group.
+  void SetBones(const std::vector<Bone>& bones);
+  // Drops (makes missing) the triangulated markers that cannot be right: a live track's marker
+  // far from its prediction, or a marker at the wrong distance from the markers it moves
+  // rigidly with. Returns how many were dropped. Call between triangulation and Update().
+  int Validate(Frame3D* frame) const;
   // Takes the group's triangulated markers as the tracks' new measurements.
   void Update(const Frame3D& frame);
 
  private:
+  struct PairDistance {  // between two markers, over the groups where both were measured
+    int frames = 0;
+    float mean_m = 0, deviation_m = 0;
+    bool bone = false;  // a bone of the marker set
+  };
   struct Track {
     bool live = false;
+    bool ever_measured = false;
     Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
     Eigen::Vector3d velocity_m_per_group = Eigen::Vector3d::Zero();
     uint64_t sequence = 0;  // of the last measurement
+    // Blob area scaled to 1 m depth and unit focal length (m^2): the marker's apparent size.
+    std::vector<float> size_samples;  // the first ones, until the median is taken
+    float usual_size = 0;             // 0: not known yet
   };
-  void RelabelView(View* view, const Camera& camera, uint64_t sequence, int marker_count) const;
+  // One camera's labelling in progress.
+  struct ViewLabels {
+    View* view;
+    const Camera* camera;
+    std::vector<int> label;          // per point
+    std::vector<bool> point_taken;   // per point: labelled, or a merged blob
+    std::vector<bool> marker_taken;  // per marker: has its point (or is hidden) in this camera
+  };
+  bool IsLive(const Track& track, uint64_t sequence) const;
+  Eigen::Vector3d Predict(const Track& track, uint64_t sequence) const;
+  ViewLabels LabelByLiveTracks(View* view, const Camera& camera, uint64_t sequence,
+                               int marker_count);
+  struct Reacquisition {
+    std::vector<std::pair<size_t, int>> points;  // (index into the views, point)
+    Eigen::Vector3d position_m;
+    double fit = 0;  // distance from where the marker could be / the search radius
+    int rigid_support = 0;  // live rigid partners at the right distance
+    bool Better(const Reacquisition& other) const;
+  };
+  void Reacquire(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
+  std::optional<Reacquisition> BestReacquisition(
+      const std::vector<ViewLabels>& views, const Track& track, uint64_t sequence,
+      const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
+  // nullopt: (m, n) not known to move rigidly; else whether `distance_m` fits their distance.
+  std::optional<bool> PairFits(size_t m, size_t n, double distance_m) const;
+  // nullopt: x is on a live marker or breaks a rigid distance; else how many rigid partners
+  // confirm it.
+  std::optional<int> RigidSupport(const Track& track, const Eigen::Vector3d& x,
+                                  const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
+  size_t PairIndex(size_t a, size_t b) const;
+  void UpdatePairDistances(const Frame3D& frame);
+  void MarkBones();
+  int RigidViolations(const Frame3D& frame, size_t m, int* checked) const;
+  void LabelByClient(ViewLabels* view, int marker_count);
+  bool LooksMerged(const Track& track, float size) const;
+  void LearnSize(Track& track, float size);
 
   MarkerLabellerOptions options_;
   std::vector<Track> tracks_;
+  size_t pair_stride_ = 0;                   // markers the pair table was made for
+  std::vector<PairDistance> pair_distances_;  // pair_stride_ x pair_stride_
+  std::vector<Bone> bones_;
 };
 
 }  // namespace mocap

@@ -104,6 +104,7 @@ void Pipeline::Handle(Event& event) {
     stats_.OnCameraLeft(left->slot);
   } else if (auto* set = std::get_if<MarkerSetDefined>(&event)) {
     marker_set_ = std::move(set->marker_set);
+    labeller_.SetBones(marker_set_->bones);
     if (options_.recorder) options_.recorder->OnMarkerSet(*marker_set_);
   } else if (auto* frame = std::get_if<FrameArrived>(&event)) {
     View view;
@@ -122,6 +123,7 @@ void Pipeline::Process(const Group& group) {
   Group labelled = group;
   labeller_.Relabel(&labelled, camera_ptrs_, marker_count);
   Frame3D frame = TriangulateGroup(labelled, camera_ptrs_, marker_count);
+  labeller_.Validate(&frame);
   labeller_.Update(frame);
   frame.available_t_ns = SteadyNowNs();
   auto shared = std::make_shared<const Frame3D>(std::move(frame));

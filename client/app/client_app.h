@@ -37,7 +37,9 @@ struct ClientOptions {
   std::string init_path;  // --init
   bool auto_init = false;
   bool gui = false;
-  bool send_unlabeled = false;
+  // Also send the blobs no marker claims (unlabelled), so that the server can label them by its
+  // 3D tracks and re-acquire lost markers; off (--tracked-only): only the tracked markers.
+  bool send_unlabeled = true;
   double fps = 0;      // pacing of file and synthetic sources; 0: as fast as possible
   int threshold = -1;  // -1: automatic
   std::string token;

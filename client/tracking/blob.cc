@@ -144,6 +144,7 @@ class RunFill {
     blob.mass = mass_;
     blob.centroid_px =
         Eigen::Vector2d(static_cast<double>(mass_x_) / mass_, static_cast<double>(mass_y_) / mass_);
+    RefineCentroid(&blob);
     blob.min_x = min_x_;
     blob.max_x = max_x_;
     blob.min_y = min_y_;
@@ -151,6 +152,39 @@ class RunFill {
     blob.touches_border =
         min_x_ == 0 || min_y_ == 0 || max_x_ == grey_.cols - 1 || max_y_ == grey_.rows - 1;
     return blob;
+  }
+
+  // The centroid again over the blob and its 1-pixel ring, weighted by grey minus the ring's
+  // darkest level: the dim edge pixels below the threshold carry the sub-pixel position of a
+  // small marker too (a 2-pixel disc has half its light there). Ring pixels above the threshold
+  // belong to another blob and are left out. Only for small blobs (markers, not lamps).
+  void RefineCentroid(Blob* blob) const {
+    constexpr int64_t kMaxRefinedArea = 400;
+    if (area_ > kMaxRefinedArea) return;
+    const int x0 = std::max(min_x_ - 1, 0), x1 = std::min(max_x_ + 1, grey_.cols - 1);
+    const int y0 = std::max(min_y_ - 1, 0), y1 = std::min(max_y_ + 1, grey_.rows - 1);
+    auto in_blob = [&](int x, int y) { return visits_->Row(y)[x] == stamp_; };
+    int background = threshold_;
+    for (int y = y0; y <= y1; ++y) {
+      const uint8_t* row = Row(y);
+      for (int x = x0; x <= x1; ++x)
+        if (row[x] <= threshold_ && !in_blob(x, y)) background = std::min<int>(background, row[x]);
+    }
+    int64_t mass = 0, mass_x = 0, mass_y = 0;
+    for (int y = y0; y <= y1; ++y) {
+      const uint8_t* row = Row(y);
+      for (int x = x0; x <= x1; ++x) {
+        if (row[x] > threshold_ && !in_blob(x, y)) continue;
+        const int w = std::max(0, row[x] - background);
+        mass += w;
+        mass_x += static_cast<int64_t>(w) * x;
+        mass_y += static_cast<int64_t>(w) * y;
+      }
+    }
+    if (mass > 0) {
+      blob->centroid_px = Eigen::Vector2d(static_cast<double>(mass_x) / mass,
+                                          static_cast<double>(mass_y) / mass);
+    }
   }
 
   const cv::Mat& grey_;

@@ -4,8 +4,10 @@
 //
 // Units and frames: pixels as in common/camera/camera.h (origin at the centre of the top-left
 // pixel, x right, y down). Images are 8-bit grey (CV_8UC1); a pixel is foreground when its grey
-// level is strictly greater than the threshold. The weighted centroid uses weights
-// (grey - threshold) of the foreground pixels, computed on the grey image (no binary image).
+// level is strictly greater than the threshold. The centroid of a small blob (up to 400 px) is
+// weighted by grey minus the local background (the darkest pixel of its 1-pixel ring) over the
+// blob and the ring's pixels below the threshold, so that the dim anti-aliased edge counts; a
+// bigger blob's by (grey - threshold) of its pixels. All on the grey image (no binary image).
 // Connectivity: 8-connected.
 //
 // Threading: VisitMap and BlobScratch are bound to one thread; the free functions are reentrant.
@@ -21,7 +23,7 @@
 namespace mocap {
 
 struct Blob {
-  Eigen::Vector2d centroid_px{0, 0};               // intensity-weighted, weights grey - threshold
+  Eigen::Vector2d centroid_px{0, 0};               // intensity-weighted (see above)
   int area_px = 0;                                 // number of foreground pixels
   int64_t mass = 0;                                // sum of (grey - threshold)
   int min_x = 0, min_y = 0, max_x = 0, max_y = 0;  // bounding box, inclusive

@@ -56,7 +56,10 @@ class Retriangulator : public take::JournalVisitor {
       out_->recalibrated.push_back(c.name);
     }
   }
-  void OnMarkerSet(const MarkerSet& set) override { marker_set_ = set; }
+  void OnMarkerSet(const MarkerSet& set) override {
+    marker_set_ = set;
+    labeller_.SetBones(set.bones);
+  }
   void OnGroup(const Group& group, const take::GroupEnd& end) override {
     int count = marker_set_ ? marker_set_->size() : 0;
     if (!marker_set_) {
@@ -69,7 +72,8 @@ class Retriangulator : public take::JournalVisitor {
     // triangulation (the journal keeps the clients' raw labels).
     Group labelled = group;
     labeller_.Relabel(&labelled, pointers_, count);
-    const Frame3D frame = TriangulateGroup(labelled, pointers_, count);
+    Frame3D frame = TriangulateGroup(labelled, pointers_, count);
+    labeller_.Validate(&frame);
     labeller_.Update(frame);
     TakeFrame row{frame.sequence, frame.t_ns, {}};
     row.positions_m.assign(frame.markers.size(), MarkerTake::Missing());

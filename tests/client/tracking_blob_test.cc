@@ -38,8 +38,10 @@ TEST(FloodFillBlob, CountsEightConnectedPixelsAndWeightedCentroid) {
   const Blob blob = FloodFillBlob(grey, 10, 5, 5, &visits, &scratch);
   EXPECT_EQ(blob.area_px, 2);
   EXPECT_EQ(blob.mass, 130);
-  EXPECT_NEAR(blob.centroid_px.x(), (5 * 100 + 6 * 30) / 130.0, 1e-12);
-  EXPECT_NEAR(blob.centroid_px.y(), (5 * 100 + 6 * 30) / 130.0, 1e-12);
+  // Small blob: weights are grey minus the ring's darkest level (0) over the blob and its ring;
+  // (7, 4) is above the threshold but another blob's, so it is left out.
+  EXPECT_NEAR(blob.centroid_px.x(), (5 * 110 + 6 * 40) / 150.0, 1e-12);
+  EXPECT_NEAR(blob.centroid_px.y(), (5 * 110 + 6 * 40) / 150.0, 1e-12);
   EXPECT_TRUE(visits.Visited(6, 6));
   EXPECT_FALSE(visits.Visited(4, 7));
   EXPECT_FALSE(blob.touches_border);
@@ -65,28 +67,54 @@ TEST(FloodFillBlob, FillsConcaveShapes) {
   EXPECT_EQ(visits.NumBlobs(), 2);
 }
 
-// Random binary-ish images: every blob's area and weighted centroid equal OpenCV's 8-connected
-// components computed independently.
+// The centroid as blob.h defines it, computed independently from OpenCV's component labels.
+Eigen::Vector2d ExpectedCentroid(const cv::Mat& grey, const cv::Mat& labels, int label,
+                                 uint8_t threshold) {
+  cv::Mat mine = labels == label;
+  std::vector<cv::Point> pixels;
+  cv::findNonZero(mine, pixels);
+  const cv::Rect box = cv::boundingRect(pixels);
+  double mass = 0, mass_x = 0, mass_y = 0;
+  if (cv::countNonZero(mine) > 400) {  // big blob: (grey - threshold) of its pixels
+    for (int y = box.y; y < box.y + box.height; ++y)
+      for (int x = box.x; x < box.x + box.width; ++x)
+        if (labels.at<int>(y, x) == label) {
+          const int w = grey.at<uint8_t>(y, x) - threshold;
+          mass += w, mass_x += w * x, mass_y += w * y;
+        }
+    return {mass_x / mass, mass_y / mass};
+  }
+  const cv::Rect ring =
+      cv::Rect(box.x - 1, box.y - 1, box.width + 2, box.height + 2) & cv::Rect(0, 0, grey.cols, grey.rows);
+  int background = threshold;
+  for (int y = ring.y; y < ring.y + ring.height; ++y)
+    for (int x = ring.x; x < ring.x + ring.width; ++x)
+      if (labels.at<int>(y, x) != label && grey.at<uint8_t>(y, x) <= threshold)
+        background = std::min<int>(background, grey.at<uint8_t>(y, x));
+  for (int y = ring.y; y < ring.y + ring.height; ++y)
+    for (int x = ring.x; x < ring.x + ring.width; ++x) {
+      const int g = grey.at<uint8_t>(y, x);
+      if (labels.at<int>(y, x) != label && g > threshold) continue;
+      const int w = std::max(0, g - background);
+      mass += w, mass_x += w * x, mass_y += w * y;
+    }
+  return {mass_x / mass, mass_y / mass};
+}
+
+// Random images: every blob's area and centroid equal those computed independently from
+// OpenCV's 8-connected components (large tangled ones and small ones).
 TEST(FloodFillBlob, MatchesOpenCVConnectedComponentsOnRandomImages) {
   cv::theRNG().state = 5;
+  int small = 0, big = 0;
   for (int trial = 0; trial < 20; ++trial) {
     cv::Mat grey(37, 53, CV_8UC1);
     cv::randu(grey, 0, 256);
-    const uint8_t threshold = 150;  // about 40% foreground: large, tangled components
+    const uint8_t threshold = trial % 2 ? 150 : 220;  // tangled components, or sparse small ones
     cv::Mat binary = grey > threshold, labels;
     const int n = cv::connectedComponents(binary, labels, 8, CV_32S);
     std::vector<int> areas(n, 0);
-    std::vector<double> mass(n, 0), mass_x(n, 0);
-    for (int y = 0; y < grey.rows; ++y) {
-      for (int x = 0; x < grey.cols; ++x) {
-        const int label = labels.at<int>(y, x);
-        const int w = grey.at<uint8_t>(y, x) - threshold;
-        if (label == 0) continue;
-        ++areas[label];
-        mass[label] += w;
-        mass_x[label] += w * x;
-      }
-    }
+    for (int y = 0; y < grey.rows; ++y)
+      for (int x = 0; x < grey.cols; ++x) ++areas[labels.at<int>(y, x)];
     VisitMap visits;
     visits.Resize(grey.cols, grey.rows);
     visits.BeginFrame();
@@ -97,11 +125,38 @@ TEST(FloodFillBlob, MatchesOpenCVConnectedComponentsOnRandomImages) {
         const Blob blob = FloodFillBlob(grey, threshold, x, y, &visits, &scratch);
         const int label = labels.at<int>(y, x);
         ASSERT_EQ(blob.area_px, areas[label]) << "trial " << trial;
-        ASSERT_NEAR(blob.centroid_px.x(), mass_x[label] / mass[label], 1e-9);
+        const Eigen::Vector2d expected = ExpectedCentroid(grey, labels, label, threshold);
+        ASSERT_NEAR(blob.centroid_px.x(), expected.x(), 1e-9) << "trial " << trial ;
+        ASSERT_NEAR(blob.centroid_px.y(), expected.y(), 1e-9) << "trial " << trial;
+        (areas[label] > 400 ? big : small) += 1;
       }
     }
     EXPECT_EQ(visits.NumBlobs(), n - 1);
   }
+  EXPECT_GT(small, 100);
+  EXPECT_GT(big, 0);
+}
+
+// A 25 mm marker 6 m from a 640x480 webcam is a disc of radius ~1 px: its centroid must still
+// be good to a few hundredths of a pixel (the anti-aliased edge below the threshold counts).
+TEST(FloodFillBlob, SmallRenderedDiscCentroidIsSubPixel) {
+  cv::theRNG().state = 11;
+  double sum_sq = 0;
+  const int discs = 200;
+  for (int i = 0; i < discs; ++i) {
+    cv::Mat grey(16, 16, CV_8UC1, cv::Scalar(0));
+    const Eigen::Vector2d centre(7 + cv::theRNG().uniform(0.0, 1.0), 7 + cv::theRNG().uniform(0.0, 1.0));
+    RenderDisc(&grey, centre, 0.95, 8);
+    VisitMap visits;
+    visits.Resize(16, 16);
+    visits.BeginFrame();
+    BlobScratch scratch;
+    const auto seed = RingSearch(grey, 16, Eigen::Vector2d(8, 8), 4);
+    ASSERT_TRUE(seed.has_value());
+    const Blob blob = FloodFillBlob(grey, 16, seed->x(), seed->y(), &visits, &scratch);
+    sum_sq += (blob.centroid_px - centre).squaredNorm();
+  }
+  EXPECT_LT(std::sqrt(sum_sq / discs), 0.04);
 }
 
 TEST(RingSearch, ReturnsNearestForegroundWithinRadius) {

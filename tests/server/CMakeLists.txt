@@ -13,3 +13,4 @@ mocap_add_test(server export_filters SOURCES export_filters_test.cc LIBS mocap_s
 mocap_add_test(server export_cli SOURCES export_cli_test.cc LIBS mocap_server)
 add_dependencies(test_server_export_cli mocap-export)
 mocap_add_test(server take_control SOURCES take_control_test.cc LIBS mocap_server)
+mocap_add_test(server marker_labeller SOURCES marker_labeller_test.cc LIBS mocap_server)

@@ -181,8 +181,11 @@ TEST(TakeRecorder, UnfinishedTakeIsRecoveredAtTheNextStart) {
 TEST(TakeExport, CalibFolderReplacesTheJournalledCameras) {
   TempDir dir;
   const std::vector<Camera> truth = {RingCamera(0), RingCamera(1), RingCamera(2)};
+  // A bad calibration: the whole rig 5 cm off (consistent, so no view is an outlier and the
+  // robust triangulation cannot hide it; the markers come out 5 cm off).
   std::vector<Camera> wrong = truth;
-  wrong[1].translation_cam_from_world += Eigen::Vector3d(0.05, 0, 0);  // a bad calibration
+  for (Camera& c : wrong)
+    c.translation_cam_from_world -= c.rotation_cam_from_world * Eigen::Vector3d(0.05, 0, 0);
   std::string take_dir;
   {
     TakeRecorder recorder(Options(dir));
@@ -195,16 +198,19 @@ TEST(TakeExport, CalibFolderReplacesTheJournalledCameras) {
   }
   const fs::path rig = dir.path / "rig";
   fs::create_directories(rig);
-  ASSERT_TRUE(WriteCameraFile((rig / "cam1.yaml").string(), truth[1]).ok());
+  for (int slot = 0; slot < 3; ++slot) {
+    const std::string name = "cam" + std::to_string(slot) + ".yaml";
+    ASSERT_TRUE(WriteCameraFile((rig / name).string(), truth[slot]).ok());
+  }
   auto bad = LoadTake(take_dir, {});
   ExportOptions options;
   options.calib_dir = rig.string();
   auto good = LoadTake(take_dir, options);
   ASSERT_TRUE(bad.ok() && good.ok());
-  EXPECT_EQ(good->recalibrated, std::vector<std::string>{"cam1"});
+  EXPECT_EQ(good->recalibrated, (std::vector<std::string>{"cam0", "cam1", "cam2"}));
   const double bad_error = (bad->take.positions[0][0] - PointAt(0, 0) * 1000).norm();
   const double good_error = (good->take.positions[0][0] - PointAt(0, 0) * 1000).norm();
-  EXPECT_GT(bad_error, 1.0);   // mm
+  EXPECT_NEAR(bad_error, 50.0, 1.0);  // mm
   EXPECT_LT(good_error, 1e-3);
 }
 

@@ -1,0 +1,166 @@
+// MarkerLabeller: labels carried from the 3D tracks to every camera's points, merged blobs
+// refused, lost markers re-acquired under their own name from unlabelled points, impossible
+// measurements dropped. Four cameras around a small set of moving markers (metres, Z up).
+#include "server/marker_labeller.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "server/group_triangulation.h"
+#include "tests/testing/synthetic_cameras.h"
+
+namespace mocap {
+namespace {
+
+// Markers of one rigid body walking along +X at 1.2 m/s (120 Hz), at group `g`.
+std::vector<Eigen::Vector3d> LabellerTestMarkers(int g) {
+  const Eigen::Vector3d at(-0.5 + 0.01 * g, 0, 1);
+  return {at + Eigen::Vector3d(0, 0, 0.3), at + Eigen::Vector3d(0.1, 0.05, 0),
+          at + Eigen::Vector3d(-0.1, 0.05, 0), at + Eigen::Vector3d(0, -0.1, -0.2)};
+}
+
+class LabellerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const Eigen::Vector3d target(0, 0, 1);
+    for (const Eigen::Vector3d& c : {Eigen::Vector3d(4, 0, 2), Eigen::Vector3d(0, 4, 2),
+                                     Eigen::Vector3d(-4, 0, 2), Eigen::Vector3d(0, -4, 2)}) {
+      cameras_.push_back(std::make_unique<Camera>(testing::LookAtCamera(c, target)));
+      pointers_.push_back(cameras_.back().get());
+    }
+  }
+
+  static std::vector<Eigen::Vector3d> Markers(int g) { return LabellerTestMarkers(g); }
+
+  // One view per camera with every marker's projection, labelled as the clients would.
+  Group MakeGroup(int g, const std::vector<Eigen::Vector3d>& markers) const {
+    Group group;
+    group.sequence = static_cast<uint64_t>(g);
+    for (int slot = 0; slot < static_cast<int>(pointers_.size()); ++slot) {
+      View view;
+      view.camera_slot = slot;
+      view.frame.sequence = group.sequence;
+      for (int m = 0; m < static_cast<int>(markers.size()); ++m) {
+        const auto pixel = pointers_[slot]->ProjectToPixel(markers[m]);
+        if (pixel) view.frame.points.push_back({m, pixel->x(), pixel->y(), 6.0f});
+      }
+      group.views.push_back(view);
+    }
+    return group;
+  }
+
+  // Relabel, triangulate, validate, update: the server pipeline's steps.
+  Frame3D Step(Group group, int marker_count) {
+    labeller_.Relabel(&group, pointers_, marker_count);
+    last_labelled_ = group;
+    Frame3D frame = TriangulateGroup(group, pointers_, marker_count);
+    labeller_.Validate(&frame);
+    labeller_.Update(frame);
+    return frame;
+  }
+
+  static int LabelOfPointNear(const View& view, const Eigen::Vector2d& pixel) {
+    for (const auto& p : view.frame.points)
+      if ((Eigen::Vector2d(p.x, p.y) - pixel).norm() < 1e-6) return p.marker_index;
+    return -2;
+  }
+
+  std::vector<std::unique_ptr<Camera>> cameras_;
+  std::vector<const Camera*> pointers_;
+  MarkerLabeller labeller_;
+  Group last_labelled_;
+};
+
+TEST_F(LabellerTest, TracksCorrectAClientThatSwappedTwoLabels) {
+  for (int g = 0; g < 10; ++g) Step(MakeGroup(g, Markers(g)), 4);
+  Group group = MakeGroup(10, Markers(10));
+  std::swap(group.views[1].frame.points[1].marker_index, group.views[1].frame.points[2].marker_index);
+  const Frame3D frame = Step(group, 4);
+  for (int m = 0; m < 4; ++m) {
+    ASSERT_TRUE(frame.markers[m].position_m) << m;
+    EXPECT_LT((*frame.markers[m].position_m - Markers(10)[m]).norm(), 1e-6) << m;
+    EXPECT_EQ(frame.markers[m].camera_slots.size(), 4u) << m;
+  }
+}
+
+// Markers(g) plus a fifth 2 cm behind marker 1 on camera 0's ray through it: one blob there.
+std::vector<Eigen::Vector3d> WithHiddenPartner(int g, const Camera& camera0) {
+  std::vector<Eigen::Vector3d> markers = LabellerTestMarkers(g);
+  const Eigen::Vector3d ray = (markers[1] - camera0.CenterInWorld()).normalized();
+  markers.push_back(markers[1] + 0.02 * ray);
+  return markers;
+}
+
+TEST_F(LabellerTest, MergedBlobIsGivenToNeitherByPosition) {
+  for (int g = 0; g < 10; ++g) Step(MakeGroup(g, WithHiddenPartner(g, *pointers_[0])), 5);
+  Group group = MakeGroup(10, WithHiddenPartner(10, *pointers_[0]));
+  auto& points = group.views[0].frame.points;  // camera 0: the two as one blob, usual area
+  const Eigen::Vector2d merged(points[1].x, points[1].y);
+  points[1].marker_index = protocol::kUnlabeled;
+  points.pop_back();
+  const Frame3D frame = Step(group, 5);
+  EXPECT_EQ(LabelOfPointNear(last_labelled_.views[0], merged), protocol::kUnlabeled);
+  for (int m : {1, 4}) {
+    ASSERT_TRUE(frame.markers[m].position_m) << m;  // from the three other cameras
+    EXPECT_EQ(frame.markers[m].camera_slots.size(), 3u) << m;
+  }
+}
+
+TEST_F(LabellerTest, MergedBlobIsGivenToNeitherByArea) {
+  for (int g = 0; g < 20; ++g) Step(MakeGroup(g, Markers(g)), 4);
+  Group group = MakeGroup(20, Markers(20));
+  auto& points = group.views[0].frame.points;  // camera 0: marker 1 with a 4x blob
+  const Eigen::Vector2d at(points[1].x, points[1].y);
+  points[1].area_px = 24;
+  const Frame3D frame = Step(group, 4);
+  EXPECT_EQ(LabelOfPointNear(last_labelled_.views[0], at), protocol::kUnlabeled);
+  ASSERT_TRUE(frame.markers[1].position_m);
+  EXPECT_EQ(frame.markers[1].camera_slots.size(), 3u);
+}
+
+TEST_F(LabellerTest, LostMarkerIsReacquiredUnderItsNameFromUnlabelledPoints) {
+  for (int g = 0; g < 40; ++g) Step(MakeGroup(g, Markers(g)), 4);
+  // Marker 3 is hidden for 8 groups, then comes back unlabelled in every camera.
+  for (int g = 40; g < 48; ++g) {
+    Group group = MakeGroup(g, Markers(g));
+    for (View& v : group.views) v.frame.points.pop_back();
+    const Frame3D frame = Step(group, 4);
+    EXPECT_FALSE(frame.markers[3].position_m) << "never a stale point, group " << g;
+  }
+  Group group = MakeGroup(48, Markers(48));
+  for (View& v : group.views) v.frame.points.back().marker_index = protocol::kUnlabeled;
+  const Frame3D frame = Step(group, 4);
+  ASSERT_TRUE(frame.markers[3].position_m);
+  EXPECT_LT((*frame.markers[3].position_m - Markers(48)[3]).norm(), 1e-6);
+}
+
+TEST_F(LabellerTest, TwoViewsWithoutRigidPartnersDoNotReacquire) {
+  for (int g = 0; g < 5; ++g) Step(MakeGroup(g, Markers(g)), 4);  // too short to learn rigidity
+  for (int g = 5; g < 12; ++g) {
+    Group group = MakeGroup(g, Markers(g));
+    for (View& v : group.views) v.frame.points.pop_back();
+    Step(group, 4);
+  }
+  // Back in two cameras only, unlabelled: two views alone can agree on wrong blobs.
+  Group group = MakeGroup(12, Markers(12));
+  for (View& v : group.views) v.frame.points.pop_back();
+  for (int slot : {0, 1}) {
+    const auto pixel = pointers_[slot]->ProjectToPixel(Markers(12)[3]);
+    group.views[slot].frame.points.push_back({protocol::kUnlabeled, pixel->x(), pixel->y(), 6});
+  }
+  EXPECT_FALSE(Step(group, 4).markers[3].position_m);
+}
+
+TEST_F(LabellerTest, ValidateDropsAMarkerThatJumpedAwayFromItsTrack) {
+  for (int g = 0; g < 10; ++g) Step(MakeGroup(g, Markers(g)), 4);
+  Group group = MakeGroup(10, Markers(10));
+  Frame3D frame = TriangulateGroup(group, pointers_, 4);
+  *frame.markers[0].position_m += Eigen::Vector3d(0.1, 0, 0);  // 10 cm in 1/120 s
+  EXPECT_EQ(labeller_.Validate(&frame), 1);
+  EXPECT_FALSE(frame.markers[0].position_m);
+  EXPECT_TRUE(frame.markers[1].position_m);
+}
+
+}  // namespace
+}  // namespace mocap

@@ -158,6 +158,14 @@ void MarkerLabeller::Reacquire(std::vector<ViewLabels>* views, uint64_t sequence
   }
 }
 
+bool MarkerLabeller::Plausible(const Reacquisition& r) const {
+  const bool two_views = r.points.size() < 3;
+  const bool far = r.fit > options_.far_fit;
+  if (two_views && far) return false;
+  if (two_views || far) return r.rigid_support >= options_.min_rigid_support;
+  return true;
+}
+
 bool MarkerLabeller::Reacquisition::Better(const Reacquisition& other) const {
   // Nearest to where the marker should be first: two lost neighbours then each take their own
   // blob (a greedy approximation of the assignment with the smallest total distance).
@@ -239,7 +247,7 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
             }
             if (nearest >= 0) r.points.push_back({v, nearest});
           }
-          if (r.points.size() < 3 && r.rigid_support < options_.min_rigid_support_two_views) continue;
+          if (!Plausible(r)) continue;
           if (!best || r.Better(*best)) best = std::move(r);
         }
       }

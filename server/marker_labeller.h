@@ -54,21 +54,23 @@ struct MarkerLabellerOptions {
   double min_marker_separation_m = 0.012;  // closer to a live marker than this: that marker
   // ... and, from every live marker it has so far moved rigidly with (the mean absolute deviation
   // of the distance between the two at most rigid_max_deviation_m over at least rigid_min_frames
-  // groups: the same limb), at that mean distance +- (rigid_tolerance_m + 2 deviations). Two
-  // cameras alone can agree on a wrong pair of blobs (along the epipolar line): they
-  // re-acquire a marker only when min_rigid_support_two_views such partners confirm it (one
-  // distance alone only puts it on a sphere).
+  // groups: the same limb), at that mean distance +- (rigid_tolerance_m + 2 deviations).
+  // Two cameras alone can agree on a wrong pair of blobs (along the epipolar line), and a point
+  // far out in the search radius (fit > far_fit) may be another lost marker's: either needs
+  // min_rigid_support such partners to confirm it (one distance alone only puts it on a
+  // sphere); both together are refused.
   int rigid_min_frames = 30;
   double rigid_max_deviation_m = 0.008;
-  int min_rigid_support_two_views = 2;
   double rigid_tolerance_m = 0.012;
+  double far_fit = 0.5;
+  int min_rigid_support = 2;
   // The marker set's bones count from the first groups on, with a wider tolerance (a bone
   // between joint markers stretches a little as the joint turns).
   int bone_min_frames = 3;
-  double max_jump_m = 0.03;          // measured vs predicted, one group on (Validate)
-  double velocity_smoothing = 0.7;   // weight of the newest velocity measurement
   double bone_tolerance_m = 0.015;
   double bone_max_deviation_m = 0.01;  // a bone that varies more is not used
+  double max_jump_m = 0.03;          // measured vs predicted, one group on (Validate)
+  double velocity_smoothing = 0.7;   // weight of the newest velocity measurement
 };
 
 class MarkerLabeller {
@@ -115,6 +117,8 @@ class MarkerLabeller {
   Eigen::Vector3d Predict(const Track& track, uint64_t sequence) const;
   ViewLabels LabelByLiveTracks(View* view, const Camera& camera, uint64_t sequence,
                                int marker_count);
+  struct Reacquisition;
+  bool Plausible(const Reacquisition& r) const;
   struct Reacquisition {
     std::vector<std::pair<size_t, int>> points;  // (index into the views, point)
     Eigen::Vector3d position_m;

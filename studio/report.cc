@@ -55,10 +55,18 @@ nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options
   // 20% of the ideal DLT of the same drawn centres. Always 0 swaps and no marker lost.
   const bool noise_free = options.view.noise_px == 0;
   const double rms_bound = noise_free ? 0.5 : 1.2 * ev.ideal_rms_mm;
-  j["targets"] = std::string(noise_free ? "RMS <= 0.5 mm" : "RMS <= 1.2 x ideal") +
-                 ", 0 identity swaps, 0 markers lost, 0 frames lost";
-  j["targets_met"] = ev.rms_mm <= rms_bound && ev.identity_swaps == 0 && ev.lost == 0 &&
-                     ev.result_frames_matched == ev.truth_frames;
+  const int frames_lost = ev.truth_frames - ev.result_frames_matched;
+  const std::string rms_target =
+      noise_free ? "RMS <= 0.5 mm" : "RMS <= 1.2 x ideal (" + Fixed(rms_bound, 2) + " mm)";
+  nlohmann::json targets = nlohmann::json::array();
+  targets.push_back({{"target", rms_target}, {"met", ev.rms_mm <= rms_bound}});
+  targets.push_back({{"target", "0 identity swaps"}, {"met", ev.identity_swaps == 0}});
+  targets.push_back({{"target", "0 markers lost"}, {"met", ev.lost == 0}});
+  targets.push_back({{"target", "0 frames lost"}, {"met", frames_lost == 0}});
+  bool all_met = true;
+  for (const auto& t : targets) all_met = all_met && t["met"].get<bool>();
+  j["targets"] = targets;
+  j["targets_met"] = all_met;
   nlohmann::json per_marker = nlohmann::json::array();
   for (const MarkerError& m : ev.per_marker)
     per_marker.push_back({{"name", m.name}, {"rms_error_mm", m.rms_mm}, {"samples", m.samples},
@@ -86,8 +94,13 @@ std::string ReportTable(const nlohmann::json& r) {
   out << Row("latency p50 / p99 (ms)", Fixed(r["latency_p50_ms"].get<double>(), 3) + " / " +
                                            Fixed(r["latency_p99_ms"].get<double>(), 3));
   out << Row("wall time (s)", Fixed(r["wall_time_s"].get<double>(), 1));
-  out << Row("targets (issue 6)", r["targets_met"].get<bool>() ? "met" : "NOT met: " +
-                                      r["targets"].get<std::string>());
+  std::string met, missed;
+  for (const auto& t : r["targets"]) {
+    std::string& list = t["met"].get<bool>() ? met : missed;
+    list += (list.empty() ? "" : ", ") + t["target"].get<std::string>();
+  }
+  out << Row("targets met (issue 6)", met.empty() ? "none" : met);
+  out << Row("targets NOT met", missed.empty() ? "none" : missed);
   return out.str();
 }
 

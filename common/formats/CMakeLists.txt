@@ -7,5 +7,6 @@ target_sources(mocap_common PRIVATE
   trc_writer.cc
   c3d_writer.cc
   bvh_writer.cc
+  motion_analysis.cc
   csv_reader.cc
 )

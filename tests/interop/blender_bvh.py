@@ -2,8 +2,11 @@
 # Usage: blender -b --factory-startup --python-exit-code 1 --python blender_bvh.py -- \
 #          FILE.bvh EXPECTED.json
 # EXPECTED.json: {"frames": N, "joints": [...], "tolerance": T,
-#                 "positions": [{"frame": F (0-based), "joint": NAME, "xyz": [x, y, z]}, ...]}
-# (positions in the take's Z-up coordinates and units). Prints one line per check; exits 1 on
+#                 "positions": [{"frame": F (0-based), "joint": NAME, "xyz": [x, y, z]}, ...],
+#                 "directions": [{"frame": F, "joint": NAME, "dir": [x, y, z]}, ...],
+#                 "direction_tolerance_rad": A}
+# (positions and directions in the take's Z-up coordinates and units; a direction is the pose
+# bone's head-to-tail vector, checked by its angle; "positions" and "directions" are optional). Prints one line per check; exits 1 on
 # the first failure (an exception, with --python-exit-code 1).
 import builtins
 import json
@@ -53,7 +56,7 @@ print(f"blender: {len(names)} bones")
 assert names == expected["joints"], f"bones {names}, expected {expected['joints']}"
 
 worst = 0.0
-for p in expected["positions"]:
+for p in expected.get("positions", []):
     scene.frame_set(scene.frame_start + p["frame"])
     bone = arm.pose.bones[p["joint"]]
     head = arm.matrix_world @ bone.head
@@ -61,7 +64,20 @@ for p in expected["positions"]:
     worst = max(worst, err)
     assert err <= expected["tolerance"], (
         f"frame {p['frame']} {p['joint']}: blender {tuple(head)}, expected {p['xyz']}")
-print(f"blender: {len(expected['positions'])} positions match, worst error {worst:.6f}")
+print(f"blender: {len(expected.get('positions', []))} positions match, worst error {worst:.6f}")
+worst_rad = 0.0
+for d in expected.get("directions", []):
+    scene.frame_set(scene.frame_start + d["frame"])
+    bone = arm.pose.bones[d["joint"]]
+    along = (arm.matrix_world @ bone.tail) - (arm.matrix_world @ bone.head)
+    want = type(along)(d["dir"])
+    angle = along.angle(want)
+    worst_rad = max(worst_rad, angle)
+    assert angle <= expected["direction_tolerance_rad"], (
+        f"frame {d['frame']} {d['joint']}: blender direction {tuple(along)}, expected {d['dir']}")
+if "directions" in expected:
+    print(f"blender: {len(expected['directions'])} bone directions match, "
+          f"worst {worst_rad:.6f} rad")
 if "fps" in expected:
     fps = scene.render.fps / scene.render.fps_base
     assert abs(fps - expected["fps"]) < 0.01, f"fps {fps}, expected {expected['fps']}"

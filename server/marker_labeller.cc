@@ -27,19 +27,29 @@ void MarkerLabeller::Relabel(Group* group, const std::vector<const Camera*>& cam
     views.push_back(LabelByLiveTracks(&view, *cameras_by_slot[slot], group->sequence, marker_count));
   }
   Reacquire(&views, group->sequence, marker_count);
-  for (ViewLabels& v : views) LabelByClient(&v, marker_count);
+  LabelNewMarkers(&views, group->sequence, marker_count);
   for (ViewLabels& v : views) {
     for (size_t p = 0; p < v.label.size(); ++p) v.view->frame.points[p].marker_index = v.label[p];
   }
 }
 
 bool MarkerLabeller::LooksMerged(const Track& track, float size) const {
-  return track.usual_size > 0 && size > options_.merge_area_ratio * track.usual_size;
+  if (track.usual_size > 0) return size > options_.merge_area_ratio * track.usual_size;
+  // Not learnt yet: against every marker's usual size, leniently (the set may mix sizes).
+  return usual_size_ > 0 && size > options_.merge_area_ratio_any_marker * usual_size_;
+}
+
+float MarkerLabeller::SizeAt(const ViewLabels& view, int point, const Eigen::Vector3d& x_m) const {
+  const double depth = view.camera->PointInCam(x_m).z();
+  const double scale = depth / view.camera->intrinsics.fx;
+  return static_cast<float>(view.view->frame.points[point].area_px * scale * scale);
 }
 
 void MarkerLabeller::LearnSize(Track& track, float size) {
   constexpr size_t kSamplesForMedian = 9;
   if (!(size > 0)) return;
+  if (usual_size_ == 0 || size < 1.3f * usual_size_)
+    usual_size_ = usual_size_ > 0 ? 0.99f * usual_size_ + 0.01f * size : size;
   if (track.usual_size == 0) {
     track.size_samples.push_back(size);
     if (track.size_samples.size() < kSamplesForMedian) return;
@@ -158,6 +168,23 @@ void MarkerLabeller::Reacquire(std::vector<ViewLabels>* views, uint64_t sequence
   }
 }
 
+bool MarkerLabeller::DropMergedLooking(const Track& track, const std::vector<ViewLabels>& views,
+                                       const Eigen::Vector3d& x_m,
+                                       std::vector<std::pair<size_t, int>>* points) const {
+  const auto first = points->front();
+  const auto second = (*points)[1];
+  points->erase(std::remove_if(points->begin(), points->end(),
+                               [&](const std::pair<size_t, int>& vp) {
+                                 return LooksMerged(track, SizeAt(views[vp.first], vp.second, x_m));
+                               }),
+                points->end());
+  // The pair the point was triangulated from must both stand.
+  const auto kept = [&](const std::pair<size_t, int>& vp) {
+    return std::find(points->begin(), points->end(), vp) != points->end();
+  };
+  return kept(first) && kept(second);
+}
+
 bool MarkerLabeller::Plausible(const Reacquisition& r) const {
   const bool two_views = r.points.size() < 3;
   const bool far = r.fit > options_.far_fit;
@@ -247,6 +274,7 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
             }
             if (nearest >= 0) r.points.push_back({v, nearest});
           }
+          if (!DropMergedLooking(track, views, x, &r.points)) continue;
           if (!Plausible(r)) continue;
           if (!best || r.Better(*best)) best = std::move(r);
         }
@@ -289,17 +317,97 @@ std::optional<int> MarkerLabeller::RigidSupport(
   return support;
 }
 
-void MarkerLabeller::LabelByClient(ViewLabels* view, int marker_count) {
-  // Markers never measured yet keep the client's label (the user's or the truth's
-  // initialization) on points nothing else claimed.
-  const auto& points = view->view->frame.points;
-  for (size_t p = 0; p < points.size(); ++p) {
-    const int client_label = points[p].marker_index;
-    if (view->point_taken[p] || client_label < 0 || client_label >= marker_count) continue;
-    if (tracks_[client_label].ever_measured || view->marker_taken[client_label]) continue;
-    view->marker_taken[client_label] = true;
-    view->label[p] = client_label;
+void MarkerLabeller::LabelNewMarkers(std::vector<ViewLabels>* views, uint64_t sequence,
+                                     int marker_count) {
+  std::vector<std::optional<Eigen::Vector3d>> live_positions(marker_count);
+  for (int m = 0; m < marker_count; ++m)
+    if (IsLive(tracks_[m], sequence)) live_positions[m] = Predict(tracks_[m], sequence);
+  for (int m = 0; m < marker_count; ++m) {
+    if (tracks_[m].ever_measured) continue;
+    // The clients' labels for it on points nothing else claimed (the first per camera).
+    std::vector<std::pair<size_t, int>> named;
+    for (size_t v = 0; v < views->size(); ++v) {
+      const ViewLabels& view = (*views)[v];
+      if (view.marker_taken[m]) continue;
+      const auto& points = view.view->frame.points;
+      for (size_t p = 0; p < points.size(); ++p) {
+        if (points[p].marker_index != m || view.point_taken[p]) continue;
+        named.push_back({v, static_cast<int>(p)});
+        break;
+      }
+    }
+    if (named.size() == 1) {  // one camera named it: find it in the others
+      const auto found = MatchAcrossCameras(*views, named[0], live_positions);
+      if (!found) continue;
+      named = *found;
+    }
+    for (const auto& [v, p] : named) {
+      ViewLabels& view = (*views)[v];
+      view.label[p] = m;
+      view.point_taken[p] = true;
+      view.marker_taken[m] = true;
+    }
   }
+}
+
+std::optional<std::vector<std::pair<size_t, int>>> MarkerLabeller::MatchAcrossCameras(
+    const std::vector<ViewLabels>& views, std::pair<size_t, int> named,
+    const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const {
+  auto pixel_of = [&](size_t v, int p) {
+    const auto& point = views[v].view->frame.points[p];
+    return Eigen::Vector2d(point.x, point.y);
+  };
+  auto free_unlabelled = [&](size_t v, int p) {
+    return !views[v].point_taken[p] &&
+           views[v].view->frame.points[p].marker_index == protocol::kUnlabeled;
+  };
+  const auto [v0, p0] = named;
+  std::vector<std::pair<size_t, int>> best, second;
+  Eigen::Vector3d best_m = Eigen::Vector3d::Zero(), second_m = Eigen::Vector3d::Zero();
+  for (size_t v = 0; v < views.size(); ++v) {
+    if (v == v0) continue;
+    const auto& points = views[v].view->frame.points;
+    for (size_t p = 0; p < points.size(); ++p) {
+      if (!free_unlabelled(v, static_cast<int>(p))) continue;
+      const auto pair = TriangulateDlt({{views[v0].camera, pixel_of(v0, p0)},
+                                        {views[v].camera, pixel_of(v, static_cast<int>(p))}});
+      if (!pair || pair->rms_reprojection_error_px > options_.reacquire_inlier_px) continue;
+      const Eigen::Vector3d& x = pair->point_in_world;
+      bool on_live = false;
+      for (const auto& live : live_positions)
+        on_live = on_live || (live && (x - *live).norm() < options_.min_marker_separation_m);
+      if (on_live) continue;
+      std::vector<std::pair<size_t, int>> support{named, {v, static_cast<int>(p)}};
+      for (size_t w = 0; w < views.size(); ++w) {
+        if (w == v0 || w == v) continue;
+        const auto projected = views[w].camera->ProjectToPixel(x);
+        if (!projected) continue;
+        int nearest = -1;
+        double nearest_px = options_.reacquire_inlier_px;
+        for (size_t q = 0; q < views[w].view->frame.points.size(); ++q) {
+          if (!free_unlabelled(w, static_cast<int>(q))) continue;
+          const double d = (pixel_of(w, static_cast<int>(q)) - *projected).norm();
+          if (d <= nearest_px) nearest_px = d, nearest = static_cast<int>(q);
+        }
+        if (nearest >= 0) support.push_back({w, nearest});
+      }
+      if (!DropMergedLooking(Track{}, views, x, &support)) continue;
+      // The same 3D point found again from another of its views is not a rival.
+      if (!best.empty() && (x - best_m).norm() < options_.min_marker_separation_m) continue;
+      if (support.size() > best.size()) {
+        second = std::move(best), second_m = best_m;
+        best = std::move(support), best_m = x;
+      } else if (support.size() > second.size() &&
+                 (x - best_m).norm() >= options_.min_marker_separation_m) {
+        second = std::move(support), second_m = x;
+      }
+    }
+  }
+  // Along the named point's epipolar lines, the match the most cameras confirm; at least three
+  // cameras in all, and no rival as well confirmed elsewhere.
+  if (static_cast<int>(best.size()) < options_.min_views_to_name) return std::nullopt;
+  if (second.size() == best.size()) return std::nullopt;
+  return best;
 }
 
 int MarkerLabeller::RigidViolations(const Frame3D& frame, size_t m, int* checked) const {

@@ -41,8 +41,10 @@ struct MarkerLabellerOptions {
   double gate_px = 2.5;
   double merge_margin_px = 1.0;   // two predictions within blob radius + this: a merged blob
   double merge_area_ratio = 1.5;  // blob area / usual area above this: a merged blob
+  double merge_area_ratio_any_marker = 2.2;  // before a marker's own size is known
   int max_coast_groups = 5;      // a track predicts this many groups past its last measurement
   int min_views_to_start = 2;    // inlier views needed to start a track
+  int min_views_to_name = 3;     // a marker named by one camera: cameras that must agree
   // Re-acquisition of a lost marker: unclaimed points of two cameras that triangulate within
   // reacquire_inlier_px, within a radius of its last position growing with the time lost, not on
   // a live marker; the pair that the most other cameras confirm (then the nearest) wins.
@@ -140,12 +142,25 @@ class MarkerLabeller {
   void UpdatePairDistances(const Frame3D& frame);
   void MarkBones();
   int RigidViolations(const Frame3D& frame, size_t m, int* checked) const;
-  void LabelByClient(ViewLabels* view, int marker_count);
+  // Markers never measured yet: the clients' labels (the user's or the synthetic truth's
+  // initialization). Named by one camera only (auto-labelling: the others send unlabelled
+  // blobs), the marker is found in the others by MatchAcrossCameras.
+  void LabelNewMarkers(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
+  std::optional<std::vector<std::pair<size_t, int>>> MatchAcrossCameras(
+      const std::vector<ViewLabels>& views, std::pair<size_t, int> named,
+      const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
   bool LooksMerged(const Track& track, float size) const;
+  // The point's blob area scaled to 1 m depth (see Track::usual_size) if it is the marker at x.
+  float SizeAt(const ViewLabels& view, int point, const Eigen::Vector3d& x_m) const;
+  // Removes the points whose blob looks merged; false when one of the first two (the pair the
+  // hypothesis was triangulated from) went.
+  bool DropMergedLooking(const Track& track, const std::vector<ViewLabels>& views,
+                         const Eigen::Vector3d& x_m, std::vector<std::pair<size_t, int>>* points) const;
   void LearnSize(Track& track, float size);
 
   MarkerLabellerOptions options_;
   std::vector<Track> tracks_;
+  float usual_size_ = 0;  // every marker's blobs together (see Track::usual_size); 0: none yet
   size_t pair_stride_ = 0;                   // markers the pair table was made for
   std::vector<PairDistance> pair_distances_;  // pair_stride_ x pair_stride_
   std::vector<Bone> bones_;

@@ -1,6 +1,8 @@
 #include "server/export/filters.h"
 
 #include <cmath>
+#include <cstdio>
+#include <sstream>
 #include <string>
 
 namespace mocap {
@@ -29,7 +31,108 @@ std::vector<double> Pass(const Biquad& f, const std::vector<double>& x) {
   return y;
 }
 
+// Smoothing factor of a first-order low-pass at `cutoff_hz` over `dt_s`.
+double Alpha(double cutoff_hz, double dt_s) {
+  const double tau_s = 1.0 / (2 * M_PI * cutoff_hz);
+  return 1.0 / (1.0 + tau_s / dt_s);
+}
+
+std::optional<double> ParseNumber(const std::string& text) {
+  std::istringstream in(text);
+  double value = 0;
+  if (!(in >> value) || !in.eof() || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+std::string Number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", value);
+  return buffer;
+}
+
 }  // namespace
+
+StatusOr<OneEuroOptions> ParseOneEuroParameters(const std::string& text) {
+  const size_t comma = text.find(',');
+  const std::string what = "One-Euro parameters '" + text + "'";
+  if (comma == std::string::npos) return Error{what + ": expected MIN_CUTOFF,BETA (e.g. 2,200)"};
+  const auto min_cutoff = ParseNumber(text.substr(0, comma));
+  const auto beta = ParseNumber(text.substr(comma + 1));
+  if (!min_cutoff || !(*min_cutoff > 0)) return Error{what + ": MIN_CUTOFF must be a number > 0 (Hz)"};
+  if (!beta || *beta < 0) return Error{what + ": BETA must be a number >= 0 (Hz per m/s)"};
+  OneEuroOptions options;
+  options.min_cutoff_hz = *min_cutoff;
+  options.beta = *beta;
+  return options;
+}
+
+StatusOr<std::optional<OneEuroOptions>> ParseLiveFilter(const std::string& spec) {
+  if (spec == "none") return std::optional<OneEuroOptions>();
+  if (spec == "one-euro") return std::optional<OneEuroOptions>(OneEuroOptions{});
+  const std::string prefix = "one-euro:";
+  if (spec.rfind(prefix, 0) == 0) {
+    auto options = ParseOneEuroParameters(spec.substr(prefix.size()));
+    if (!options.ok()) return Error{options.error()};
+    return std::optional<OneEuroOptions>(*options);
+  }
+  return Error{"filter '" + spec + "': expected none, one-euro or one-euro:MIN_CUTOFF,BETA"};
+}
+
+std::string DescribeOneEuro(const OneEuroOptions& options) {
+  return "One-Euro (min cut-off " + Number(options.min_cutoff_hz) + " Hz, beta " +
+         Number(options.beta) + " Hz per m/s, velocity cut-off " + Number(options.d_cutoff_hz) +
+         " Hz)";
+}
+
+Eigen::Vector3d OneEuroFilter::Filter(const Eigen::Vector3d& position_m, double t_s) {
+  if (!primed_) {
+    primed_ = true;
+    last_t_s_ = t_s;
+    last_m_ = position_m;
+    velocity_m_s_.setZero();
+    return position_m;
+  }
+  const double dt_s = t_s - last_t_s_;
+  if (!(dt_s > 0)) return last_m_;
+  const Eigen::Vector3d raw_velocity = (position_m - last_m_) / dt_s;
+  const double a_d = Alpha(options_.d_cutoff_hz, dt_s);
+  velocity_m_s_ += a_d * (raw_velocity - velocity_m_s_);
+  const double cutoff_hz = options_.min_cutoff_hz + options_.beta * velocity_m_s_.norm();
+  const double a = Alpha(cutoff_hz, dt_s);
+  last_m_ += a * (position_m - last_m_);  // exact for a constant input
+  last_t_s_ = t_s;
+  return last_m_;
+}
+
+void LiveMarkerFilter::Apply(Frame3D* frame) {
+  if (filters_.size() < frame->markers.size()) filters_.resize(frame->markers.size(), OneEuroFilter(options_));
+  const double t_s = static_cast<double>(frame->t_ns) * 1e-9;
+  for (size_t m = 0; m < frame->markers.size(); ++m) {
+    auto& position = frame->markers[m].position_m;
+    if (!position) {
+      filters_[m].Reset();
+      continue;
+    }
+    position = filters_[m].Filter(*position, t_s);
+  }
+}
+
+Status OneEuroTake(MarkerTake* take, const OneEuroOptions& options) {
+  if (!(take->frame_rate_hz > 0)) return Error{"--one-euro: the take has no frame rate"};
+  const double metres = MetresPerUnit(take->units);
+  for (int m = 0; m < take->marker_count(); ++m) {
+    OneEuroFilter filter(options);
+    for (int f = 0; f < take->frame_count(); ++f) {
+      if (!take->IsVisible(f, m)) {
+        filter.Reset();
+        continue;
+      }
+      Eigen::Vector3d& p = take->positions[f][m];
+      p = filter.Filter(p * metres, f / take->frame_rate_hz) / metres;
+    }
+  }
+  return OkStatus();
+}
 
 std::vector<double> ButterworthFiltFilt(const std::vector<double>& x, double cutoff_hz,
                                         double rate_hz) {

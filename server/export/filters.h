@@ -7,13 +7,25 @@
 //   forward then backward, so 4th-order magnitude and no lag), on each contiguous run of seen
 //   samples separately (a gap is never bridged); each run starts from its first sample
 //   (steady state), so there is no start-up transient.
-// Units: as the take. Threading: pure. Failure: a cut-off at or above Nyquist is an Error.
+// - One-Euro filter (Casiez, Roussel, Vogel, CHI 2012), live (mocap-server --filter one-euro)
+//   and offline (mocap-export --one-euro): a first-order low-pass whose cut-off rises with the
+//   speed, cutoff_hz = min_cutoff_hz + beta * |v|, v the marker's velocity (m/s, low-passed at
+//   d_cutoff_hz), so a still marker's jitter is smoothed and a fast one keeps little lag. One
+//   filter per marker on the 3D point (one cut-off for its three coordinates, from its speed). A
+//   marker that goes missing resets its filter: it restarts, unfiltered, at its next sample.
+// Units: as the take (the One-Euro speed in m/s whatever the take's units: beta is in Hz per m/s).
+// Threading: pure functions; a filter object belongs to one thread. Failure: a cut-off at or
+// above Nyquist is an Error; a non-increasing time repeats the last output.
 #pragma once
 
+#include <Eigen/Core>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "common/formats/marker_take.h"
 #include "common/util/status.h"
+#include "server/frame3d.h"
 
 namespace mocap {
 
@@ -22,5 +34,49 @@ Status LowpassButterworth(MarkerTake* take, double cutoff_hz);
 // The filter on one series (exposed for tests).
 std::vector<double> ButterworthFiltFilt(const std::vector<double>& x, double cutoff_hz,
                                         double rate_hz);
+
+struct OneEuroOptions {
+  double min_cutoff_hz = 2.0;  // cut-off of a still marker
+  double beta = 200.0;         // Hz of cut-off per m/s of speed
+  double d_cutoff_hz = 1.0;    // cut-off of the velocity estimate
+};
+
+// "MIN_CUTOFF,BETA" (e.g. "2,200", the defaults); MIN_CUTOFF > 0, BETA >= 0. Error names the text.
+StatusOr<OneEuroOptions> ParseOneEuroParameters(const std::string& text);
+// mocap-server --filter: "none", "one-euro" (defaults) or "one-euro:MIN_CUTOFF,BETA".
+StatusOr<std::optional<OneEuroOptions>> ParseLiveFilter(const std::string& spec);
+// "One-Euro (min cut-off 2 Hz, beta 200 Hz per m/s, velocity cut-off 1 Hz)".
+std::string DescribeOneEuro(const OneEuroOptions& options);
+
+// One marker's filter, positions in metres, times in seconds.
+class OneEuroFilter {
+ public:
+  explicit OneEuroFilter(OneEuroOptions options = {}) : options_(options) {}
+  Eigen::Vector3d Filter(const Eigen::Vector3d& position_m, double t_s);
+  void Reset() { primed_ = false; }
+  bool primed() const { return primed_; }
+
+ private:
+  OneEuroOptions options_;
+  bool primed_ = false;
+  double last_t_s_ = 0;
+  Eigen::Vector3d last_m_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_m_s_ = Eigen::Vector3d::Zero();
+};
+
+// The live filter: one OneEuroFilter per marker, fed each Frame3D in order (times from t_ns).
+class LiveMarkerFilter {
+ public:
+  explicit LiveMarkerFilter(OneEuroOptions options) : options_(options) {}
+  // Replaces every seen marker's position by its filtered one; a missing marker resets its filter.
+  void Apply(Frame3D* frame);
+
+ private:
+  OneEuroOptions options_;
+  std::vector<OneEuroFilter> filters_;  // by marker index
+};
+
+// Offline: every marker of the take, times frame / rate. Error when the take has no rate.
+Status OneEuroTake(MarkerTake* take, const OneEuroOptions& options);
 
 }  // namespace mocap

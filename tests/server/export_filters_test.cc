@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <iostream>
+#include <random>
 
 namespace mocap {
 namespace {
@@ -73,6 +76,139 @@ TEST(FillGaps, CubicOverShortGapsOnlyAndMarked) {
     EXPECT_FALSE(filled[f][0]);
   }
   EXPECT_FALSE(filled[13][0]);
+}
+
+// ---- One-Euro (live --filter one-euro, export --one-euro) ----
+
+constexpr double kRateHz = 120;
+
+// Runs one filter over x(t) (metres, along x) sampled at kRateHz.
+std::vector<double> OneEuroSeries(const OneEuroOptions& options, int n,
+                                  const std::function<double(int)>& x) {
+  OneEuroFilter filter(options);
+  std::vector<double> out;
+  for (int i = 0; i < n; ++i) out.push_back(filter.Filter({x(i), 0.2, 1.0}, i / kRateHz).x());
+  return out;
+}
+
+double StdDev(const std::vector<double>& x) {
+  double mean = 0, squares = 0;
+  for (double v : x) mean += v / x.size();
+  for (double v : x) squares += (v - mean) * (v - mean);
+  return std::sqrt(squares / (x.size() - 1));
+}
+
+TEST(OneEuro, AConstantStaysExact) {
+  OneEuroFilter filter;
+  const Eigen::Vector3d p(0.123456789, -1.5, 2.25);
+  for (int i = 0; i < 500; ++i) ASSERT_EQ(filter.Filter(p, i / kRateHz), p) << i;
+}
+
+TEST(OneEuro, AStepConvergesWithoutOvershoot) {
+  const std::vector<double> y =
+      OneEuroSeries(OneEuroOptions{}, 240, [](int i) { return i < 60 ? 0.0 : 0.1; });
+  for (int i = 61; i < 240; ++i) {
+    EXPECT_GE(y[i], y[i - 1]) << i;
+    EXPECT_LE(y[i], 0.1 + 1e-12) << i;
+  }
+  EXPECT_NEAR(y.back(), 0.1, 1e-4);  // 1.5 s after the step
+  EXPECT_LT(y[60], 0.1);             // but it is filtered: not a copy of the input
+}
+
+TEST(OneEuro, JitterOfAStillMarkerShrinks) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0, 0.001);  // 1 mm
+  std::vector<double> raw(1200);
+  for (double& v : raw) v = 0.5 + noise(rng);
+  const std::vector<double> y = OneEuroSeries(OneEuroOptions{}, 1200, [&](int i) { return raw[i]; });
+  const std::vector<double> raw_tail(raw.begin() + 120, raw.end()), y_tail(y.begin() + 120, y.end());
+  EXPECT_LT(StdDev(y_tail), 0.5 * StdDev(raw_tail));
+  std::cout << "still marker, 1 mm jitter: std " << StdDev(raw_tail) * 1e3 << " mm raw, "
+            << StdDev(y_tail) * 1e3 << " mm filtered (defaults)\n";
+}
+
+// A ramp at v: a first-order low-pass lags by v / (2 pi cutoff) in steady state; with beta the
+// cut-off rises to min_cutoff + beta * v, so the lag is bounded by that, and below beta = 0's.
+TEST(OneEuro, RampLagIsBoundedWithBeta) {
+  const double v_m_s = 1.0;
+  auto ramp = [&](int i) { return v_m_s * i / kRateHz; };
+  const int n = 600;
+  const double lag_beta = ramp(n - 1) - OneEuroSeries({1.0, 10.0, 1.0}, n, ramp).back();
+  const double lag_plain = ramp(n - 1) - OneEuroSeries({1.0, 0.0, 1.0}, n, ramp).back();
+  const double bound = v_m_s / (2 * M_PI * (1.0 + 10.0 * v_m_s));
+  EXPECT_GT(lag_beta, 0);
+  EXPECT_LT(lag_beta, 1.02 * bound);
+  EXPECT_NEAR(lag_plain, v_m_s / (2 * M_PI * 1.0), 0.01 * v_m_s / (2 * M_PI));
+  EXPECT_LT(lag_beta, lag_plain / 5);
+}
+
+TEST(OneEuro, AMissingMarkerResetsItsFilter) {
+  LiveMarkerFilter live(OneEuroOptions{});
+  auto frame = [](int64_t t_ns, std::optional<Eigen::Vector3d> p) {
+    Frame3D f;
+    f.t_ns = t_ns;
+    f.markers.resize(2);
+    f.markers[0].position_m = p;
+    f.markers[1].position_m = Eigen::Vector3d(1, 2, 3);
+    return f;
+  };
+  const int64_t period_ns = 8'333'333;
+  for (int i = 0; i < 10; ++i) {
+    Frame3D f = frame(i * period_ns, Eigen::Vector3d(0.001 * (i % 2), 0, 0));
+    live.Apply(&f);
+    if (i > 0) {
+      EXPECT_LT(f.markers[0].position_m->x(), 0.001) << "filtered";
+    }
+  }
+  Frame3D gap = frame(10 * period_ns, std::nullopt);
+  live.Apply(&gap);
+  EXPECT_FALSE(gap.markers[0].position_m.has_value());  // missing stays missing
+  EXPECT_EQ(*gap.markers[1].position_m, Eigen::Vector3d(1, 2, 3));
+  Frame3D back = frame(11 * period_ns, Eigen::Vector3d(0.5, 0, 0));
+  live.Apply(&back);
+  EXPECT_EQ(*back.markers[0].position_m, Eigen::Vector3d(0.5, 0, 0));  // restarts: no pull back
+}
+
+TEST(OneEuro, TakeFilterKeepsGapsAndIsTheSameInMillimetres) {
+  std::vector<double> x = Sine(2, 200);
+  MarkerTake metres = Series(x);
+  metres.units = LengthUnit::kMetre;
+  metres.positions[50][0] = MarkerTake::Missing();
+  MarkerTake millimetres = metres;
+  millimetres.units = LengthUnit::kMillimetre;
+  for (auto& row : millimetres.positions) row[0] *= 1000;
+  const OneEuroOptions options{1.0, 5.0, 1.0};
+  ASSERT_TRUE(OneEuroTake(&metres, options).ok());
+  ASSERT_TRUE(OneEuroTake(&millimetres, options).ok());
+  EXPECT_FALSE(metres.IsVisible(50, 0));
+  EXPECT_EQ(metres.positions[51][0], Series(x).positions[51][0]);  // restarted after the gap
+  for (int f = 0; f < 200; ++f) {
+    if (f == 50) continue;
+    EXPECT_NEAR(millimetres.positions[f][0].x(), 1000 * metres.positions[f][0].x(), 1e-9) << f;
+  }
+  EXPECT_GT(std::abs(metres.positions[40][0].x() - x[40]), 1e-3);  // it did filter
+  MarkerTake no_rate = Series(x);
+  no_rate.frame_rate_hz = 0;
+  EXPECT_FALSE(OneEuroTake(&no_rate, options).ok());
+}
+
+TEST(OneEuro, ParsesTheFlags) {
+  auto live = ParseLiveFilter("one-euro:1.5,20");
+  ASSERT_TRUE(live.ok()) << live.error();
+  ASSERT_TRUE(live->has_value());
+  EXPECT_EQ((*live)->min_cutoff_hz, 1.5);
+  EXPECT_EQ((*live)->beta, 20);
+  auto defaults = ParseLiveFilter("one-euro");
+  ASSERT_TRUE(defaults.ok());
+  EXPECT_EQ((*defaults)->min_cutoff_hz, OneEuroOptions{}.min_cutoff_hz);
+  auto none = ParseLiveFilter("none");
+  ASSERT_TRUE(none.ok());
+  EXPECT_FALSE(none->has_value());
+  for (const char* bad : {"kalman", "one-euro:", "one-euro:1", "one-euro:0,1", "one-euro:1,-1",
+                          "one-euro:a,b", "one-euro:1,2x"}) {
+    EXPECT_FALSE(ParseLiveFilter(bad).ok()) << bad;
+  }
+  EXPECT_NE(ParseOneEuroParameters("1").error().find("MIN_CUTOFF,BETA"), std::string::npos);
 }
 
 }  // namespace

@@ -59,7 +59,7 @@ nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options
   const std::string rms_target =
       noise_free ? "RMS <= 0.5 mm" : "RMS <= 1.2 x ideal (" + Fixed(rms_bound, 2) + " mm)";
   nlohmann::json targets = nlohmann::json::array();
-  targets.push_back({{"target", rms_target}, {"met", ev.rms_mm <= rms_bound}});
+  targets.push_back({{"target", rms_target}, {"met", ev.samples > 0 && ev.rms_mm <= rms_bound}});
   targets.push_back({{"target", "0 identity swaps"}, {"met", ev.identity_swaps == 0}});
   targets.push_back({{"target", "0 markers lost"}, {"met", ev.lost == 0}});
   targets.push_back({{"target", "0 frames lost"}, {"met", frames_lost == 0}});

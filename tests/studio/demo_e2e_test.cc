@@ -10,15 +10,15 @@
 
 namespace {
 
-// 5 cameras at 1280x960 (measured: 1.6 mm RMS, 1 swap, 2% lost). At 640x480 the 25 mm markers
-// are 2-3 px discs that merge in crowds and the issue's 1 mm bound is far from reached (see the
-// issue notes); this guards the whole pipeline end to end against regressions.
-TEST(DemoEndToEnd, ShortSliceFiveCamerasNoiseFree) {
+// The issue's test: 1 s of the walk (120 frames), 3 cameras of the default rig (640x480, 25 mm
+// markers, noise-free). Measured: 0.63 mm RMS, 0 swaps, 24% of the samples lost (with 3
+// cameras, a marker merged with a neighbour in one of them is left with 2 views or fewer).
+TEST(DemoEndToEnd, OneSecondThreeCamerasNoiseFree) {
   const std::string out = ::testing::TempDir() + "/demo_e2e";
   std::filesystem::remove_all(out);
   const std::string build_dir = std::filesystem::path(MOCAP_BIN_DIR).parent_path().string();
   const std::string command = "MOCAP_DEMO_SKIP_BUILD=1 BUILD_DIR='" + build_dir + "' '" +
-                              MOCAP_SOURCE_DIR + "/scripts/demo' --cameras 5 --size 1280x960 --frames 120 --out '" +
+                              MOCAP_SOURCE_DIR + "/scripts/demo' --cameras 3 --frames 120 --out '" +
                               out + "' > '" + out + ".log' 2>&1";
   const int status = std::system(command.c_str());
   std::ifstream log(out + ".log");
@@ -28,14 +28,14 @@ TEST(DemoEndToEnd, ShortSliceFiveCamerasNoiseFree) {
   std::ifstream in(out + "/report.json");
   ASSERT_TRUE(in) << "no report.json\n" << log_text;
   const nlohmann::json report = nlohmann::json::parse(in);
-  EXPECT_EQ(report["cameras"].get<int>(), 5);
+  EXPECT_EQ(report["cameras"].get<int>(), 3);
   EXPECT_EQ(report["frames_in_result"].get<int>(), 120) << log_text;
   EXPECT_EQ(report["frames_lost"].get<int>(), 0);
   EXPECT_EQ(report["markers"].get<int>(), 41);
-  EXPECT_LT(report["rms_error_mm"].get<double>(), 3.0) << log_text;
+  EXPECT_LT(report["rms_error_mm"].get<double>(), 1.0) << log_text;
   EXPECT_LT(report["markers_lost_samples"].get<int>(),
-            0.05 * report["observable_samples"].get<int>()) << log_text;
-  EXPECT_LE(report["identity_swaps"].get<int>(), 2);
+            0.3 * report["observable_samples"].get<int>()) << log_text;
+  EXPECT_EQ(report["identity_swaps"].get<int>(), 0);
   EXPECT_TRUE(std::filesystem::exists(out + "/take.csv"));
 }
 

@@ -71,7 +71,9 @@ struct MarkerLabellerOptions {
   int bone_min_frames = 3;
   double bone_tolerance_m = 0.015;
   double bone_max_deviation_m = 0.01;  // a bone that varies more is not used
-  double max_jump_m = 0.03;          // measured vs predicted, one group on (Validate)
+  // Measured vs predicted, one group on (Validate). Real takes jitter: the CMU walk has markers
+  // accelerating 10-30 mm per frame squared for a frame or two (and a 84 mm glitch of LTOE).
+  double max_jump_m = 0.05;
   double velocity_smoothing = 0.7;   // weight of the newest velocity measurement
 };
 

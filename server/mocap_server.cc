@@ -22,7 +22,7 @@ class MocapServer::Impl : public SessionHost {
       : options_(std::move(options)),
         acceptor_(asio::make_strand(io_)),
         pipeline_(PipelineOptions{options_.sync, options_.pipeline_queue_capacity,
-                                  options_.recorder}) {
+                                  options_.recorder, options_.live_filter}) {
     if (options_.marker_set) {
       marker_set_ = options_.marker_set;
       marker_set_owner_ = "the server (--markers)";

@@ -22,6 +22,7 @@
 #include "common/formats/marker_take.h"
 #include "common/markers/marker_set.h"
 #include "common/util/status.h"
+#include "server/export/filters.h"
 #include "server/frame3d.h"
 #include "server/frame_synchronizer.h"
 #include "server/server_stats.h"
@@ -43,6 +44,7 @@ struct ServerOptions {
   std::chrono::milliseconds drop_grace{3000};  // a dropped camera counts as done after this
   TakeRecorder* recorder = nullptr;  // not owned: journals takes (take_recorder.h); null: none
   bool quiet = false;  // no session log lines on stderr
+  std::optional<OneEuroOptions> live_filter;  // --filter: LatestFrame and the callback filtered
 };
 
 class MocapServer {

@@ -13,7 +13,22 @@ int64_t SteadyNowNs() {
       .count();
 }
 
-Pipeline::Pipeline(PipelineOptions options) : options_(options), sync_(options.sync) {}
+namespace {
+
+// The group's capture time on the server clock (its views' mean), for the live filter.
+int64_t MeanCaptureTimeNs(const Group& group) {
+  if (group.views.empty()) return group.key;
+  const int64_t first = group.views.front().capture_server_t_ns;
+  int64_t sum_from_first = 0;
+  for (const View& v : group.views) sum_from_first += v.capture_server_t_ns - first;
+  return first + sum_from_first / static_cast<int64_t>(group.views.size());
+}
+
+}  // namespace
+
+Pipeline::Pipeline(PipelineOptions options) : options_(options), sync_(options.sync) {
+  if (options_.live_filter) live_filter_.emplace(*options_.live_filter);
+}
 
 Pipeline::~Pipeline() { Stop(); }
 
@@ -125,6 +140,7 @@ void Pipeline::Process(const Group& group) {
   Frame3D frame = TriangulateGroup(labelled, camera_ptrs_, marker_count);
   labeller_.Validate(&frame);
   labeller_.Update(frame);
+  if (live_filter_) live_filter_->Apply(&frame, MeanCaptureTimeNs(group));  // labeller saw raw
   frame.available_t_ns = SteadyNowNs();
   auto shared = std::make_shared<const Frame3D>(std::move(frame));
   {

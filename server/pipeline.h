@@ -2,6 +2,10 @@
 // queue of events from the sessions (a camera joined/left, a 2D frame, the marker set defined).
 // It synchronizes frames into groups, triangulates each group, publishes the latest Frame3D
 // (std::shared_ptr<const Frame3D>, for the renderer), updates the stats and keeps the recording.
+// Live filter (PipelineOptions::live_filter, mocap-server --filter one-euro): the published
+// Frame3D (LatestFrame, the frame callback, the stats) is One-Euro filtered per marker; the
+// labeller works on the raw positions and the recorder journals the raw 2D groups, so the
+// journal and the exports stay raw.
 //
 // Queue: frames beyond `queue_capacity` are dropped and counted (a session never blocks);
 // camera and marker-set events are never dropped. Latency: a frame costs one thread hand-off
@@ -24,6 +28,7 @@
 
 #include "common/camera/camera.h"
 #include "common/markers/marker_set.h"
+#include "server/export/filters.h"
 #include "server/frame3d.h"
 #include "server/frame_synchronizer.h"
 #include "server/marker_labeller.h"
@@ -36,6 +41,7 @@ struct PipelineOptions {
   SyncOptions sync;
   size_t queue_capacity = 8192;  // frames
   TakeRecorder* recorder = nullptr;  // not owned; fed cameras, marker set and every group
+  std::optional<OneEuroOptions> live_filter;  // filters the published frames (not the journal)
 };
 
 class Pipeline {
@@ -97,6 +103,7 @@ class Pipeline {
   std::vector<const Camera*> camera_ptrs_;
   std::optional<MarkerSet> marker_set_;
   MarkerLabeller labeller_;  // 3D tracks -> 2D labels (pipeline thread)
+  std::optional<LiveMarkerFilter> live_filter_;  // --filter: on the published frames only
   int max_label_seen_ = -1;
   std::function<void(const Frame3D&)> callback_;
 

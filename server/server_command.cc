@@ -55,6 +55,9 @@ po::options_description Options() {
       ("export", po::value<std::string>()->default_value("trc,csv,c3d,bvh"),
        "formats exported into the take folder when a take stops")
       ("units", po::value<std::string>()->default_value("mm"), "export units: mm or m")
+      ("filter", po::value<std::string>()->default_value("none"),
+       "live output filter: none, one-euro or one-euro:MIN_CUTOFF,BETA (Hz, Hz per m/s; "
+       "default 2,200); the window, snapshots and stats see it, the journal and exports stay raw")
       ("stats", po::value<std::string>(), "write the figures as JSON here at exit")
       ("headless", po::bool_switch(), "no window, no display needed (snapshots still work)")
       ("snapshot-every", po::value<int>()->default_value(0),
@@ -96,6 +99,9 @@ std::string ReadOptions(const po::variables_map& vm, ServerOptions* options) {
   options->max_clients = vm["max-clients"].as<int>();
   options->quiet = vm["quiet"].as<bool>();
   if (vm["record"].as<bool>() && !vm.count("out")) return "--record needs --out DIR";
+  auto filter = ParseLiveFilter(vm["filter"].as<std::string>());
+  if (!filter.ok()) return "--filter: " + filter.error();
+  options->live_filter = *filter;
   return {};
 }
 
@@ -190,6 +196,10 @@ int RunServerCommand(int argc, char** argv) {
   std::signal(SIGTERM, OnSignal);
   std::cerr << kProgram << ": listening on " << options.bind_address << ":" << server.port()
             << " (sync " << vm["sync"].as<std::string>() << ")" << std::endl;
+  if (options.live_filter) {
+    std::cerr << kProgram << ": live output is filtered: " << DescribeOneEuro(*options.live_filter)
+              << "; the journal and the exports stay raw" << std::endl;
+  }
 
   const auto start = std::chrono::steady_clock::now();
   auto next_status = start + std::chrono::seconds(1);

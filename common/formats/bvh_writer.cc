@@ -41,7 +41,6 @@ std::vector<Eigen::Vector3d> RootTrack(const MarkerTake& take, const BvhRoot& ro
   return track;
 }
 
-
 std::string Xyz(const Eigen::Vector3d& b) {
   return FormatCoordinate(b.x()) + " " + FormatCoordinate(b.y()) + " " + FormatCoordinate(b.z());
 }
@@ -70,7 +69,8 @@ Eigen::Vector3d EulerZxyNear(const Eigen::Matrix3d& r, const Eigen::Vector3d& pr
     y = std::atan2(-r(2, 0), r(2, 2));
   } else {  // gimbal lock: only z + y (or z - y) is defined; keep y
     y = previous.z();
-    const Eigen::Matrix3d ry_inv = Eigen::AngleAxisd(-y, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const Eigen::Matrix3d ry_inv =
+        Eigen::AngleAxisd(-y, Eigen::Vector3d::UnitY()).toRotationMatrix();
     const Eigen::Matrix3d rz_rx = r * ry_inv;
     z = std::atan2(rz_rx(1, 0), rz_rx(0, 0));
   }
@@ -109,8 +109,8 @@ class RotationalSkeleton {
       if (tree_[j].parent == -1) WriteJoint(out, static_cast<int>(j), 1), any_child = true;
     }
     if (!any_child) out << "\tEnd Site\n\t{\n\t\tOFFSET 0.000000 0.000000 0.000000\n\t}\n";
-    out << "}\nMOTION\nFrames: " << take_.frame_count()
-        << "\nFrame Time: " << FrameTimeText(take_) << "\n";
+    out << "}\nMOTION\nFrames: " << take_.frame_count() << "\nFrame Time: " << FrameTimeText(take_)
+        << "\n";
     std::vector<Eigen::Vector3d> previous(tree_.size(), Eigen::Vector3d::Zero());
     for (int f = 0; f < take_.frame_count(); ++f) {
       out << Xyz(ToBvh(root_track_[f], take_.up_axis)) << " 0.000000 0.000000 0.000000";
@@ -118,7 +118,8 @@ class RotationalSkeleton {
         const int parent = tree_[j].parent;
         const Eigen::Quaterniond parent_rotation =
             parent < 0 ? Eigen::Quaterniond::Identity() : global_[f][parent];
-        const Eigen::Matrix3d local = (parent_rotation.inverse() * global_[f][j]).toRotationMatrix();
+        const Eigen::Matrix3d local =
+            (parent_rotation.inverse() * global_[f][j]).toRotationMatrix();
         previous[j] = EulerZxyNear(local, previous[j]);
         const Eigen::Vector3d deg = previous[j] * (180.0 / M_PI);
         out << " " << FormatCoordinate(deg.x()) << " " << FormatCoordinate(deg.y()) << " "
@@ -171,8 +172,8 @@ class RotationalSkeleton {
 
   void ComputeGlobalRotations() {
     const int frames = take_.frame_count();
-    global_.assign(frames, std::vector<Eigen::Quaterniond>(tree_.size(),
-                                                           Eigen::Quaterniond::Identity()));
+    global_.assign(frames,
+                   std::vector<Eigen::Quaterniond>(tree_.size(), Eigen::Quaterniond::Identity()));
     for (size_t j = 0; j < tree_.size(); ++j) {
       const Eigen::Vector3d rest = rest_[j].norm() > 0 ? rest_[j] : Eigen::Vector3d::UnitY();
       std::optional<Eigen::Quaterniond> held;

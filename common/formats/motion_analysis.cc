@@ -92,7 +92,9 @@ MotionAnalysis AnalyzeMotion(const MarkerTake& take, const std::vector<Bone>& bo
   analysis.bones = bones;
   analysis.angles = FindJointAngles(bones);
   const int frames = take.frame_count();
-  auto seen = [&](int f, int m) { return m >= 0 && m < take.marker_count() && take.IsVisible(f, m); };
+  auto seen = [&](int f, int m) {
+    return m >= 0 && m < take.marker_count() && take.IsVisible(f, m);
+  };
   for (const Bone& bone : bones) {
     std::vector<double> length(frames, NAN);
     for (int f = 0; f < frames; ++f) {

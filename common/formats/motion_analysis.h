@@ -47,9 +47,9 @@ struct MotionAnalysis {
   LengthUnit units = LengthUnit::kMillimetre;
   double frame_rate_hz = 0;
   int first_frame = 1;
-  std::vector<Bone> bones;                   // take marker indices
-  std::vector<JointAngle> angles;            // take marker indices
-  std::vector<std::vector<double>> length;   // [bone][frame], take units; NaN: missing
+  std::vector<Bone> bones;                     // take marker indices
+  std::vector<JointAngle> angles;              // take marker indices
+  std::vector<std::vector<double>> length;     // [bone][frame], take units; NaN: missing
   std::vector<std::vector<double>> angle_deg;  // [angle][frame]; NaN: missing
 
   int frame_count() const { return length.empty() ? 0 : static_cast<int>(length[0].size()); }

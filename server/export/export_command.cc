@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "common/formats/motion_analysis.h"
 #include "common/util/cli.h"
 #include "server/take/take_folder.h"
 
@@ -22,7 +23,15 @@ po::options_description Options() {
       ("take", po::value<std::string>(), "the take folder (positional)")
       ("trc", po::value<std::string>(), "write an OpenSim TRC file")
       ("c3d", po::value<std::string>(), "write a C3D file (float, Intel)")
-      ("bvh", po::value<std::string>(), "write a BVH file (a joint per marker)")
+      ("bvh", po::value<std::string>(), "write a BVH file (skeleton: --bvh-skeleton)")
+      ("bvh-skeleton", po::value<std::string>()->default_value("markers"),
+       "BVH skeleton: markers (a translating joint per marker) or rotational (a rotating joint "
+       "per bone of the marker set)")
+      ("analysis", po::value<std::string>(),
+       "write the motion analysis (bone lengths, joint angles per frame) to F.csv and its "
+       "statistics to F_stats.csv")
+      ("one-euro", po::value<std::string>(),
+       "One-Euro filter on the exported positions: MIN_CUTOFF,BETA (Hz, Hz per m/s; e.g. 2,200)")
       ("csv", po::value<std::string>(), "write a CSV file")
       ("calib", po::value<std::string>(), "re-triangulate with this rig (NAME.yaml per camera)")
       ("lowpass", po::value<double>()->default_value(0),
@@ -41,7 +50,7 @@ int Fail(const std::string& message) {
   return 1;
 }
 
-int Recover(const std::string& dir, const ExportOptions& options) {
+int Recover(const std::string& dir, const ExportOptions& options, BvhSkeleton skeleton) {
   std::vector<std::string> takes;
   if (take::CheckTakeFolder(dir).ok()) {
     takes.push_back(dir);
@@ -52,7 +61,9 @@ int Recover(const std::string& dir, const ExportOptions& options) {
   for (const std::string& t : takes) {
     auto loaded = LoadTake(t, options);
     if (!loaded.ok()) return Fail(loaded.error());
-    if (Status s = WriteTakeExports(*loaded, ExportFormats()); !s.ok()) return Fail(s.error());
+    if (Status s = WriteTakeExports(*loaded, ExportFormats(), skeleton); !s.ok()) {
+      return Fail(s.error());
+    }
     if (Status s = WriteTakeState(*loaded, "recovered"); !s.ok()) return Fail(s.error());
     std::cerr << kProgram << ": recovered " << t << ": " << loaded->take.frame_count()
               << " frames; journal: " << loaded->scan.Describe() << std::endl;
@@ -84,10 +95,17 @@ int RunExportCommand(int argc, char** argv) {
     options.max_gap = vm["max-gap"].as<int>();
     if (options.max_gap <= 0) return UsageError(kProgram, "--max-gap must be positive");
   }
+  if (vm.count("one-euro")) {
+    auto one_euro = ParseOneEuroParameters(vm["one-euro"].as<std::string>());
+    if (!one_euro.ok()) return UsageError(kProgram, "--one-euro: " + one_euro.error());
+    options.one_euro = *one_euro;
+  }
+  const auto skeleton = ParseBvhSkeleton(vm["bvh-skeleton"].as<std::string>());
+  if (!skeleton) return UsageError(kProgram, "--bvh-skeleton: expected markers or rotational");
   if (vm.count("snapshot") && !SnapshotHook()) {
     return UsageError(kProgram, "--snapshot: this build has no renderer");
   }
-  if (vm["recover"].as<bool>()) return Recover(dir, options);
+  if (vm["recover"].as<bool>()) return Recover(dir, options, *skeleton);
 
   std::cerr << kProgram << ": reading " << dir << std::endl;
   int shown = 0;  // long exports: a line every 10 % of the journal
@@ -108,6 +126,10 @@ int RunExportCommand(int argc, char** argv) {
   if (options.max_gap > 0) {
     std::cerr << kProgram << ": filled " << loaded->filled_samples << " samples" << std::endl;
   }
+  if (options.one_euro) {
+    std::cerr << kProgram << ": positions filtered: " << DescribeOneEuro(*options.one_euro)
+              << std::endl;
+  }
   if (vm.count("snapshot")) {
     SnapshotRequest request{vm["snapshot"].as<int>(), vm["view"].as<std::string>(),
                             vm.count("-o") ? vm["-o"].as<std::string>() : ""};
@@ -118,12 +140,22 @@ int RunExportCommand(int argc, char** argv) {
     if (!vm.count(format)) continue;
     any = true;
     const std::string path = vm[format].as<std::string>();
-    if (Status s = WriteTakeAs(format, path, *loaded); !s.ok()) return Fail(s.error());
+    if (Status s = WriteTakeAs(format, path, *loaded, *skeleton); !s.ok()) return Fail(s.error());
     std::cerr << kProgram << ": wrote " << path << std::endl;
   }
+  if (vm.count("analysis")) {
+    any = true;
+    const std::string path = vm["analysis"].as<std::string>();
+    if (Status s = WriteMotionAnalysis(*loaded, path); !s.ok()) return Fail(s.error());
+    std::cerr << kProgram << ": wrote " << path << " and " << MotionStatsPath(path) << std::endl;
+  }
   if (!any) {
-    if (Status s = WriteTakeExports(*loaded, ExportFormats()); !s.ok()) return Fail(s.error());
-    std::cerr << kProgram << ": wrote take.trc, take.csv, take.c3d, take.bvh in " << dir
+    if (Status s = WriteTakeExports(*loaded, ExportFormats(), *skeleton); !s.ok()) {
+      return Fail(s.error());
+    }
+    const bool analysed = !BonesInTake(loaded->marker_set, loaded->take).empty();
+    std::cerr << kProgram << ": wrote take.trc, take.csv, take.c3d, take.bvh"
+              << (analysed ? ", take_motion.csv, take_motion_stats.csv" : "") << " in " << dir
               << std::endl;
   }
   return 0;

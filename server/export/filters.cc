@@ -58,7 +58,8 @@ StatusOr<OneEuroOptions> ParseOneEuroParameters(const std::string& text) {
   if (comma == std::string::npos) return Error{what + ": expected MIN_CUTOFF,BETA (e.g. 2,200)"};
   const auto min_cutoff = ParseNumber(text.substr(0, comma));
   const auto beta = ParseNumber(text.substr(comma + 1));
-  if (!min_cutoff || !(*min_cutoff > 0)) return Error{what + ": MIN_CUTOFF must be a number > 0 (Hz)"};
+  if (!min_cutoff || !(*min_cutoff > 0))
+    return Error{what + ": MIN_CUTOFF must be a number > 0 (Hz)"};
   if (!beta || *beta < 0) return Error{what + ": BETA must be a number >= 0 (Hz per m/s)"};
   OneEuroOptions options;
   options.min_cutoff_hz = *min_cutoff;
@@ -104,9 +105,10 @@ Eigen::Vector3d OneEuroFilter::Filter(const Eigen::Vector3d& position_m, double 
   return last_m_;
 }
 
-void LiveMarkerFilter::Apply(Frame3D* frame) {
-  if (filters_.size() < frame->markers.size()) filters_.resize(frame->markers.size(), OneEuroFilter(options_));
-  const double t_s = static_cast<double>(frame->t_ns) * 1e-9;
+void LiveMarkerFilter::Apply(Frame3D* frame, int64_t capture_t_ns) {
+  if (filters_.size() < frame->markers.size())
+    filters_.resize(frame->markers.size(), OneEuroFilter(options_));
+  const double t_s = static_cast<double>(capture_t_ns) * 1e-9;
   for (size_t m = 0; m < frame->markers.size(); ++m) {
     auto& position = frame->markers[m].position_m;
     if (!position) {

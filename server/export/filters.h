@@ -64,12 +64,14 @@ class OneEuroFilter {
   Eigen::Vector3d velocity_m_s_ = Eigen::Vector3d::Zero();
 };
 
-// The live filter: one OneEuroFilter per marker, fed each Frame3D in order (times from t_ns).
+// The live filter: one OneEuroFilter per marker, fed each Frame3D in order.
 class LiveMarkerFilter {
  public:
   explicit LiveMarkerFilter(OneEuroOptions options) : options_(options) {}
   // Replaces every seen marker's position by its filtered one; a missing marker resets its filter.
-  void Apply(Frame3D* frame);
+  // `capture_t_ns`: the frame's capture time (any steady clock; Frame3D::t_ns is a sequence
+  // number under seq sync, so the pipeline passes its views' mean capture time).
+  void Apply(Frame3D* frame, int64_t capture_t_ns);
 
  private:
   OneEuroOptions options_;

@@ -12,6 +12,7 @@
 #include "common/formats/bvh_writer.h"
 #include "common/formats/c3d_writer.h"
 #include "common/formats/csv_writer.h"
+#include "common/formats/motion_analysis.h"
 #include "common/formats/trc_writer.h"
 #include "common/util/atomic_file.h"
 #include "server/export/filters.h"
@@ -194,6 +195,10 @@ StatusOr<LoadedTake> LoadTake(const std::string& take_dir, const ExportOptions& 
     loaded.filled = FillGaps(&loaded.take, options.max_gap);
     for (const auto& row : loaded.filled) loaded.filled_samples += std::count(row.begin(), row.end(), true);
   }
+  if (options.one_euro) {
+    Status filtered = OneEuroTake(&loaded.take, *options.one_euro);
+    if (!filtered.ok()) return Error{filtered.error()};
+  }
   if (options.lowpass_hz > 0) {
     Status filtered = LowpassButterworth(&loaded.take, options.lowpass_hz);
     if (!filtered.ok()) return Error{filtered.error()};
@@ -206,20 +211,42 @@ const std::vector<std::string>& ExportFormats() {
   return formats;
 }
 
-Status WriteTakeAs(const std::string& format, const std::string& path, const LoadedTake& loaded) {
+Status WriteTakeAs(const std::string& format, const std::string& path, const LoadedTake& loaded,
+                   BvhSkeleton skeleton) {
   if (format == "trc") return WriteTrcFile(path, loaded.take);
   if (format == "csv") return WriteCsvFile(path, loaded.take);
   if (format == "c3d") return WriteC3dFile(path, loaded.take, C3dWriteOptions{loaded.filled});
-  if (format == "bvh") return WriteBvhFile(path, loaded.take, BvhOptions{loaded.marker_set.reference});
+  if (format == "bvh") {
+    BvhOptions options{loaded.marker_set.reference, skeleton, {}};
+    if (skeleton == BvhSkeleton::kRotational) {
+      options.bones = BonesInTake(loaded.marker_set, loaded.take);
+      if (options.bones.empty()) {
+        return Error{path + ": a rotational BVH needs the marker set's bones; this take has none"};
+      }
+    }
+    return WriteBvhFile(path, loaded.take, options);
+  }
   return Error{path + ": unknown export format '" + format + "' (trc, csv, c3d, bvh)"};
 }
 
-Status WriteTakeExports(const LoadedTake& loaded, const std::vector<std::string>& formats) {
+Status WriteTakeExports(const LoadedTake& loaded, const std::vector<std::string>& formats,
+                        BvhSkeleton skeleton) {
   for (const std::string& format : formats) {
     const std::string path = (std::filesystem::path(loaded.dir) / ("take." + format)).string();
-    if (Status written = WriteTakeAs(format, path, loaded); !written.ok()) return written;
+    if (Status written = WriteTakeAs(format, path, loaded, skeleton); !written.ok()) return written;
   }
-  return OkStatus();
+  if (BonesInTake(loaded.marker_set, loaded.take).empty()) return OkStatus();
+  return WriteMotionAnalysis(loaded,
+                             (std::filesystem::path(loaded.dir) / kMotionCsvFileName).string());
+}
+
+Status WriteMotionAnalysis(const LoadedTake& loaded, const std::string& csv_path) {
+  const std::vector<Bone> bones = BonesInTake(loaded.marker_set, loaded.take);
+  if (bones.empty()) {
+    return Error{csv_path +
+                 ": the motion analysis needs the marker set's bones; this take has none"};
+  }
+  return WriteMotionCsvFiles(csv_path, AnalyzeMotion(loaded.take, bones));
 }
 
 Status WriteTakeState(const LoadedTake& loaded, const std::string& state) {

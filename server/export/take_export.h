@@ -11,6 +11,10 @@
 // Units and frames: world frame of the calibrations (Z up); positions in `options.units`.
 // --calib DIR: every camera whose name has DIR/NAME.yaml uses that calibration instead of the
 // journalled one (a better calibration, same 2D data).
+// Filters, each only when asked, in this order: gap filling (--max-gap), One-Euro (--one-euro),
+// Butterworth (--lowpass); the journal is never changed (filters.h).
+// Motion analysis (motion_analysis.h): when the marker set has bones, WriteTakeExports also
+// writes take_motion.csv and take_motion_stats.csv.
 // Threading: reentrant. Failure: an Error naming the folder or file; a damaged journal is not an
 // error: LoadedTake::scan says what was read and what was dropped.
 #pragma once
@@ -19,9 +23,11 @@
 #include <string>
 #include <vector>
 
+#include "common/formats/bvh_writer.h"
 #include "common/formats/marker_take.h"
 #include "common/markers/marker_set.h"
 #include "common/util/status.h"
+#include "server/export/filters.h"
 #include "server/take/journal_format.h"
 
 namespace mocap {
@@ -31,6 +37,7 @@ struct ExportOptions {
   std::string calib_dir;      // empty: the journal's calibrations
   double lowpass_hz = 0;      // > 0: zero-phase 2nd-order Butterworth (filters.h)
   int max_gap = 0;            // > 0: fill gaps up to this many frames with a cubic spline
+  std::optional<OneEuroOptions> one_euro;  // the One-Euro filter on every marker (filters.h)
   // Called now and then with the fraction of the journal read (0..1).
   std::function<void(double)> progress;
 };
@@ -51,10 +58,17 @@ StatusOr<LoadedTake> LoadTake(const std::string& take_dir, const ExportOptions& 
 
 // The formats, in the order the server writes them: trc, csv, c3d, bvh.
 const std::vector<std::string>& ExportFormats();
-// Writes `loaded.take` as `format` to `path` (atomically).
-Status WriteTakeAs(const std::string& format, const std::string& path, const LoadedTake& loaded);
-// Writes DIR/take.<format> for each format; returns the first error.
-Status WriteTakeExports(const LoadedTake& loaded, const std::vector<std::string>& formats);
+// Writes `loaded.take` as `format` to `path` (atomically); `skeleton` is the BVH's.
+Status WriteTakeAs(const std::string& format, const std::string& path, const LoadedTake& loaded,
+                   BvhSkeleton skeleton = BvhSkeleton::kMarkers);
+// Writes DIR/take.<format> for each format, then (when the marker set has bones) the motion
+// analysis DIR/take_motion.csv and DIR/take_motion_stats.csv; returns the first error.
+Status WriteTakeExports(const LoadedTake& loaded, const std::vector<std::string>& formats,
+                        BvhSkeleton skeleton = BvhSkeleton::kMarkers);
+// The motion analysis of `loaded.take` from its marker set's bones: `csv_path` per frame and
+// MotionStatsPath(csv_path) for the statistics. An Error when the marker set has no bone.
+Status WriteMotionAnalysis(const LoadedTake& loaded, const std::string& csv_path);
+constexpr const char* kMotionCsvFileName = "take_motion.csv";
 // Writes DIR/take.json: state, figures (frames, markers, rate, cameras, groups) and the scan.
 Status WriteTakeState(const LoadedTake& loaded, const std::string& state);
 

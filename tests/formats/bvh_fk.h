@@ -84,8 +84,8 @@ inline FkBvh ParseFkBvh(const std::string& text) {
 }
 
 struct FkPose {
-  std::vector<Eigen::Vector3d> head;       // [joint] position
-  std::vector<Eigen::Matrix3d> rotation;   // [joint] global rotation
+  std::vector<Eigen::Vector3d> head;      // [joint] position
+  std::vector<Eigen::Matrix3d> rotation;  // [joint] global rotation
 };
 
 inline FkPose RunFk(const FkBvh& bvh, int frame) {

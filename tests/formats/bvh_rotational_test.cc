@@ -131,8 +131,8 @@ TEST(BvhRotational, AMissingMarkerHoldsThePreviousRotation) {
   WriteBvh(out, walk.take, walk.options);
   const FkBvh bvh = ParseFkBvh(out.str());
   const std::vector<BvhTreeJoint> tree = BuildBvhTree(walk.take, walk.options);
-  const auto it = std::find_if(tree.begin(), tree.end(),
-                               [&](const BvhTreeJoint& j) { return j.marker == m; });
+  const auto it =
+      std::find_if(tree.begin(), tree.end(), [&](const BvhTreeJoint& j) { return j.marker == m; });
   ASSERT_NE(it, tree.end());
   const int joint = static_cast<int>(it - tree.begin()) + 1;
   const Eigen::Vector3d before = FkBone(bvh, RunFk(bvh, 99), joint);

@@ -109,22 +109,24 @@ TEST(BlenderBvh, ImportsTheRotationalSkeletonOfTheCmuWalk) {
   expected["directions"] = nlohmann::json::array();
   for (int f : {0, 1, 157, take->frame_count() - 1}) {
     for (const BvhTreeJoint& j : tree) {
-      if (j.from_marker < 0 || !take->IsVisible(f, j.marker) || !take->IsVisible(f, j.from_marker)) {
+      if (j.from_marker < 0 || !take->IsVisible(f, j.marker) ||
+          !take->IsVisible(f, j.from_marker)) {
         continue;
       }
       const Eigen::Vector3d d = take->positions[f][j.marker] - take->positions[f][j.from_marker];
-      expected["directions"].push_back({{"frame", f},
-                                        {"joint", take->marker_names[j.marker]},
-                                        {"dir", {d.x(), d.y(), d.z()}}});
+      expected["directions"].push_back(
+          {{"frame", f}, {"joint", take->marker_names[j.marker]}, {"dir", {d.x(), d.y(), d.z()}}});
     }
   }
   const std::string expected_path = (dir / "expected.json").string();
   std::ofstream(expected_path) << expected.dump();
 
   std::string output;
-  const int status = RunCommand("blender -b --factory-startup --python-exit-code 1 --python " MOCAP_SOURCE_DIR
-                         "/tests/interop/blender_bvh.py -- " + bvh + " " + expected_path,
-                         &output);
+  const int status =
+      RunCommand("blender -b --factory-startup --python-exit-code 1 --python " MOCAP_SOURCE_DIR
+                 "/tests/interop/blender_bvh.py -- " +
+                     bvh + " " + expected_path,
+                 &output);
   EXPECT_EQ(status, 0) << output;
   std::istringstream lines(output);
   for (std::string line; std::getline(lines, line);) {

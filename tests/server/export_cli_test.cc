@@ -1,6 +1,5 @@
 // mocap-export as a process: the command-line contract, bad folders, and a real export.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -9,6 +8,7 @@
 
 #include "common/formats/c3d_reader.h"
 #include "common/formats/csv_reader.h"
+#include "common/formats/motion_analysis.h"
 #include "server/take_recorder.h"
 #include "tests/testing/synthetic_cameras.h"
 
@@ -114,6 +114,106 @@ TEST(ExportCli, ExportsARecordedTake) {
   ASSERT_EQ(Export(take_dir + " --recover", &out), 0) << out;
   EXPECT_NE(out.find("dropped"), std::string::npos) << out;
   EXPECT_TRUE(fs::exists(fs::path(take_dir) / "take.bvh"));
+}
+
+std::vector<std::string> ReadLines(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// A recorded take of three markers A, B, C with bones A-B and B-C meeting at a right angle at
+// B, seen by two cameras; B moves along x. The recorder's automatic export (trc only) adds the
+// motion analysis.
+std::string RecordRightAngleTake(const fs::path& out_dir) {
+  TakeRecorderOptions options;
+  options.out_dir = out_dir.string();
+  options.sync_mode = SyncMode::kSequence;
+  options.configured_period_ns = 10'000'000;
+  options.exports = {"trc"};
+  options.log = [](const std::string&) {};
+  TakeRecorder recorder(options);
+  recorder.Start();
+  std::vector<Camera> cams = {testing::LookAtCamera({5, 0, 2}, {0, 0, 1}),
+                              testing::LookAtCamera({0, 5, 2}, {0, 0, 1})};
+  for (int s = 0; s < 2; ++s) recorder.OnCamera(s, "cam" + std::to_string(s), cams[s]);
+  MarkerSet set;
+  set.names = {"A", "B", "C"};
+  set.bones = {{0, 1}, {1, 2}};
+  recorder.OnMarkerSet(set);
+  recorder.StartTake();
+  for (uint64_t seq = 0; seq < 30; ++seq) {
+    Group g;
+    g.key = static_cast<int64_t>(seq);
+    g.sequence = seq;
+    const Eigen::Vector3d b(0.002 * seq, 0, 1);
+    const std::vector<Eigen::Vector3d> points = {b + Eigen::Vector3d(0.3, 0, 0), b,
+                                                 b + Eigen::Vector3d(0, 0, 0.4)};
+    for (int s = 0; s < 2; ++s) {
+      View v;
+      v.camera_slot = s;
+      v.frame.sequence = seq;
+      for (int m = 0; m < 3; ++m) {
+        if (seq == 12 && m == 2) continue;  // C missing in one frame
+        const auto px = cams[s].ProjectToPixel(points[m]);
+        v.frame.points.push_back({m, px->x(), px->y(), 5.f});
+      }
+      g.views.push_back(v);
+    }
+    recorder.OnGroup(g, 10'000'000);
+  }
+  recorder.Shutdown();
+  return recorder.finished_takes().at(0).dir;
+}
+
+TEST(ExportCli, MotionAnalysisRotationalBvhAndOneEuro) {
+  TempDir dir;
+  const std::string take_dir = RecordRightAngleTake(dir.path / "takes");
+  // The automatic export wrote the analysis next to the take.
+  const std::vector<std::string> auto_rows = ReadLines(fs::path(take_dir) / "take_motion.csv");
+  ASSERT_EQ(auto_rows.size(), 31u);
+  EXPECT_EQ(auto_rows[0], "frame,time_s,A-B_mm,B-C_mm,A-B-C_deg");
+  EXPECT_TRUE(fs::exists(fs::path(take_dir) / "take_motion_stats.csv"));
+
+  const fs::path analysis = dir.path / "motion.csv", bvh = dir.path / "rot.bvh";
+  std::string out;
+  ASSERT_EQ(Export(take_dir + " --analysis " + analysis.string() + " --bvh " + bvh.string() +
+                       " --bvh-skeleton rotational",
+                   &out),
+            0)
+      << out;
+  const std::vector<std::string> rows = ReadLines(analysis);
+  ASSERT_EQ(rows.size(), 31u);
+  EXPECT_NE(rows[13].find(",,"), std::string::npos) << rows[13];  // C missing: empty cells
+  const std::vector<std::string> stats = ReadLines(dir.path / "motion_stats.csv");
+  ASSERT_EQ(stats.size(), 4u);
+  EXPECT_EQ(stats[0], "quantity,unit,mean,std,min,max,samples");
+  EXPECT_EQ(stats[3].rfind("A-B-C,deg,", 0), 0u) << stats[3];
+  EXPECT_NE(stats[3].find(",29"), std::string::npos) << stats[3];  // 29 samples (one missing)
+  const double mean_deg = std::stod(stats[3].substr(std::string("A-B-C,deg,").size()));
+  EXPECT_NEAR(mean_deg, 90.0, 0.5);
+  const std::vector<std::string> bvh_lines = ReadLines(bvh);
+  ASSERT_GT(bvh_lines.size(), 10u);
+  EXPECT_EQ(bvh_lines[1], "ROOT centroid");  // no reference, no pelvis markers
+  std::string text;
+  for (const auto& l : bvh_lines) text += l + "\n";
+  EXPECT_NE(text.find("CHANNELS 3 Zrotation Xrotation Yrotation"), std::string::npos);
+
+  // --one-euro changes the exported positions; without it they are raw.
+  const fs::path raw_csv = dir.path / "raw.csv", smooth_csv = dir.path / "smooth.csv";
+  out.clear();
+  ASSERT_EQ(Export(take_dir + " --csv " + raw_csv.string(), &out), 0) << out;
+  out.clear();
+  ASSERT_EQ(Export(take_dir + " --csv " + smooth_csv.string() + " --one-euro 1,0", &out), 0) << out;
+  EXPECT_NE(out.find("One-Euro"), std::string::npos) << out;
+  EXPECT_NE(ReadLines(raw_csv)[20], ReadLines(smooth_csv)[20]);
+  EXPECT_EQ(ReadLines(raw_csv)[1], ReadLines(smooth_csv)[1]);  // the first sample is kept
+
+  out.clear();
+  EXPECT_EQ(Export(take_dir + " --one-euro 1", &out), 2) << out;
+  out.clear();
+  EXPECT_EQ(Export(take_dir + " --bvh-skeleton bones", &out), 2) << out;
 }
 
 }  // namespace

@@ -1,11 +1,14 @@
-#include "server/export/filters.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
 #include <iostream>
 #include <random>
+
+#include "server/export/filters.h"
+#include "common/formats/c3d_reader.h"
+#include "server/pipeline.h"
+#include "tests/testing/synthetic_cameras.h"
 
 namespace mocap {
 namespace {
@@ -120,8 +123,10 @@ TEST(OneEuro, JitterOfAStillMarkerShrinks) {
   std::normal_distribution<double> noise(0, 0.001);  // 1 mm
   std::vector<double> raw(1200);
   for (double& v : raw) v = 0.5 + noise(rng);
-  const std::vector<double> y = OneEuroSeries(OneEuroOptions{}, 1200, [&](int i) { return raw[i]; });
-  const std::vector<double> raw_tail(raw.begin() + 120, raw.end()), y_tail(y.begin() + 120, y.end());
+  const std::vector<double> y =
+      OneEuroSeries(OneEuroOptions{}, 1200, [&](int i) { return raw[i]; });
+  const std::vector<double> raw_tail(raw.begin() + 120, raw.end()),
+      y_tail(y.begin() + 120, y.end());
   EXPECT_LT(StdDev(y_tail), 0.5 * StdDev(raw_tail));
   std::cout << "still marker, 1 mm jitter: std " << StdDev(raw_tail) * 1e3 << " mm raw, "
             << StdDev(y_tail) * 1e3 << " mm filtered (defaults)\n";
@@ -155,17 +160,17 @@ TEST(OneEuro, AMissingMarkerResetsItsFilter) {
   const int64_t period_ns = 8'333'333;
   for (int i = 0; i < 10; ++i) {
     Frame3D f = frame(i * period_ns, Eigen::Vector3d(0.001 * (i % 2), 0, 0));
-    live.Apply(&f);
+    live.Apply(&f, f.t_ns);
     if (i > 0) {
       EXPECT_LT(f.markers[0].position_m->x(), 0.001) << "filtered";
     }
   }
   Frame3D gap = frame(10 * period_ns, std::nullopt);
-  live.Apply(&gap);
+  live.Apply(&gap, gap.t_ns);
   EXPECT_FALSE(gap.markers[0].position_m.has_value());  // missing stays missing
   EXPECT_EQ(*gap.markers[1].position_m, Eigen::Vector3d(1, 2, 3));
   Frame3D back = frame(11 * period_ns, Eigen::Vector3d(0.5, 0, 0));
-  live.Apply(&back);
+  live.Apply(&back, back.t_ns);
   EXPECT_EQ(*back.markers[0].position_m, Eigen::Vector3d(0.5, 0, 0));  // restarts: no pull back
 }
 
@@ -209,6 +214,95 @@ TEST(OneEuro, ParsesTheFlags) {
     EXPECT_FALSE(ParseLiveFilter(bad).ok()) << bad;
   }
   EXPECT_NE(ParseOneEuroParameters("1").error().find("MIN_CUTOFF,BETA"), std::string::npos);
+}
+
+// The pipeline with --filter one-euro: a still marker seen with pixel jitter by two cameras is
+// published (the frame callback, LatestFrame) with less jitter than without the filter.
+std::vector<double> LiveX(std::optional<OneEuroOptions> filter) {
+  PipelineOptions options;
+  options.sync.mode = SyncMode::kSequence;
+  options.sync.frame_period_ns = 10'000'000;
+  options.sync.expect_cameras = 2;
+  options.live_filter = filter;
+  Pipeline pipeline(options);
+  std::vector<double> x_m;
+  pipeline.SetFrameCallback([&x_m](const Frame3D& frame) {
+    if (!frame.markers.empty() && frame.markers[0].position_m) {
+      x_m.push_back(frame.markers[0].position_m->x());
+    }
+  });
+  pipeline.Start();
+  const std::vector<Camera> cams = {testing::LookAtCamera({5, 0, 2}, {0, 0, 1}),
+                                    testing::LookAtCamera({0, 5, 2}, {0, 0, 1})};
+  MarkerSet set;
+  set.names = {"M"};
+  pipeline.Push(Pipeline::MarkerSetDefined{set});
+  for (int s = 0; s < 2; ++s)
+    pipeline.Push(Pipeline::CameraJoined{s, "cam" + std::to_string(s), cams[s]});
+  std::mt19937 rng(3);
+  std::normal_distribution<double> jitter_px(0, 0.3);
+  for (uint64_t seq = 0; seq < 300; ++seq) {
+    for (int s = 0; s < 2; ++s) {
+      protocol::Frame2D frame;
+      frame.camera_id = static_cast<uint32_t>(s);
+      frame.sequence = seq;
+      frame.capture_t_ns = static_cast<int64_t>(seq) * 10'000'000;
+      const auto px = cams[s].ProjectToPixel({0.1, 0.05, 1});
+      frame.points.push_back({0, static_cast<float>(px->x() + jitter_px(rng)),
+                              static_cast<float>(px->y() + jitter_px(rng)), 5.f});
+      while (!pipeline.Push(Pipeline::FrameArrived{s, frame, 0, SteadyNowNs()})) {
+      }
+    }
+  }
+  pipeline.Stop();
+  return x_m;
+}
+
+TEST(OneEuro, LivePipelinePublishesFilteredFrames) {
+  const std::vector<double> raw = LiveX(std::nullopt);
+  const std::vector<double> filtered = LiveX(OneEuroOptions{});
+  ASSERT_GT(raw.size(), 250u);
+  ASSERT_GT(filtered.size(), 250u);
+  const std::vector<double> raw_tail(raw.begin() + 50, raw.end());
+  const std::vector<double> filtered_tail(filtered.begin() + 50, filtered.end());
+  EXPECT_LT(StdDev(filtered_tail), 0.6 * StdDev(raw_tail));
+  std::cout << "live, 0.3 px jitter: x std " << StdDev(raw_tail) * 1e3 << " mm raw, "
+            << StdDev(filtered_tail) * 1e3 << " mm with --filter one-euro\n";
+}
+
+// What the defaults cost and give on real motion: the CMU walk's ground truth with Gaussian noise
+// (per axis) added, RMS distance to the truth before and after (printed for docs/takes.md).
+TEST(OneEuro, CmuWalkWithNoise) {
+  auto truth = ReadC3dFile(MOCAP_SOURCE_DIR "/data/takes/07_01.c3d");
+  ASSERT_TRUE(truth.ok()) << truth.error();
+  auto rms_mm = [&](const MarkerTake& t) {
+    double sum = 0;
+    int n = 0;
+    for (int f = 0; f < t.frame_count(); ++f) {
+      for (int m = 0; m < t.marker_count(); ++m) {
+        if (!truth->IsVisible(f, m)) continue;
+        sum += (t.positions[f][m] - truth->positions[f][m]).squaredNorm();
+        ++n;
+      }
+    }
+    return std::sqrt(sum / n);
+  };
+  for (double sigma_mm : {0.5, 2.0, 3.7}) {
+    std::mt19937 rng(1);
+    std::normal_distribution<double> noise(0, sigma_mm);
+    MarkerTake noisy = *truth;
+    for (auto& row : noisy.positions) {
+      for (auto& p : row) p += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    }
+    MarkerTake filtered = noisy;
+    ASSERT_TRUE(OneEuroTake(&filtered, OneEuroOptions{}).ok());
+    std::cout << "CMU walk + " << sigma_mm << " mm noise: RMS " << rms_mm(noisy) << " mm raw, "
+              << rms_mm(filtered) << " mm One-Euro (defaults)\n";
+    if (sigma_mm > 3) {
+      EXPECT_LT(rms_mm(filtered), rms_mm(noisy));
+    }
+    EXPECT_LT(rms_mm(filtered), 2 * rms_mm(noisy));
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
 
 #include "server/group_triangulation.h"
@@ -150,6 +151,31 @@ TEST_F(LabellerTest, TwoViewsWithoutRigidPartnersDoNotReacquire) {
     group.views[slot].frame.points.push_back({protocol::kUnlabeled, pixel->x(), pixel->y(), 6});
   }
   EXPECT_FALSE(Step(group, 4).markers[3].position_m);
+}
+
+TEST_F(LabellerTest, MarkerNamedByOneCameraIsFoundInTheOthersAlongItsEpipolarLines) {
+  // Auto-labelling: camera 0 names the markers, the others send unlabelled blobs (shuffled).
+  Group group = MakeGroup(0, Markers(0));
+  for (size_t v = 1; v < group.views.size(); ++v) {
+    auto& points = group.views[v].frame.points;
+    for (auto& p : points) p.marker_index = protocol::kUnlabeled;
+    std::reverse(points.begin(), points.end());
+  }
+  const Frame3D frame = Step(group, 4);
+  for (int m = 0; m < 4; ++m) {
+    ASSERT_TRUE(frame.markers[m].position_m) << m;
+    EXPECT_LT((*frame.markers[m].position_m - Markers(0)[m]).norm(), 1e-6) << m;
+    EXPECT_EQ(frame.markers[m].camera_slots.size(), 4u) << m;
+  }
+}
+
+TEST_F(LabellerTest, OneNamedViewAndOneOtherCameraIsNotEnoughToName) {
+  // Two cameras always agree somewhere along the epipolar line: a third must confirm.
+  Group group = MakeGroup(0, Markers(0));
+  group.views.resize(2);
+  for (auto& p : group.views[1].frame.points) p.marker_index = protocol::kUnlabeled;
+  const Frame3D frame = Step(group, 4);
+  for (int m = 0; m < 4; ++m) EXPECT_FALSE(frame.markers[m].position_m) << m;
 }
 
 TEST_F(LabellerTest, ValidateDropsAMarkerThatJumpedAwayFromItsTrack) {

@@ -75,7 +75,8 @@ class FaceSession {
       failed_ = true;
       return;
     }
-    std::cout << kProgram << ": " << take_.frame_count() << " frames -> " << *stem << ".bvh\n";
+    std::cout << kProgram << ": " << take_.frame_count() << " frames -> " << *stem << ".bvh"
+              << std::endl;
   }
   bool failed() const { return failed_; }
   int* saturation() { return &saturation_; }
@@ -117,11 +118,15 @@ class FaceSession {
     }
   }
   void Start(const cv::Mat& bgr) {
-    if (!tracker_.Init(bgr, markers_).ok()) return;
+    if (Status s = tracker_.Init(bgr, markers_); !s.ok()) {
+      std::cerr << kProgram << ": capture not started: " << s.error() << "\n";
+      return;
+    }
     take_ = FaceTake{};
     for (const FaceMarker& m : markers_) take_.marker_names.push_back(m.name);
     head_ = std::make_unique<HeadCompensation>(markers_);
     capturing_ = true;
+    std::cout << kProgram << ": capture started (3 stops and saves)" << std::endl;
   }
   void Draw(const cv::Mat& bgr, const std::vector<std::optional<cv::Point2f>>& image_px) {
     cv::Mat view = bgr.clone();

@@ -103,12 +103,21 @@ TEST(FaceWindow, KeysStartAndStopATakeThenEscapeQuits) {
   int face_status = -1;
   std::thread run([&] { face_status = std::system(face.c_str()); });
   const std::string key = env + "xdotool search --sync --name '^Original$' key --window %1 ";
-  EXPECT_EQ(std::system((key + "2").c_str()), 0);
+  // A key sent while a loaded machine is still mapping the window can be lost: press again
+  // until the log says it was taken (at most 20 s each).
+  auto press_until = [&](const std::string& k, const std::string& logged) {
+    for (int i = 0; i < 40; ++i) {
+      (void)std::system((key + k + " 2>/dev/null").c_str());
+      for (int j = 0; j < 10; ++j) {
+        if (ReadText(dir / "log.txt").find(logged) != std::string::npos) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+    }
+    return false;
+  };
+  EXPECT_TRUE(press_until("2", "capture started")) << ReadText(dir / "log.txt");
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
-  EXPECT_EQ(std::system((key + "3").c_str()), 0);
-  // Wait for the take to be written (a loaded machine may take a while) before Esc.
-  for (int i = 0; i < 200 && !fs::exists(dir / "out/take_001.bvh"); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_TRUE(press_until("3", "frames ->")) << ReadText(dir / "log.txt");
   // Not checked: the window may vanish while xdotool still talks to it (BadWindow).
   (void)std::system((key + "Escape 2>/dev/null").c_str());
   run.join();

@@ -19,7 +19,7 @@ Frame3D TriangulateGroup(const Group& group, const std::vector<const Camera*>& c
                          int marker_count) {
   Frame3D result;
   result.sequence = group.sequence;
-  result.t_ns = group.key;
+  if (!group.views.empty()) result.t_ns = group.views.front().capture_server_t_ns;
   result.views = static_cast<int>(group.views.size());
   if (!group.views.empty()) result.last_view_t_ns = group.views.back().capture_server_t_ns;
   if (group.views.empty()) return result;

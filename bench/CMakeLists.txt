@@ -6,3 +6,8 @@ target_link_libraries(mocap-bench-tracker PRIVATE mocap_client benchmark::benchm
 add_executable(mocap-bench-protocol protocol_bench.cc)
 target_include_directories(mocap-bench-protocol PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(mocap-bench-protocol PRIVATE mocap_server mocap_client benchmark::benchmark)
+# mocap-bench-load: the load generator of scripts/load (not a Google Benchmark: a real-protocol
+# TCP client fleet against a real mocap-server process; engineer C).
+add_executable(mocap-bench-load load_clients.cc)
+target_include_directories(mocap-bench-load PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(mocap-bench-load PRIVATE mocap_common nlohmann_json::nlohmann_json)

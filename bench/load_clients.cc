@@ -95,7 +95,8 @@ protocol::Frame2D ProjectFrame(const Camera& camera, uint32_t id, uint64_t seque
 
 class LoadClient {
  public:
-  LoadClient(asio::io_context& io, int id, int count) : socket_(io), id_(id), camera_(RingCamera(id, count)) {}
+  LoadClient(asio::io_context& io, int id, int count)
+      : socket_(io), id_(id), camera_(RingCamera(id, count)) {}
   bool Connect(const LoadOptions& o, const MarkerSet* offer, std::string* error) {
     boost::system::error_code ec;
     socket_.connect({asio::ip::make_address(o.host, ec), static_cast<uint16_t>(o.port)}, ec);
@@ -152,8 +153,8 @@ int Run(const LoadOptions& o) {
     }
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // marker set in, sessions up
-  const auto period = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(1.0 / o.rate_hz));
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o.rate_hz));
   const uint64_t ticks = static_cast<uint64_t>(std::llround(o.seconds * o.rate_hz));
   uint64_t frames_sent = 0, ticks_late = 0, points_sent = 0;
   int64_t max_lag_ns = 0;
@@ -161,7 +162,8 @@ int Run(const LoadOptions& o) {
   for (uint64_t k = 0; k < ticks; ++k) {
     const Clock::time_point due = start + period * k;
     std::this_thread::sleep_until(due);
-    const int64_t lag_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - due).count();
+    const int64_t lag_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - due).count();
     max_lag_ns = std::max(max_lag_ns, lag_ns);
     if (lag_ns > std::chrono::duration_cast<std::chrono::nanoseconds>(period).count()) ++ticks_late;
     const double t_s = static_cast<double>(k) / o.rate_hz;

@@ -339,7 +339,8 @@ void MarkerLabeller::LabelNewMarkers(std::vector<ViewLabels>* views, uint64_t se
     if (named.size() == 1) {  // one camera named it: find it in the others
       const auto found = MatchAcrossCameras(*views, named[0], live_positions);
       if (!found) continue;
-      named = *found;
+      named = found->first;
+      live_positions[m] = found->second;  // no other new marker on the same spot
     }
     for (const auto& [v, p] : named) {
       ViewLabels& view = (*views)[v];
@@ -350,7 +351,8 @@ void MarkerLabeller::LabelNewMarkers(std::vector<ViewLabels>* views, uint64_t se
   }
 }
 
-std::optional<std::vector<std::pair<size_t, int>>> MarkerLabeller::MatchAcrossCameras(
+std::optional<std::pair<std::vector<std::pair<size_t, int>>, Eigen::Vector3d>>
+MarkerLabeller::MatchAcrossCameras(
     const std::vector<ViewLabels>& views, std::pair<size_t, int> named,
     const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const {
   auto pixel_of = [&](size_t v, int p) {
@@ -407,7 +409,7 @@ std::optional<std::vector<std::pair<size_t, int>>> MarkerLabeller::MatchAcrossCa
   // cameras in all, and no rival as well confirmed elsewhere.
   if (static_cast<int>(best.size()) < options_.min_views_to_name) return std::nullopt;
   if (second.size() == best.size()) return std::nullopt;
-  return best;
+  return std::make_pair(best, best_m);
 }
 
 int MarkerLabeller::RigidViolations(const Frame3D& frame, size_t m, int* checked) const {

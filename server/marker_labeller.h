@@ -148,7 +148,8 @@ class MarkerLabeller {
   // initialization). Named by one camera only (auto-labelling: the others send unlabelled
   // blobs), the marker is found in the others by MatchAcrossCameras.
   void LabelNewMarkers(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
-  std::optional<std::vector<std::pair<size_t, int>>> MatchAcrossCameras(
+  // The views' points that are the named marker, and where it is.
+  std::optional<std::pair<std::vector<std::pair<size_t, int>>, Eigen::Vector3d>> MatchAcrossCameras(
       const std::vector<ViewLabels>& views, std::pair<size_t, int> named,
       const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
   bool LooksMerged(const Track& track, float size) const;

@@ -58,7 +58,8 @@ Status InitializeHeadless(ClientContext* context, const cv::Mat& first) {
   } else if (const auto truth = context->source->TrueInitialMarkers()) {
     std::vector<MarkerTracker::NamedPosition> positions;
     for (const NamedPixel& p : *truth) positions.push_back({p.name, p.pixel});
-    context->tracker.Initialize(first, positions);
+    constexpr double kExactPositionRadiusPx = 3;  // the truth's projections are exact
+    context->tracker.Initialize(first, positions, kExactPositionRadiusPx);
   } else {
     return Error{context->source->Describe() +
                  ": no initialization: give --init FILE.yaml, --auto-init or --gui"};

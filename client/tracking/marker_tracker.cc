@@ -303,7 +303,8 @@ const std::vector<TrackedMarker>& MarkerTracker::TrackWithin(const cv::Mat& grey
 // init_radius_px, so that two markers given on one blob start merged rather than one of them
 // taking the merged centroid.
 const std::vector<TrackedMarker>& MarkerTracker::Initialize(
-    const cv::Mat& grey, const std::vector<NamedPosition>& markers) {
+    const cv::Mat& grey, const std::vector<NamedPosition>& markers,
+    std::optional<double> radius_px) {
   Clear();
   for (const auto& named : markers) {
     TrackedMarker t;
@@ -316,7 +317,7 @@ const std::vector<TrackedMarker>& MarkerTracker::Initialize(
     motion_.push_back(m);
   }
   initializing_ = true;
-  TrackWithin(grey, options_.init_radius_px);
+  TrackWithin(grey, radius_px.value_or(options_.init_radius_px));
   initializing_ = false;
   for (auto& t : markers_) t.reacquired = false;
   return markers_;

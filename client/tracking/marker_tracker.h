@@ -21,6 +21,7 @@
 // from the previous one restarts every marker as lost (re-acquired by the detector).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,8 +69,12 @@ class MarkerTracker {
     std::string name;
     Eigen::Vector2d pixel;
   };
+  // `radius_px` (default init_radius_px) bounds the search: small for exact positions (the
+  // synthetic truth), so that a marker hidden on the first frame starts missing instead of
+  // taking a neighbour's blob.
   const std::vector<TrackedMarker>& Initialize(const cv::Mat& grey,
-                                               const std::vector<NamedPosition>& markers);
+                                               const std::vector<NamedPosition>& markers,
+                                               std::optional<double> radius_px = std::nullopt);
   // Replaces every marker with one unnamed marker per detected blob.
   const std::vector<TrackedMarker>& InitializeFromAllBlobs(const cv::Mat& grey);
   void Clear();

@@ -96,8 +96,9 @@ bool FrameSynchronizer::Add(View view, int64_t now_ns) {
 
 bool FrameSynchronizer::IsComplete(const Group& group) const {
   if (options_.expect_cameras > 0 && ActiveCameras() < options_.expect_cameras) return false;
-  for (const auto& [slot, c] : cameras_) {
+  for (const auto& [camera_slot, c] : cameras_) {
     if (!c.active) continue;
+    const int slot = camera_slot;  // a structured binding cannot be captured (C++17, clang)
     const bool contributed = std::any_of(group.views.begin(), group.views.end(),
                                          [&](const View& v) { return v.camera_slot == slot; });
     const bool passed = c.has_last && c.last_key > group.key;

@@ -46,12 +46,13 @@ struct KillRun {
     for (int i = 0; i < 3; ++i) {
       cams[i].Start(studio.ClientArgs(port, i), studio.Log("cam" + std::to_string(i) + ".log"));
     }
-    ASSERT_TRUE(WaitForLog(server, "client 'cam2'.*calibrated, streaming", 5000ms)) << server.Log();
+    ASSERT_TRUE(WaitForLog(server, "client 'cam2'", "calibrated, streaming", 5000ms))
+        << server.Log();
     std::this_thread::sleep_for(1500ms);
     kill_ns = SteadyNs();
     cams[2].Signal(SIGKILL);
     ASSERT_TRUE(cams[2].Wait(2000ms).has_value());
-    EXPECT_TRUE(WaitForLog(server, "client 'cam2'.*connection lost", 2000ms)) << server.Log();
+    EXPECT_TRUE(WaitForLog(server, "client 'cam2'", "connection lost", 2000ms)) << server.Log();
     if (restart_frames > 0) {
       std::this_thread::sleep_for(1000ms);
       restarted.Start(studio.ClientArgs(port, 2, restart_frames), studio.Log("cam2_restarted.log"));

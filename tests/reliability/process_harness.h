@@ -22,12 +22,12 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <regex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -126,13 +126,42 @@ class Child {
   int64_t start_ns_ = 0;
 };
 
-// Waits until `child`'s log matches `pattern` (an ECMAScript regex).
-inline bool WaitForLog(const Child& child, const std::string& pattern,
+// True when a line of `log` holds `first` and, after it, `then` (std::regex is avoided: GCC 12
+// reports a false -Wmaybe-uninitialized in it under -fsanitize=address -O2).
+inline bool HasLine(const std::string& log, const std::string& first, const std::string& then) {
+  size_t line_start = 0;
+  while (line_start < log.size()) {
+    size_t line_end = log.find('\n', line_start);
+    if (line_end == std::string::npos) line_end = log.size();
+    const std::string line = log.substr(line_start, line_end - line_start);
+    const size_t at = line.find(first);
+    if (at != std::string::npos && line.find(then, at + first.size()) != std::string::npos) {
+      return true;
+    }
+    line_start = line_end + 1;
+  }
+  return false;
+}
+
+// Counts the lines of `log` that hold `first` and, after it, `then`.
+inline int CountLines(const std::string& log, const std::string& first, const std::string& then) {
+  int n = 0;
+  size_t line_start = 0;
+  while (line_start < log.size()) {
+    size_t line_end = log.find('\n', line_start);
+    if (line_end == std::string::npos) line_end = log.size();
+    n += HasLine(log.substr(line_start, line_end - line_start), first, then);
+    line_start = line_end + 1;
+  }
+  return n;
+}
+
+// Waits until a line of `child`'s log holds `first` and, after it, `then`.
+inline bool WaitForLog(const Child& child, const std::string& first, const std::string& then,
                        std::chrono::milliseconds timeout) {
-  const std::regex re(pattern);
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   do {
-    if (std::regex_search(child.Log(), re)) return true;
+    if (HasLine(child.Log(), first, then)) return true;
     std::this_thread::sleep_for(10ms);
   } while (std::chrono::steady_clock::now() < deadline);
   return false;
@@ -204,11 +233,10 @@ struct Studio {
 
 // The port a mocap-server printed ("listening on 127.0.0.1:P"), 0 when it did not.
 inline int ListeningPort(const Child& server) {
-  if (!WaitForLog(server, "listening on 127\\.0\\.0\\.1:[0-9]+", 5000ms)) return 0;
-  std::smatch match;
+  const std::string prefix = "listening on 127.0.0.1:";
+  if (!WaitForLog(server, prefix, "", 5000ms)) return 0;
   const std::string log = server.Log();
-  std::regex_search(log, match, std::regex("listening on 127\\.0\\.0\\.1:([0-9]+)"));
-  return std::stoi(match[1]);
+  return std::atoi(log.c_str() + log.find(prefix) + prefix.size());
 }
 
 // What a take journal says, per camera name.

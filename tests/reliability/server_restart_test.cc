@@ -26,7 +26,7 @@ TEST(ServerRestart, ClientsReconnectByThemselvesAndStreamToTheNewServer) {
   Child cams[2];
   for (int i = 0; i < 2; ++i)
     cams[i].Start(studio.ClientArgs(port, i), studio.Log("cam" + std::to_string(i) + ".log"));
-  ASSERT_TRUE(WaitForLog(first, "client 'cam1'.*calibrated, streaming", 5000ms)) << first.Log();
+  ASSERT_TRUE(WaitForLog(first, "client 'cam1'", "calibrated, streaming", 5000ms)) << first.Log();
   std::this_thread::sleep_for(1500ms);
   first.Signal(SIGKILL);
   ASSERT_TRUE(first.Wait(2000ms).has_value());
@@ -40,7 +40,7 @@ TEST(ServerRestart, ClientsReconnectByThemselvesAndStreamToTheNewServer) {
   ASSERT_EQ(ListeningPort(second), port) << second.Log();
   for (const char* name : {"cam0", "cam1"}) {
     EXPECT_TRUE(
-        WaitForLog(second, std::string("client '") + name + "'.*calibrated, streaming", 5000ms))
+        WaitForLog(second, std::string("client '") + name + "'", "calibrated, streaming", 5000ms))
         << second.Log();
   }
   for (auto& cam : cams) {

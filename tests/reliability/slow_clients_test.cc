@@ -35,7 +35,7 @@ TEST(SlowClients, TimeoutsCloseBadClientsAndTheOthersKeepStreaming) {
   Child cams[2];
   for (int i = 0; i < 2; ++i)
     cams[i].Start(studio.ClientArgs(port, i), studio.Log("cam" + std::to_string(i) + ".log"));
-  ASSERT_TRUE(WaitForLog(server, "client 'cam1'.*calibrated, streaming", 5000ms)) << server.Log();
+  ASSERT_TRUE(WaitForLog(server, "client 'cam1'", "calibrated, streaming", 5000ms)) << server.Log();
 
   const int64_t bad_start_ns = SteadyNs();
   RawClient idle(port);
@@ -79,11 +79,7 @@ TEST(SlowClients, TimeoutsCloseBadClientsAndTheOthersKeepStreaming) {
   EXPECT_NE(log.find("client 'deaf'"), std::string::npos) << log;
   EXPECT_NE(log.find("the client does not read (write queue full)"), std::string::npos) << log;
   // Two handshake timeouts (idle, trickle), each naming the client's address.
-  const std::regex timeout_line("client 127\\.0\\.0\\.1:[0-9]+: closing session: no Hello");
-  EXPECT_EQ(std::distance(std::sregex_iterator(log.begin(), log.end(), timeout_line),
-                          std::sregex_iterator()),
-            2)
-      << log;
+  EXPECT_EQ(CountLines(log, "client 127.0.0.1:", ": closing session: no Hello"), 2) << log;
 
   for (auto& cam : cams) {
     ASSERT_TRUE(cam.Wait(20000ms).has_value());

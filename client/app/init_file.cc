@@ -56,6 +56,8 @@ StatusOr<std::vector<MarkerTracker::NamedPosition>> ReadInitFromString(const std
     return ParseInit(fs, source);
   } catch (const cv::Exception& e) {
     return Error{source + ": not valid YAML (" + e.msg + ")"};
+  } catch (const std::exception& e) {  // OpenCV's parser also throws std::length_error & co.
+    return Error{source + ": not valid YAML (" + e.what() + ")"};
   }
 }
 

@@ -69,6 +69,8 @@ StatusOr<std::vector<FaceMarker>> ParseFaceMarkers(const std::string& yaml,
     return ParseList(fs, source);
   } catch (const cv::Exception& e) {
     return Error{source + ": not valid YAML (" + e.msg + ")"};
+  } catch (const std::exception& e) {  // OpenCV's parser also throws std::length_error & co.
+    return Error{source + ": not valid YAML (" + e.what() + ")"};
   }
 }
 

@@ -26,6 +26,8 @@ StatusOr<cv::Mat> ReadMatrix(const cv::FileNode& root, const std::string& source
     node >> m;
   } catch (const cv::Exception&) {
     return KeyError(source, key, "not a matrix");
+  } catch (const std::exception&) {  // OpenCV's parser also throws std::length_error & co.
+    return KeyError(source, key, "not a matrix");
   }
   if (m.empty()) return KeyError(source, key, "not a matrix (expected !!opencv-matrix)");
   m.convertTo(m, CV_64F);
@@ -109,6 +111,8 @@ StatusOr<Camera> ReadWithFlags(const std::string& text_or_path, int flags,
     return ParseCamera(fs, source);
   } catch (const cv::Exception& e) {
     return Error{source + ": malformed YAML (" + e.err + ")"};
+  } catch (const std::exception& e) {  // OpenCV's parser also throws std::length_error & co.
+    return Error{source + ": malformed YAML (" + e.what() + ")"};
   }
 }
 

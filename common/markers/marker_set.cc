@@ -89,6 +89,8 @@ StatusOr<MarkerSet> ReadWithFlags(const std::string& text_or_path, int flags,
     return ParseMarkerSet(fs, source);
   } catch (const cv::Exception& e) {
     return Error{source + ": malformed YAML (" + e.err + ")"};
+  } catch (const std::exception& e) {  // OpenCV's parser also throws std::length_error & co.
+    return Error{source + ": malformed YAML (" + e.what() + ")"};
   }
 }
 

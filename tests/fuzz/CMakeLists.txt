@@ -20,4 +20,7 @@ if(NOT MOCAP_BUILD_FUZZ)
   add_test(NAME fuzz/c3d_replay COMMAND fuzz_c3d ${PROJECT_SOURCE_DIR}/data/takes/07_01.c3d
     ${PROJECT_SOURCE_DIR}/data/takes/Eb015pi.c3d ${PROJECT_SOURCE_DIR}/data/takes/Eb015pr.c3d)
   add_test(NAME fuzz/trc_replay COMMAND fuzz_trc ${PROJECT_SOURCE_DIR}/data/takes/markers_walk.trc)
+  # Inputs that once crashed a target (scripts/fuzz found them), kept as regressions.
+  add_test(NAME fuzz/camera_yaml_regressions COMMAND fuzz_camera_yaml
+    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_length_error.yaml)
 endif()

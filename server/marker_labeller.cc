@@ -143,20 +143,35 @@ void MarkerLabeller::Reacquire(std::vector<ViewLabels>* views, uint64_t sequence
   // Every lost marker's best hypothesis on the unclaimed points; the most confirmed and then
   // the best fitting (distance relative to how far it may have gone) is accepted first, its
   // points removed, and the others are searched again, until none is left.
+  // A marker's hypothesis is searched again only when one of its points was taken; otherwise
+  // it is only re-checked against the markers accepted since (cheap).
   std::vector<bool> done(marker_count, false);
+  std::vector<std::optional<Reacquisition>> cached(marker_count);
+  std::vector<bool> stale(marker_count, true);
   while (true) {
     int best_marker = -1;
-    Reacquisition best;
     for (int m : lost) {
       if (done[m]) continue;
-      auto r = BestReacquisition(*views, tracks_[m], sequence, live_positions);
-      if (!r) {
+      if (stale[m]) {
+        cached[m] = BestReacquisition(*views, tracks_[m], sequence, live_positions);
+        stale[m] = false;
+      } else if (cached[m]) {
+        const auto support = RigidSupport(tracks_[m], cached[m]->position_m, live_positions);
+        if (support) cached[m]->rigid_support = *support;
+        if (!support || !Plausible(*cached[m])) stale[m] = true;
+        if (stale[m]) {
+          cached[m] = BestReacquisition(*views, tracks_[m], sequence, live_positions);
+          stale[m] = false;
+        }
+      }
+      if (!cached[m]) {
         done[m] = true;  // nothing now; taking points away will not make one appear
         continue;
       }
-      if (best_marker < 0 || r->Better(best)) best = std::move(*r), best_marker = m;
+      if (best_marker < 0 || cached[m]->Better(*cached[best_marker])) best_marker = m;
     }
     if (best_marker < 0) break;
+    const Reacquisition best = *cached[best_marker];
     for (const auto& [v, p] : best.points) {
       ViewLabels& view = (*views)[v];
       view.label[p] = best_marker;
@@ -165,6 +180,11 @@ void MarkerLabeller::Reacquire(std::vector<ViewLabels>* views, uint64_t sequence
     }
     live_positions[best_marker] = best.position_m;
     done[best_marker] = true;
+    for (int m : lost) {  // hypotheses that used a point just taken must be searched again
+      if (done[m] || !cached[m]) continue;
+      for (const auto& vp : cached[m]->points)
+        if ((*views)[vp.first].point_taken[vp.second]) stale[m] = true;
+    }
   }
 }
 
@@ -233,23 +253,39 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
     const double radius_px = radius_m * view.camera->intrinsics.fx / depth + options_.gate_px;
     const Eigen::Vector2d ab = *b - *a;
     const auto& points = view.view->frame.points;
+    std::vector<std::pair<double, int>> by_distance;
     for (size_t p = 0; p < points.size(); ++p) {
       if (view.point_taken[p]) continue;
       const Eigen::Vector2d at(points[p].x, points[p].y);
       const double s = ab.squaredNorm() > 0 ? std::clamp((at - *a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-      if ((at - (*a + s * ab)).norm() <= radius_px) near[v].push_back(static_cast<int>(p));
+      const double d = (at - (*a + s * ab)).norm();
+      if (d <= radius_px) by_distance.push_back({d, static_cast<int>(p)});
     }
+    // The nearest few only: the cost of the pair search below grows with their square.
+    std::sort(by_distance.begin(), by_distance.end());
+    if (by_distance.size() > kMaxCandidatesPerView) by_distance.resize(kMaxCandidatesPerView);
+    for (const auto& [d, p] : by_distance) near[v].push_back(p);
     cameras_with_points += !near[v].empty();
   }
   if (cameras_with_points < 2) return std::nullopt;
+  // Pairs are formed among a few cameras (those with the fewest candidates: the least
+  // ambiguous); every camera still confirms. Bounds the work with 16 cameras.
+  std::vector<size_t> pair_views;
+  for (size_t v = 0; v < views.size(); ++v)
+    if (!near[v].empty()) pair_views.push_back(v);
+  std::stable_sort(pair_views.begin(), pair_views.end(),
+                   [&](size_t x, size_t y) { return near[x].size() < near[y].size(); });
+  if (pair_views.size() > kMaxPairViews) pair_views.resize(kMaxPairViews);
+  std::sort(pair_views.begin(), pair_views.end());
 
   auto pixel_of = [&](size_t v, int p) {
     const auto& point = views[v].view->frame.points[p];
     return Eigen::Vector2d(point.x, point.y);
   };
   std::optional<Reacquisition> best;
-  for (size_t a = 0; a < views.size(); ++a) {
-    for (size_t b = a + 1; b < views.size(); ++b) {
+  for (size_t i = 0; i < pair_views.size(); ++i) {
+    for (size_t j = i + 1; j < pair_views.size(); ++j) {
+      const size_t a = pair_views[i], b = pair_views[j];
       for (int pa : near[a]) {
         for (int pb : near[b]) {
           const auto pair = TriangulateDlt({{views[a].camera, pixel_of(a, pa)},

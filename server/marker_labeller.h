@@ -121,6 +121,8 @@ class MarkerLabeller {
   Eigen::Vector3d Predict(const Track& track, uint64_t sequence) const;
   ViewLabels LabelByLiveTracks(View* view, const Camera& camera, uint64_t sequence,
                                int marker_count);
+  static constexpr size_t kMaxCandidatesPerView = 4;
+  static constexpr size_t kMaxPairViews = 6;
   struct Reacquisition;
   bool Plausible(const Reacquisition& r) const;
   struct Reacquisition {

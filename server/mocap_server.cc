@@ -220,7 +220,9 @@ class MocapServer::Impl : public SessionHost {
   void Admit(tcp::socket socket) {
     auto session = std::make_shared<Session>(
         std::move(socket), this,
-        SessionOptions{options_.handshake_timeout, options_.session_write_queue_capacity});
+        // The idle bound after the handshake is the handshake bound: silent that long, gone.
+        SessionOptions{options_.handshake_timeout, options_.handshake_timeout,
+                       options_.session_write_queue_capacity});
     bool full = false;
     {
       std::lock_guard<std::mutex> lock(mu_);

@@ -80,6 +80,7 @@ void Session::OnBytes(size_t n) {
 
 bool Session::Handle(protocol::Message& message) {
   const int64_t now = SteadyNowNs();
+  last_message_t_ns_ = now;
   if (auto* sync = std::get_if<protocol::TimeSyncRequest>(&message)) {
     if (state_ == State::kAwaitHello) return Fail(ErrorCode::kOutOfOrder, "TimeSyncRequest before Hello");
     OnTimeSync(*sync, now);
@@ -153,6 +154,7 @@ bool Session::OnCalibration(const protocol::Calibration& calibration) {
   state_ = State::kStreaming;
   handshake_timer_.cancel();
   host_->Log(Describe() + ": calibrated, streaming");
+  CheckIdle();
   if (auto set = host_->CurrentMarkerSet()) QueueWrite(protocol::MarkerSetMessage{*set});
   return true;
 }
@@ -229,6 +231,24 @@ void Session::DoWrite() {
                       if (!writes_.empty()) return DoWrite();
                       if (close_after_writes_) Shutdown();
                     });
+}
+
+void Session::CheckIdle() {
+  // The handshake timer serves again: it is free once the session streams.
+  auto self = shared_from_this();
+  handshake_timer_.expires_after(std::chrono::seconds(1));
+  handshake_timer_.async_wait([this, self](boost::system::error_code ec) {
+    if (ec || closed_ || state_ != State::kStreaming) return;
+    const auto idle = std::chrono::nanoseconds(SteadyNowNs() - last_message_t_ns_);
+    if (idle > options_.idle_timeout) {
+      Fail(ErrorCode::kOutOfOrder,
+           "no complete message for " +
+               std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(idle).count()) +
+               " ms (idle timeout " + std::to_string(options_.idle_timeout.count()) + " ms)");
+      return;
+    }
+    CheckIdle();
+  });
 }
 
 void Session::Shutdown() {

@@ -53,6 +53,9 @@ class SessionHost {
 
 struct SessionOptions {
   std::chrono::milliseconds handshake_timeout{5000};  // Hello and Calibration must arrive by then
+  // After the handshake, a complete message at least this often (a client sends a TimeSync
+  // every second even when its camera gives nothing): else the session is closed.
+  std::chrono::milliseconds idle_timeout{5000};
   size_t write_queue_capacity = 256;                  // messages
 };
 
@@ -83,6 +86,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void QueueWrite(const protocol::Message& message);
   void DoWrite();
   void Shutdown();
+  void CheckIdle();  // re-arms itself every second while streaming
 
   boost::asio::ip::tcp::socket socket_;
   boost::asio::steady_timer handshake_timer_;
@@ -93,6 +97,7 @@ class Session : public std::enable_shared_from_this<Session> {
   State state_ = State::kAwaitHello;
   int slot_ = -1;
   int64_t clock_offset_ns_ = 0;
+  int64_t last_message_t_ns_ = 0;  // steady clock, network thread
   std::optional<int64_t> fallback_offset_ns_;  // min(t1 - t0) while the client sends no estimate
   std::vector<uint8_t> read_buffer_;
   std::vector<uint8_t> rx_;

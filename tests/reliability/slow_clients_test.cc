@@ -117,17 +117,9 @@ TEST(SlowClients, TimeoutsCloseBadClientsAndTheOthersKeepStreaming) {
   }
 }
 
-// Known gap (server/session.cc, Session): once a client has sent Hello and Calibration the only
-// timer (handshake_timer_) is cancelled and nothing else ever times a session out, so a client
-// that then goes silent, or sends a frame 1 byte a second, keeps its session (and its camera
-// slot, which every frame group then waits for until --group-timeout-ms) forever. Run with
-// MOCAP_RUN_KNOWN_BUGS=1 to see it fail.
+// After the handshake the session's idle bound (5 s without a complete message) closes a
+// client that goes silent or sends a frame 1 byte a second (it once kept its session forever).
 TEST(SlowClients, SilentOrTricklingAfterHandshakeIsClosed) {
-  if (std::getenv("MOCAP_RUN_KNOWN_BUGS") == nullptr) {
-    GTEST_SKIP() << "known bug: server/session.cc Session has no idle/read timeout after the "
-                    "handshake; a calibrated client that goes silent or sends 1 byte/s is never "
-                    "closed";
-  }
   Studio studio("slow_after_handshake", 1);
   Child server;
   server.Start(studio.ServerArgs(0, {"--sync", "time"}), studio.Log("server.log"));

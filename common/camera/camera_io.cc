@@ -21,6 +21,16 @@ StatusOr<cv::Mat> ReadMatrix(const cv::FileNode& root, const std::string& source
                              const std::string& key) {
   const cv::FileNode node = root[key];
   if (node.empty()) return KeyError(source, key, "missing");
+  // Sizes checked before OpenCV allocates: a corrupt `rows` would ask it for gigabytes.
+  constexpr int kMaxMatrixSide = 16;
+  if (!node.isMap()) return KeyError(source, key, "not a matrix (expected !!opencv-matrix)");
+  const cv::FileNode rows = node["rows"], cols = node["cols"], data = node["data"];
+  if (!rows.isInt() || !cols.isInt()) return KeyError(source, key, "rows/cols are not integers");
+  const int r = static_cast<int>(rows), c = static_cast<int>(cols);
+  if (r < 0 || c < 0 || r > kMaxMatrixSide || c > kMaxMatrixSide)
+    return KeyError(source, key, std::to_string(r) + "x" + std::to_string(c) + " is not a camera matrix size");
+  if (!data.isSeq() || static_cast<int>(data.size()) != r * c)
+    return KeyError(source, key, "data does not hold rows x cols numbers");
   cv::Mat m;
   try {
     node >> m;

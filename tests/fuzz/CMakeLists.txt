@@ -22,5 +22,6 @@ if(NOT MOCAP_BUILD_FUZZ)
   add_test(NAME fuzz/trc_replay COMMAND fuzz_trc ${PROJECT_SOURCE_DIR}/data/takes/markers_walk.trc)
   # Inputs that once crashed a target (scripts/fuzz found them), kept as regressions.
   add_test(NAME fuzz/camera_yaml_regressions COMMAND fuzz_camera_yaml
-    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_length_error.yaml)
+    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_length_error.yaml
+    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_huge_rows.yaml)
 endif()

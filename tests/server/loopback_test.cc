@@ -215,23 +215,33 @@ TEST(Loopback, VersionMismatchGetsAnErrorNamingBoth) {
   EXPECT_NE(error->text.find("speaks 1"), std::string::npos) << error->text;
 }
 
-TEST(Loopback, WrongTokenIsRefused) {
+TEST(Loopback, WrongTokenIsRefusedAndNoTokenIsLogged) {
   ServerOptions o = Fixture::Defaults();
-  o.access_token = "sesame";
-  Fixture fx(o);
-  ServerLinkOptions lo = fx.Link(0, 3);
-  lo.access_token = "wrong";
-  ServerLink link(lo);
-  link.Start();
-  for (int i = 0; i < 200 && link.Stats().state != LinkState::kRefused; ++i) {
-    std::this_thread::sleep_for(10ms);
+  o.access_token = "sesame-4711";
+  o.quiet = false;  // the log is what is checked
+  ::testing::internal::CaptureStderr();
+  std::string log;
+  {
+    Fixture fx(o);
+    ServerLinkOptions lo = fx.Link(0, 3);
+    lo.access_token = "guess-0815";
+    ServerLink link(lo);
+    link.Start();
+    for (int i = 0; i < 200 && link.Stats().state != LinkState::kRefused; ++i) {
+      std::this_thread::sleep_for(10ms);
+    }
+    EXPECT_EQ(link.Stats().state, LinkState::kRefused);
+    EXPECT_NE(link.Stats().last_error.find("token"), std::string::npos) << link.Stats().last_error;
+    EXPECT_EQ(link.Stats().last_error.find("sesame-4711"), std::string::npos);
+    lo.access_token = "sesame-4711";
+    ServerLink good(lo);
+    good.Start();
+    EXPECT_TRUE(WaitConnected(good));
   }
-  EXPECT_EQ(link.Stats().state, LinkState::kRefused);
-  EXPECT_NE(link.Stats().last_error.find("token"), std::string::npos) << link.Stats().last_error;
-  lo.access_token = "sesame";
-  ServerLink good(lo);
-  good.Start();
-  EXPECT_TRUE(WaitConnected(good));
+  log = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(log.find("token"), std::string::npos) << "the refusal is logged:\n" << log;
+  EXPECT_EQ(log.find("sesame-4711"), std::string::npos) << log;
+  EXPECT_EQ(log.find("guess-0815"), std::string::npos) << log;
 }
 
 TEST(Loopback, FirstMarkerSetWins) {

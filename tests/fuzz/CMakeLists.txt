@@ -23,5 +23,6 @@ if(NOT MOCAP_BUILD_FUZZ)
   # Inputs that once crashed a target (scripts/fuzz found them), kept as regressions.
   add_test(NAME fuzz/camera_yaml_regressions COMMAND fuzz_camera_yaml
     ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_length_error.yaml
-    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_huge_rows.yaml)
+    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_huge_rows.yaml
+    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_hang_directive.yaml)
 endif()

@@ -160,8 +160,13 @@ StatusOr<Camera> ReadCameraFromString(const std::string& yaml, const std::string
   std::string text = yaml;
   if (text.rfind("%YAML", 0) != 0) text = "%YAML:1.0\n" + text;
   // OpenCV 4.6's YAML reader never returns on some inputs (scripts/fuzz: a '%' directive line
-  // after the first, a NUL byte): refused before it sees them.
+  // after the first, a mangled header line, a NUL byte): refused before it sees them.
   if (text.find('\0') != std::string::npos) return Error{source_name + ": NUL byte in YAML text"};
+  const std::string first_line = text.substr(0, text.find_first_of("\r\n"));
+  if (first_line != "%YAML:1.0" && first_line != "%YAML 1.0" && first_line != "%YAML:1.2" &&
+      first_line != "%YAML 1.2")
+    return Error{source_name + ": line 1: '" + first_line.substr(0, 40) +
+                 "' is not a YAML header (%YAML:1.0)"};
   for (size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at + 1)) {
     if (at + 1 < text.size() && text[at + 1] == '%') {
       const size_t line = 1 + std::count(text.begin(), text.begin() + at + 1, '\n');

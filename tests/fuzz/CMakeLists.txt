@@ -24,5 +24,6 @@ if(NOT MOCAP_BUILD_FUZZ)
   add_test(NAME fuzz/camera_yaml_regressions COMMAND fuzz_camera_yaml
     ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_length_error.yaml
     ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_huge_rows.yaml
-    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_hang_directive.yaml)
+    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_hang_directive.yaml
+    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_hang_header.yaml)
 endif()

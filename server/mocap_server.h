@@ -44,7 +44,7 @@ struct ServerOptions {
   std::chrono::milliseconds drop_grace{3000};  // a dropped camera counts as done after this
   TakeRecorder* recorder = nullptr;  // not owned: journals takes (take_recorder.h); null: none
   bool quiet = false;  // no session log lines on stderr
-  std::optional<OneEuroOptions> live_filter;  // --filter: LatestFrame and the callback filtered
+  std::optional<MarkerOneEuroOptions> live_filter;  // --filter: LatestFrame and the callback filtered
 };
 
 class MocapServer {

@@ -41,7 +41,7 @@ struct PipelineOptions {
   SyncOptions sync;
   size_t queue_capacity = 8192;  // frames
   TakeRecorder* recorder = nullptr;  // not owned; fed cameras, marker set and every group
-  std::optional<OneEuroOptions> live_filter;  // filters the published frames (not the journal)
+  std::optional<MarkerOneEuroOptions> live_filter;  // filters the published frames (not the journal)
 };
 
 class Pipeline {

@@ -52,7 +52,7 @@ std::string Number(double value) {
 
 }  // namespace
 
-StatusOr<OneEuroOptions> ParseOneEuroParameters(const std::string& text) {
+StatusOr<MarkerOneEuroOptions> ParseOneEuroParameters(const std::string& text) {
   const size_t comma = text.find(',');
   const std::string what = "One-Euro parameters '" + text + "'";
   if (comma == std::string::npos) return Error{what + ": expected MIN_CUTOFF,BETA (e.g. 2,200)"};
@@ -61,31 +61,31 @@ StatusOr<OneEuroOptions> ParseOneEuroParameters(const std::string& text) {
   if (!min_cutoff || !(*min_cutoff > 0))
     return Error{what + ": MIN_CUTOFF must be a number > 0 (Hz)"};
   if (!beta || *beta < 0) return Error{what + ": BETA must be a number >= 0 (Hz per m/s)"};
-  OneEuroOptions options;
+  MarkerOneEuroOptions options;
   options.min_cutoff_hz = *min_cutoff;
   options.beta = *beta;
   return options;
 }
 
-StatusOr<std::optional<OneEuroOptions>> ParseLiveFilter(const std::string& spec) {
-  if (spec == "none") return std::optional<OneEuroOptions>();
-  if (spec == "one-euro") return std::optional<OneEuroOptions>(OneEuroOptions{});
+StatusOr<std::optional<MarkerOneEuroOptions>> ParseLiveFilter(const std::string& spec) {
+  if (spec == "none") return std::optional<MarkerOneEuroOptions>();
+  if (spec == "one-euro") return std::optional<MarkerOneEuroOptions>(MarkerOneEuroOptions{});
   const std::string prefix = "one-euro:";
   if (spec.rfind(prefix, 0) == 0) {
     auto options = ParseOneEuroParameters(spec.substr(prefix.size()));
     if (!options.ok()) return Error{options.error()};
-    return std::optional<OneEuroOptions>(*options);
+    return std::optional<MarkerOneEuroOptions>(*options);
   }
   return Error{"filter '" + spec + "': expected none, one-euro or one-euro:MIN_CUTOFF,BETA"};
 }
 
-std::string DescribeOneEuro(const OneEuroOptions& options) {
+std::string DescribeOneEuro(const MarkerOneEuroOptions& options) {
   return "One-Euro (min cut-off " + Number(options.min_cutoff_hz) + " Hz, beta " +
          Number(options.beta) + " Hz per m/s, velocity cut-off " + Number(options.d_cutoff_hz) +
          " Hz)";
 }
 
-Eigen::Vector3d OneEuroFilter::Filter(const Eigen::Vector3d& position_m, double t_s) {
+Eigen::Vector3d MarkerOneEuroFilter::Filter(const Eigen::Vector3d& position_m, double t_s) {
   if (!primed_) {
     primed_ = true;
     last_t_s_ = t_s;
@@ -107,7 +107,7 @@ Eigen::Vector3d OneEuroFilter::Filter(const Eigen::Vector3d& position_m, double 
 
 void LiveMarkerFilter::Apply(Frame3D* frame, int64_t capture_t_ns) {
   if (filters_.size() < frame->markers.size())
-    filters_.resize(frame->markers.size(), OneEuroFilter(options_));
+    filters_.resize(frame->markers.size(), MarkerOneEuroFilter(options_));
   const double t_s = static_cast<double>(capture_t_ns) * 1e-9;
   for (size_t m = 0; m < frame->markers.size(); ++m) {
     auto& position = frame->markers[m].position_m;
@@ -119,11 +119,11 @@ void LiveMarkerFilter::Apply(Frame3D* frame, int64_t capture_t_ns) {
   }
 }
 
-Status OneEuroTake(MarkerTake* take, const OneEuroOptions& options) {
+Status OneEuroTake(MarkerTake* take, const MarkerOneEuroOptions& options) {
   if (!(take->frame_rate_hz > 0)) return Error{"--one-euro: the take has no frame rate"};
   const double metres = MetresPerUnit(take->units);
   for (int m = 0; m < take->marker_count(); ++m) {
-    OneEuroFilter filter(options);
+    MarkerOneEuroFilter filter(options);
     for (int f = 0; f < take->frame_count(); ++f) {
       if (!take->IsVisible(f, m)) {
         filter.Reset();

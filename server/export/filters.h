@@ -35,50 +35,52 @@ Status LowpassButterworth(MarkerTake* take, double cutoff_hz);
 std::vector<double> ButterworthFiltFilt(const std::vector<double>& x, double cutoff_hz,
                                         double rate_hz);
 
-struct OneEuroOptions {
+struct MarkerOneEuroOptions {
   double min_cutoff_hz = 2.0;  // cut-off of a still marker
   double beta = 200.0;         // Hz of cut-off per m/s of speed
   double d_cutoff_hz = 1.0;    // cut-off of the velocity estimate
 };
 
 // "MIN_CUTOFF,BETA" (e.g. "2,200", the defaults); MIN_CUTOFF > 0, BETA >= 0. Error names the text.
-StatusOr<OneEuroOptions> ParseOneEuroParameters(const std::string& text);
+StatusOr<MarkerOneEuroOptions> ParseOneEuroParameters(const std::string& text);
 // mocap-server --filter: "none", "one-euro" (defaults) or "one-euro:MIN_CUTOFF,BETA".
-StatusOr<std::optional<OneEuroOptions>> ParseLiveFilter(const std::string& spec);
+StatusOr<std::optional<MarkerOneEuroOptions>> ParseLiveFilter(const std::string& spec);
 // "One-Euro (min cut-off 2 Hz, beta 200 Hz per m/s, velocity cut-off 1 Hz)".
-std::string DescribeOneEuro(const OneEuroOptions& options);
+std::string DescribeOneEuro(const MarkerOneEuroOptions& options);
 
-// One marker's filter, positions in metres, times in seconds.
-class OneEuroFilter {
+// One marker's filter, positions in metres, times in seconds: one cut-off from the 3D speed
+// (client/face/one_euro.h is the per-coordinate 2D one of the facial mode; the names differ so
+// that a program linking both libraries has one definition of each class).
+class MarkerOneEuroFilter {
  public:
-  explicit OneEuroFilter(OneEuroOptions options = {}) : options_(options) {}
+  explicit MarkerOneEuroFilter(MarkerOneEuroOptions options = {}) : options_(options) {}
   Eigen::Vector3d Filter(const Eigen::Vector3d& position_m, double t_s);
   void Reset() { primed_ = false; }
   bool primed() const { return primed_; }
 
  private:
-  OneEuroOptions options_;
+  MarkerOneEuroOptions options_;
   bool primed_ = false;
   double last_t_s_ = 0;
   Eigen::Vector3d last_m_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_m_s_ = Eigen::Vector3d::Zero();
 };
 
-// The live filter: one OneEuroFilter per marker, fed each Frame3D in order.
+// The live filter: one MarkerOneEuroFilter per marker, fed each Frame3D in order.
 class LiveMarkerFilter {
  public:
-  explicit LiveMarkerFilter(OneEuroOptions options) : options_(options) {}
+  explicit LiveMarkerFilter(MarkerOneEuroOptions options) : options_(options) {}
   // Replaces every seen marker's position by its filtered one; a missing marker resets its filter.
-  // `capture_t_ns`: the frame's capture time (any steady clock; Frame3D::t_ns is a sequence
-  // number under seq sync, so the pipeline passes its views' mean capture time).
+  // `capture_t_ns`: the frame's capture time (any steady clock; the pipeline passes its views'
+  // mean capture time).
   void Apply(Frame3D* frame, int64_t capture_t_ns);
 
  private:
-  OneEuroOptions options_;
-  std::vector<OneEuroFilter> filters_;  // by marker index
+  MarkerOneEuroOptions options_;
+  std::vector<MarkerOneEuroFilter> filters_;  // by marker index
 };
 
 // Offline: every marker of the take, times frame / rate. Error when the take has no rate.
-Status OneEuroTake(MarkerTake* take, const OneEuroOptions& options);
+Status OneEuroTake(MarkerTake* take, const MarkerOneEuroOptions& options);
 
 }  // namespace mocap

@@ -37,7 +37,7 @@ struct ExportOptions {
   std::string calib_dir;      // empty: the journal's calibrations
   double lowpass_hz = 0;      // > 0: zero-phase 2nd-order Butterworth (filters.h)
   int max_gap = 0;            // > 0: fill gaps up to this many frames with a cubic spline
-  std::optional<OneEuroOptions> one_euro;  // the One-Euro filter on every marker (filters.h)
+  std::optional<MarkerOneEuroOptions> one_euro;  // the One-Euro filter on every marker (filters.h)
   // Called now and then with the fraction of the journal read (0..1).
   std::function<void(double)> progress;
 };

@@ -86,9 +86,9 @@ TEST(FillGaps, CubicOverShortGapsOnlyAndMarked) {
 constexpr double kRateHz = 120;
 
 // Runs one filter over x(t) (metres, along x) sampled at kRateHz.
-std::vector<double> OneEuroSeries(const OneEuroOptions& options, int n,
+std::vector<double> OneEuroSeries(const MarkerOneEuroOptions& options, int n,
                                   const std::function<double(int)>& x) {
-  OneEuroFilter filter(options);
+  MarkerOneEuroFilter filter(options);
   std::vector<double> out;
   for (int i = 0; i < n; ++i) out.push_back(filter.Filter({x(i), 0.2, 1.0}, i / kRateHz).x());
   return out;
@@ -102,14 +102,14 @@ double StdDev(const std::vector<double>& x) {
 }
 
 TEST(OneEuro, AConstantStaysExact) {
-  OneEuroFilter filter;
+  MarkerOneEuroFilter filter;
   const Eigen::Vector3d p(0.123456789, -1.5, 2.25);
   for (int i = 0; i < 500; ++i) ASSERT_EQ(filter.Filter(p, i / kRateHz), p) << i;
 }
 
 TEST(OneEuro, AStepConvergesWithoutOvershoot) {
   const std::vector<double> y =
-      OneEuroSeries(OneEuroOptions{}, 240, [](int i) { return i < 60 ? 0.0 : 0.1; });
+      OneEuroSeries(MarkerOneEuroOptions{}, 240, [](int i) { return i < 60 ? 0.0 : 0.1; });
   for (int i = 61; i < 240; ++i) {
     EXPECT_GE(y[i], y[i - 1]) << i;
     EXPECT_LE(y[i], 0.1 + 1e-12) << i;
@@ -124,7 +124,7 @@ TEST(OneEuro, JitterOfAStillMarkerShrinks) {
   std::vector<double> raw(1200);
   for (double& v : raw) v = 0.5 + noise(rng);
   const std::vector<double> y =
-      OneEuroSeries(OneEuroOptions{}, 1200, [&](int i) { return raw[i]; });
+      OneEuroSeries(MarkerOneEuroOptions{}, 1200, [&](int i) { return raw[i]; });
   const std::vector<double> raw_tail(raw.begin() + 120, raw.end()),
       y_tail(y.begin() + 120, y.end());
   EXPECT_LT(StdDev(y_tail), 0.5 * StdDev(raw_tail));
@@ -148,7 +148,7 @@ TEST(OneEuro, RampLagIsBoundedWithBeta) {
 }
 
 TEST(OneEuro, AMissingMarkerResetsItsFilter) {
-  LiveMarkerFilter live(OneEuroOptions{});
+  LiveMarkerFilter live(MarkerOneEuroOptions{});
   auto frame = [](int64_t t_ns, std::optional<Eigen::Vector3d> p) {
     Frame3D f;
     f.t_ns = t_ns;
@@ -182,7 +182,7 @@ TEST(OneEuro, TakeFilterKeepsGapsAndIsTheSameInMillimetres) {
   MarkerTake millimetres = metres;
   millimetres.units = LengthUnit::kMillimetre;
   for (auto& row : millimetres.positions) row[0] *= 1000;
-  const OneEuroOptions options{1.0, 5.0, 1.0};
+  const MarkerOneEuroOptions options{1.0, 5.0, 1.0};
   ASSERT_TRUE(OneEuroTake(&metres, options).ok());
   ASSERT_TRUE(OneEuroTake(&millimetres, options).ok());
   EXPECT_FALSE(metres.IsVisible(50, 0));
@@ -205,7 +205,7 @@ TEST(OneEuro, ParsesTheFlags) {
   EXPECT_EQ((*live)->beta, 20);
   auto defaults = ParseLiveFilter("one-euro");
   ASSERT_TRUE(defaults.ok());
-  EXPECT_EQ((*defaults)->min_cutoff_hz, OneEuroOptions{}.min_cutoff_hz);
+  EXPECT_EQ((*defaults)->min_cutoff_hz, MarkerOneEuroOptions{}.min_cutoff_hz);
   auto none = ParseLiveFilter("none");
   ASSERT_TRUE(none.ok());
   EXPECT_FALSE(none->has_value());
@@ -218,7 +218,7 @@ TEST(OneEuro, ParsesTheFlags) {
 
 // The pipeline with --filter one-euro: a still marker seen with pixel jitter by two cameras is
 // published (the frame callback, LatestFrame) with less jitter than without the filter.
-std::vector<double> LiveX(std::optional<OneEuroOptions> filter) {
+std::vector<double> LiveX(std::optional<MarkerOneEuroOptions> filter) {
   PipelineOptions options;
   options.sync.mode = SyncMode::kSequence;
   options.sync.frame_period_ns = 10'000'000;
@@ -260,7 +260,7 @@ std::vector<double> LiveX(std::optional<OneEuroOptions> filter) {
 
 TEST(OneEuro, LivePipelinePublishesFilteredFrames) {
   const std::vector<double> raw = LiveX(std::nullopt);
-  const std::vector<double> filtered = LiveX(OneEuroOptions{});
+  const std::vector<double> filtered = LiveX(MarkerOneEuroOptions{});
   ASSERT_GT(raw.size(), 250u);
   ASSERT_GT(filtered.size(), 250u);
   const std::vector<double> raw_tail(raw.begin() + 50, raw.end());
@@ -295,7 +295,7 @@ TEST(OneEuro, CmuWalkWithNoise) {
       for (auto& p : row) p += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
     }
     MarkerTake filtered = noisy;
-    ASSERT_TRUE(OneEuroTake(&filtered, OneEuroOptions{}).ok());
+    ASSERT_TRUE(OneEuroTake(&filtered, MarkerOneEuroOptions{}).ok());
     std::cout << "CMU walk + " << sigma_mm << " mm noise: RMS " << rms_mm(noisy) << " mm raw, "
               << rms_mm(filtered) << " mm One-Euro (defaults)\n";
     if (sigma_mm > 3) {

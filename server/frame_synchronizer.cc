@@ -8,7 +8,15 @@ namespace {
 constexpr int64_t kDefaultPeriodNs = 1'000'000'000 / 120;
 }
 
-void FrameSynchronizer::AddCamera(int slot) { cameras_[slot].active = true; }
+void FrameSynchronizer::AddCamera(int slot) {
+  auto [it, is_new] = cameras_.try_emplace(slot);
+  CameraState& c = it->second;
+  if (!is_new && !c.active) {
+    c.returned = true;
+    c.has_period_ref = false;
+  }
+  c.active = true;
+}
 
 void FrameSynchronizer::RemoveCamera(int slot) {
   auto it = cameras_.find(slot);
@@ -32,28 +40,42 @@ int64_t FrameSynchronizer::frame_period_ns() const {
 
 void FrameSynchronizer::UpdateCamera(const View& view, int64_t key) {
   CameraState& c = cameras_[view.camera_slot];
-  if (c.has_last && view.frame.sequence > c.last_sequence) {
+  if (c.has_period_ref && view.frame.sequence > c.last_sequence) {
     const double dt = static_cast<double>(view.capture_server_t_ns - c.last_t_ns) /
                       static_cast<double>(view.frame.sequence - c.last_sequence);
     if (dt > 0) c.period_ns = c.period_ns == 0 ? dt : 0.9 * c.period_ns + 0.1 * dt;
   }
   c.has_last = true;
+  c.has_period_ref = true;
   c.last_key = std::max(c.last_key, key);
   c.last_t_ns = view.capture_server_t_ns;
   c.last_sequence = view.frame.sequence;
 }
 
+int64_t FrameSynchronizer::SequenceKey(const View& view) {
+  CameraState& c = cameras_[view.camera_slot];
+  if (c.returned) {
+    c.returned = false;
+    const auto raw_key = static_cast<int64_t>(view.frame.sequence + c.sequence_offset);
+    if (released_any_ && raw_key <= last_released_key_) {
+      const int64_t target = groups_.empty() ? last_released_key_ + 1 : groups_.rbegin()->first;
+      c.sequence_offset = static_cast<uint64_t>(target) - view.frame.sequence;
+    }
+  }
+  return static_cast<int64_t>(view.frame.sequence + c.sequence_offset);
+}
+
 std::map<int64_t, Group>::iterator FrameSynchronizer::FindOrCreate(const View& view, bool* late) {
   *late = false;
   if (options_.mode == SyncMode::kSequence) {
-    const auto key = static_cast<int64_t>(view.frame.sequence);
+    const int64_t key = SequenceKey(view);
     if (released_any_ && key <= last_released_key_) {
       *late = true;
       return groups_.end();
     }
     auto it = groups_.try_emplace(key).first;
     it->second.key = key;
-    it->second.sequence = view.frame.sequence;
+    it->second.sequence = static_cast<uint64_t>(key);  // the server's numbering, not a client's
     return it;
   }
   const int64_t t = view.capture_server_t_ns;

@@ -7,6 +7,13 @@
 // released in order; a view for a group already released is late: counted, never mixed in.
 // With `expect_cameras` set, groups are not ready early while fewer cameras are active.
 //
+// Seq mode, a camera that comes back (AddCamera on a slot it had before: the server gives a
+// camera its slot back by name): a restarted client numbers its frames from 0 again. If its first
+// frame after the return would be late, its sequence numbers are shifted from then on by the
+// offset that puts that frame into the newest open group (or, with none open, the next group):
+// a restarted source cannot be re-aligned with the others frame for frame, so it joins them "now".
+// A return whose numbering still fits (a client that carried on counting) is not shifted.
+//
 // Units: ns (server steady clock). Threading: bound to one thread (the server's pipeline).
 // Pure logic: no clock of its own, the caller passes `now_ns`.
 #pragma once
@@ -65,7 +72,10 @@ class FrameSynchronizer {
  private:
   struct CameraState {
     bool active = false;
+    bool returned = false;  // came back: its next frame decides its sequence offset (seq mode)
+    uint64_t sequence_offset = 0;  // added (mod 2^64) to its sequence numbers (seq mode)
     bool has_last = false;
+    bool has_period_ref = false;  // last_t_ns/last_sequence are of this connection
     int64_t last_key = 0;
     int64_t last_t_ns = 0;
     uint64_t last_sequence = 0;
@@ -73,6 +83,8 @@ class FrameSynchronizer {
   };
   int64_t HalfPeriod() const { return frame_period_ns() / 2; }
   bool IsComplete(const Group& group) const;
+  // The group key of a view in seq mode, with its camera's offset (chosen here after a return).
+  int64_t SequenceKey(const View& view);
   std::map<int64_t, Group>::iterator FindOrCreate(const View& view, bool* late);
   void UpdateCamera(const View& view, int64_t key);
   int ActiveCameras() const;

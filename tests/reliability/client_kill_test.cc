@@ -6,10 +6,8 @@
 //      under its name and is back in the 3D solution within 1 s of its start, measured from the
 //      restart to the server-side arrival of its first labelled view that shares a frame group
 //      with another camera's view (a triangulated group), read from the take journal.
-//   3. --sync seq, restarted: known bug (see the test).
+//   3. --sync seq, restarted: the same bound (its sequence numbers restart at 0).
 #include <gtest/gtest.h>
-
-#include <cstdlib>
 
 #include "tests/reliability/process_harness.h"
 
@@ -134,16 +132,10 @@ TEST(ClientKill, RestartedClientIsBackInTheSolutionWithinOneSecond) {
   EXPECT_LT(*rejoin_ns, kRejoinBoundNs);
 }
 
-// Known bug: with --sync seq (the mode for files and synthetic sources) a restarted client starts
-// its sequence numbers at 0 again; server/frame_synchronizer.cc FrameSynchronizer::FindOrCreate
-// counts every view whose sequence is <= the last released group's as late, so the restarted
-// camera's frames are all dropped as late until its sequence passes the others' (never, for a
-// source as long as theirs): it is never back in the 3D solution. MOCAP_RUN_KNOWN_BUGS=1 runs it.
+// With --sync seq (files and synthetic sources) a restarted client numbers its frames from 0
+// again; the server shifts its numbers onto its own from its first frame back
+// (server/frame_synchronizer.h), so it is back in triangulated groups like under --sync time.
 TEST(ClientKill, RestartedClientRejoinsWithSyncSeq) {
-  if (std::getenv("MOCAP_RUN_KNOWN_BUGS") == nullptr) {
-    GTEST_SKIP() << "known bug: --sync seq, a restarted client's sequence restarts at 0 and "
-                    "FrameSynchronizer::FindOrCreate counts all its frames late";
-  }
   KillRun run;
   ASSERT_NO_FATAL_FAILURE(run.Run("seq", 200));
   const auto journal = run.Journal();
@@ -152,6 +144,8 @@ TEST(ClientKill, RestartedClientRejoinsWithSyncSeq) {
   const auto rejoin_ns = run.RejoinNs(*journal, &views_after);
   EXPECT_GT(views_after, 150u) << ReadJson(run.stats).dump();
   ASSERT_TRUE(rejoin_ns.has_value()) << ReadJson(run.stats).dump();
+  std::cout << "cam2 restart (seq) -> first triangulated group: " << *rejoin_ns * 1e-6 << " ms ("
+            << ReadJson(run.stats).value("frames_late", -1) << " frames late in the run)\n";
   EXPECT_LT(*rejoin_ns, kRejoinBoundNs);
 }
 

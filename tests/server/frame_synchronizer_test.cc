@@ -102,5 +102,73 @@ TEST(FrameSynchronizer, EstimatesThePeriodFromCaptureTimes) {
   EXPECT_EQ(sync.frame_period_ns(), 20 * kMs);
 }
 
+// A restarted client numbers its frames from 0 again (seq mode): its first frame after the return
+// goes into the newest open group, the next ones follow from there.
+TEST(FrameSynchronizer, SeqReturnedCameraJoinsTheNewestOpenGroup) {
+  FrameSynchronizer sync({SyncMode::kSequence, 1000 * kMs, 0, 0});
+  sync.AddCamera(0);
+  sync.AddCamera(1);
+  for (uint64_t s = 0; s < 10; ++s) {
+    sync.Add(MakeView(0, s, 0), 0);
+    sync.Add(MakeView(1, s, 0), 0);
+  }
+  EXPECT_EQ(sync.TakeReady(0).size(), 10u);
+  sync.RemoveCamera(1);
+  sync.Add(MakeView(0, 10, 0), 0);
+  EXPECT_EQ(sync.TakeReady(0).size(), 1u);  // not waited for
+  sync.Add(MakeView(0, 11, 0), 0);
+  sync.Add(MakeView(0, 12, 0), 0);
+  sync.AddCamera(1);  // back, restarted
+  EXPECT_TRUE(sync.Add(MakeView(1, 0, 0), 0));
+  EXPECT_TRUE(sync.Add(MakeView(0, 13, 0), 0));
+  EXPECT_TRUE(sync.Add(MakeView(1, 1, 0), 0));
+  const auto ready = sync.TakeReady(0);
+  ASSERT_EQ(ready.size(), 3u);
+  EXPECT_EQ(ready[0].sequence, 11u);
+  EXPECT_EQ(ready[0].views.size(), 1u);
+  EXPECT_EQ(ready[1].sequence, 12u);
+  ASSERT_EQ(ready[1].views.size(), 2u);
+  EXPECT_EQ(ready[1].views[1].frame.sequence, 0u);  // the view keeps the client's number
+  EXPECT_EQ(ready[2].sequence, 13u);
+  EXPECT_EQ(ready[2].views.size(), 2u);
+  EXPECT_EQ(sync.late_frames(), 0u);
+}
+
+TEST(FrameSynchronizer, SeqReturnedCameraWithNoOpenGroupJoinsTheNextOne) {
+  FrameSynchronizer sync({SyncMode::kSequence, 1000 * kMs, 0, 0});
+  sync.AddCamera(0);
+  sync.AddCamera(1);
+  for (uint64_t s = 0; s < 5; ++s) sync.Add(MakeView(0, s, 0), 0);
+  sync.RemoveCamera(1);
+  EXPECT_EQ(sync.TakeReady(0).size(), 5u);
+  sync.AddCamera(1);
+  EXPECT_TRUE(sync.Add(MakeView(1, 0, 0), 0));
+  EXPECT_TRUE(sync.Add(MakeView(0, 5, 0), 0));
+  const auto ready = sync.TakeReady(0);
+  ASSERT_EQ(ready.size(), 1u);
+  EXPECT_EQ(ready[0].sequence, 5u);
+  EXPECT_EQ(ready[0].views.size(), 2u);
+}
+
+// A client that reconnected without restarting carries on with its numbers: not shifted.
+TEST(FrameSynchronizer, SeqReturnedCameraThatKeptCountingIsNotShifted) {
+  FrameSynchronizer sync({SyncMode::kSequence, 1000 * kMs, 0, 0});
+  sync.AddCamera(0);
+  sync.AddCamera(1);
+  sync.Add(MakeView(0, 0, 0), 0);
+  sync.Add(MakeView(1, 0, 0), 0);
+  EXPECT_EQ(sync.TakeReady(0).size(), 1u);
+  sync.RemoveCamera(1);
+  sync.Add(MakeView(0, 1, 0), 0);
+  sync.Add(MakeView(0, 2, 0), 0);
+  sync.Add(MakeView(0, 3, 0), 0);
+  sync.AddCamera(1);
+  EXPECT_TRUE(sync.Add(MakeView(1, 2, 0), 0));  // group 3 is the newest, 2 still open
+  const auto all = sync.TakeAll();
+  ASSERT_EQ(all.size(), 3u);
+  EXPECT_EQ(all[1].sequence, 2u);
+  EXPECT_EQ(all[1].views.size(), 2u);
+}
+
 }  // namespace
 }  // namespace mocap

@@ -29,6 +29,11 @@ int FrameSynchronizer::ActiveCameras() const {
   return n;
 }
 
+int FrameSynchronizer::ExpectedCameras() const {
+  const int gone = static_cast<int>(cameras_.size()) - ActiveCameras();  // dropped or ended
+  return std::max(0, options_.expect_cameras - gone);
+}
+
 int64_t FrameSynchronizer::frame_period_ns() const {
   if (options_.frame_period_ns > 0) return options_.frame_period_ns;
   double best = 0;
@@ -117,7 +122,7 @@ bool FrameSynchronizer::Add(View view, int64_t now_ns) {
 }
 
 bool FrameSynchronizer::IsComplete(const Group& group) const {
-  if (options_.expect_cameras > 0 && ActiveCameras() < options_.expect_cameras) return false;
+  if (ActiveCameras() < ExpectedCameras()) return false;
   for (const auto& [camera_slot, c] : cameras_) {
     if (!c.active) continue;
     const int slot = camera_slot;  // a structured binding cannot be captured (C++17, clang)

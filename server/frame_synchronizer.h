@@ -5,7 +5,9 @@
 // half a frame period. A group is ready as soon as every active camera has either contributed to
 // it or already sent a later frame, or when its timeout (from its creation) runs out. Groups are
 // released in order; a view for a group already released is late: counted, never mixed in.
-// With `expect_cameras` set, groups are not ready early while fewer cameras are active.
+// With `expect_cameras` N set, groups are not ready early while fewer cameras are active than N
+// minus the cameras that dropped or ended (a camera that comes back is waited for again): N is
+// for clients started a little apart, it does not make the others wait for a lost one.
 //
 // Seq mode, a camera that comes back (AddCamera on a slot it had before: the server gives a
 // camera its slot back by name): a restarted client numbers its frames from 0 again. If its first
@@ -33,7 +35,7 @@ struct SyncOptions {
   SyncMode mode = SyncMode::kTime;
   int64_t group_timeout_ns = 50'000'000;
   int64_t frame_period_ns = 0;  // 0: estimated from the cameras' capture times
-  int expect_cameras = 0;       // 0: no waiting for cameras that are not connected
+  int expect_cameras = 0;       // 0: no waiting for cameras that have not connected yet
 };
 
 struct View {
@@ -88,6 +90,7 @@ class FrameSynchronizer {
   std::map<int64_t, Group>::iterator FindOrCreate(const View& view, bool* late);
   void UpdateCamera(const View& view, int64_t key);
   int ActiveCameras() const;
+  int ExpectedCameras() const;  // expect_cameras minus the cameras gone (not below 0)
 
   SyncOptions options_;
   std::map<int, CameraState> cameras_;

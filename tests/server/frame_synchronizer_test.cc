@@ -170,5 +170,41 @@ TEST(FrameSynchronizer, SeqReturnedCameraThatKeptCountingIsNotShifted) {
   EXPECT_EQ(all[1].views.size(), 2u);
 }
 
+// --expect-cameras counts the cameras that connected and have not dropped or ended: a dropped one
+// is not waited for; once it is back, groups wait for it again.
+TEST(FrameSynchronizer, ExpectCamerasDoesNotWaitForADroppedCamera) {
+  FrameSynchronizer sync({SyncMode::kSequence, 1000 * kMs, 0, 3});
+  for (int slot = 0; slot < 3; ++slot) sync.AddCamera(slot);
+  for (int slot = 0; slot < 3; ++slot) sync.Add(MakeView(slot, 0, 0), 0);
+  EXPECT_EQ(sync.TakeReady(0).size(), 1u);
+  sync.RemoveCamera(2);
+  sync.Add(MakeView(0, 1, 0), 0);
+  sync.Add(MakeView(1, 1, 0), 0);
+  EXPECT_EQ(sync.TakeReady(1 * kMs).size(), 1u);  // not 1000 ms later
+  sync.AddCamera(2);
+  sync.Add(MakeView(0, 2, 0), 0);
+  sync.Add(MakeView(1, 2, 0), 0);
+  EXPECT_TRUE(sync.TakeReady(1 * kMs).empty());  // waits for camera 2 again
+  sync.Add(MakeView(2, 2, 0), 0);
+  EXPECT_EQ(sync.TakeReady(1 * kMs).size(), 1u);
+}
+
+TEST(FrameSynchronizer, ExpectCamerasCountsAnEndedCameraAsGone) {
+  FrameSynchronizer sync({SyncMode::kSequence, 1000 * kMs, 0, 2});
+  sync.AddCamera(0);
+  sync.AddCamera(1);
+  sync.Add(MakeView(0, 0, 0), 0);
+  sync.Add(MakeView(1, 0, 0), 0);
+  EXPECT_EQ(sync.TakeReady(0).size(), 1u);
+  sync.RemoveCamera(1);  // EndOfStream
+  sync.Add(MakeView(0, 1, 0), 0);
+  EXPECT_EQ(sync.TakeReady(0).size(), 1u);
+  sync.AddCamera(2);  // a new camera is waited for like any connected one
+  sync.Add(MakeView(0, 2, 0), 0);
+  EXPECT_TRUE(sync.TakeReady(0).empty());
+  sync.Add(MakeView(2, 2, 0), 0);
+  EXPECT_EQ(sync.TakeReady(0).size(), 1u);
+}
+
 }  // namespace
 }  // namespace mocap

@@ -1,13 +1,13 @@
 #include "client/app/init_file.h"
 
 #include <cmath>
-#include <fstream>
 #include <opencv2/core.hpp>
 #include <set>
 #include <sstream>
 
 #include "common/markers/marker_set.h"
 #include "common/util/atomic_file.h"
+#include "common/util/yaml_guard.h"
 
 namespace mocap {
 namespace {
@@ -49,9 +49,11 @@ StatusOr<std::vector<MarkerTracker::NamedPosition>> ParseInit(cv::FileStorage& f
 
 StatusOr<std::vector<MarkerTracker::NamedPosition>> ReadInitFromString(const std::string& yaml,
                                                                        const std::string& source) {
+  auto text = GuardYamlText(yaml, source);  // OpenCV's parser hangs on some bad text
+  if (!text) return Error{text.error()};
   try {
     cv::FileStorage fs(
-        yaml, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
+        *text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
     if (!fs.isOpened()) return Error{source + ": not a YAML file"};
     return ParseInit(fs, source);
   } catch (const cv::Exception& e) {
@@ -62,13 +64,9 @@ StatusOr<std::vector<MarkerTracker::NamedPosition>> ReadInitFromString(const std
 }
 
 StatusOr<std::vector<MarkerTracker::NamedPosition>> ReadInitFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return Error{path + ": cannot open the init file"};
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
-  if (yaml.rfind("%YAML", 0) != 0) yaml = "%YAML:1.0\n" + yaml;  // FileStorage wants the header
-  return ReadInitFromString(yaml, path);
+  auto text = ReadYamlFile(path, "an init file");
+  if (!text) return Error{text.error()};
+  return ReadInitFromString(*text, path);
 }
 
 Status WriteInitFile(const std::string& path,

@@ -1,10 +1,10 @@
 #include "client/face/face_markers.h"
 
 #include <cmath>
-#include <fstream>
 #include <opencv2/core.hpp>
 #include <set>
-#include <sstream>
+
+#include "common/util/yaml_guard.h"
 
 namespace mocap {
 namespace {
@@ -61,10 +61,11 @@ StatusOr<std::vector<FaceMarker>> ParseList(cv::FileStorage& fs, const std::stri
 
 StatusOr<std::vector<FaceMarker>> ParseFaceMarkers(const std::string& yaml,
                                                    const std::string& source) {
-  const std::string text = yaml.rfind("%YAML", 0) == 0 ? yaml : "%YAML:1.0\n" + yaml;
+  auto text = GuardYamlText(yaml, source);  // OpenCV's parser hangs on some bad text
+  if (!text) return Error{text.error()};
   try {
     cv::FileStorage fs(
-        text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
+        *text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
     if (!fs.isOpened()) return Error{source + ": not a YAML file"};
     return ParseList(fs, source);
   } catch (const cv::Exception& e) {
@@ -75,11 +76,9 @@ StatusOr<std::vector<FaceMarker>> ParseFaceMarkers(const std::string& yaml,
 }
 
 StatusOr<std::vector<FaceMarker>> ReadFaceMarkersFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return Error{path + ": cannot open the marker file"};
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseFaceMarkers(text.str(), path);
+  auto text = ReadYamlFile(path, "a face marker file");
+  if (!text) return Error{text.error()};
+  return ParseFaceMarkers(*text, path);
 }
 
 }  // namespace mocap

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "common/util/atomic_file.h"
+#include "common/util/yaml_guard.h"
 
 namespace mocap {
 namespace {
@@ -142,39 +143,15 @@ Status ValidateCamera(const Camera& cam, const std::string& source) {
 }
 
 StatusOr<Camera> ReadCameraFile(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return Error{path + ": no such file"};
-  // Read here (not by OpenCV) so that the text is checked first, with its size bounded.
-  constexpr uintmax_t kMaxCameraFileBytes = 1 << 20;
-  const uintmax_t size = std::filesystem::file_size(path, ec);
-  if (ec) return Error{path + ": cannot read (" + ec.message() + ")"};
-  if (size > kMaxCameraFileBytes)
-    return Error{path + ": " + std::to_string(size) + " bytes is too big for a camera file"};
-  std::ifstream in(path, std::ios::binary);
-  std::string text((std::istreambuf_iterator<char>(in)), {});
-  if (!in && !in.eof()) return Error{path + ": cannot read"};
-  return ReadCameraFromString(text, path);
+  auto text = ReadYamlFile(path, "a camera file");
+  if (!text) return Error{text.error()};
+  return ReadCameraFromString(*text, path);
 }
 
 StatusOr<Camera> ReadCameraFromString(const std::string& yaml, const std::string& source_name) {
-  std::string text = yaml;
-  if (text.rfind("%YAML", 0) != 0) text = "%YAML:1.0\n" + text;
-  // OpenCV 4.6's YAML reader never returns on some inputs (scripts/fuzz: a '%' directive line
-  // after the first, a mangled header line, a NUL byte): refused before it sees them.
-  if (text.find('\0') != std::string::npos) return Error{source_name + ": NUL byte in YAML text"};
-  const std::string first_line = text.substr(0, text.find_first_of("\r\n"));
-  if (first_line != "%YAML:1.0" && first_line != "%YAML 1.0" && first_line != "%YAML:1.2" &&
-      first_line != "%YAML 1.2")
-    return Error{source_name + ": line 1: '" + first_line.substr(0, 40) +
-                 "' is not a YAML header (%YAML:1.0)"};
-  for (size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at + 1)) {
-    if (at + 1 < text.size() && text[at + 1] == '%') {
-      const size_t line = 1 + std::count(text.begin(), text.begin() + at + 1, '\n');
-      return Error{source_name + ": line " + std::to_string(line) +
-                   ": a '%' directive inside the document"};
-    }
-  }
-  return ReadWithFlags(text, cv::FileStorage::MEMORY, source_name);
+  auto text = GuardYamlText(yaml, source_name);
+  if (!text) return Error{text.error()};
+  return ReadWithFlags(*text, cv::FileStorage::MEMORY, source_name);
 }
 
 std::string CameraToYamlString(const Camera& cam) {

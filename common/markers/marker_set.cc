@@ -4,6 +4,7 @@
 #include <set>
 
 #include "common/util/atomic_file.h"
+#include "common/util/yaml_guard.h"
 
 namespace mocap {
 
@@ -47,7 +48,8 @@ namespace {
 StatusOr<MarkerSet> ParseMarkerSet(const cv::FileStorage& fs, const std::string& source) {
   MarkerSet set;
   const cv::FileNode markers = fs["markers"];
-  if (markers.empty() || !markers.isSeq()) return Error{source + ": key 'markers': missing or not a list"};
+  if (markers.empty() || !markers.isSeq())
+    return Error{source + ": key 'markers': missing or not a list"};
   if (markers.size() > static_cast<size_t>(kMaxMarkers))
     return Error{source + ": key 'markers': more than " + std::to_string(kMaxMarkers) + " markers"};
   for (const cv::FileNode& m : markers) {
@@ -81,10 +83,11 @@ StatusOr<MarkerSet> ParseMarkerSet(const cv::FileStorage& fs, const std::string&
   return set;
 }
 
-StatusOr<MarkerSet> ReadWithFlags(const std::string& text_or_path, int flags,
-                                  const std::string& source) {
+// `text` has passed GuardYamlText.
+StatusOr<MarkerSet> ParseGuardedText(const std::string& text, const std::string& source) {
   try {
-    cv::FileStorage fs(text_or_path, flags | cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);
+    cv::FileStorage fs(
+        text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
     if (!fs.isOpened()) return Error{source + ": cannot open as a YAML file"};
     return ParseMarkerSet(fs, source);
   } catch (const cv::Exception& e) {
@@ -97,13 +100,15 @@ StatusOr<MarkerSet> ReadWithFlags(const std::string& text_or_path, int flags,
 }  // namespace
 
 StatusOr<MarkerSet> ReadMarkerSetFile(const std::string& path) {
-  return ReadWithFlags(path, 0, path);
+  auto text = ReadYamlFile(path, "a marker set file");
+  if (!text) return Error{text.error()};
+  return ReadMarkerSetFromString(*text, path);
 }
 
 StatusOr<MarkerSet> ReadMarkerSetFromString(const std::string& yaml, const std::string& source) {
-  std::string text = yaml;
-  if (text.rfind("%YAML", 0) != 0) text = "%YAML:1.0\n" + text;
-  return ReadWithFlags(text, cv::FileStorage::MEMORY, source);
+  auto text = GuardYamlText(yaml, source);
+  if (!text) return Error{text.error()};
+  return ParseGuardedText(*text, source);
 }
 
 Status WriteMarkerSetFile(const std::string& path, const MarkerSet& set) {

@@ -1,7 +1,16 @@
 # libFuzzer targets for every parser of untrusted bytes (-DMOCAP_BUILD_FUZZ=ON with clang;
 # scripts/fuzz builds and runs them). Each is also built as a plain replay binary that runs its
 # seed corpus, so the entry points compile and run in every build.
-set(MOCAP_FUZZ_TARGETS protocol_decode c3d trc camera_yaml matlab_extrinsic journal)
+set(MOCAP_FUZZ_TARGETS protocol_decode c3d trc camera_yaml matlab_extrinsic journal
+  marker_set_yaml)
+if(MOCAP_BUILD_FUZZ)
+  # The parsers live in the libraries: without coverage instrumentation there libFuzzer only sees
+  # the few edges of the *_fuzz.cc file (cov: 13 on camera_yaml) and mutates blind.
+  foreach(lib mocap_common mocap_server)
+    target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+    target_link_options(${lib} INTERFACE -fsanitize=fuzzer-no-link,address,undefined)
+  endforeach()
+endif()
 foreach(name ${MOCAP_FUZZ_TARGETS})
   if(MOCAP_BUILD_FUZZ)
     add_executable(fuzz_${name} ${name}_fuzz.cc)
@@ -11,7 +20,11 @@ foreach(name ${MOCAP_FUZZ_TARGETS})
     add_executable(fuzz_${name} ${name}_fuzz.cc replay_main.cc)
   endif()
   target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(fuzz_${name} PRIVATE mocap_server mocap_common)
+  if(name STREQUAL "journal")
+    target_link_libraries(fuzz_${name} PRIVATE mocap_server mocap_common)
+  else()
+    target_link_libraries(fuzz_${name} PRIVATE mocap_common)  # a fuzz build need not build more
+  endif()
   set_target_properties(fuzz_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
 endforeach()
 
@@ -26,4 +39,8 @@ if(NOT MOCAP_BUILD_FUZZ)
     ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_huge_rows.yaml
     ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_hang_directive.yaml
     ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_hang_header.yaml)
+  add_test(NAME fuzz/marker_set_yaml_replay COMMAND fuzz_marker_set_yaml
+    ${PROJECT_SOURCE_DIR}/data/markersets ${CMAKE_CURRENT_SOURCE_DIR}/regressions)
+  # The YAML pre-checks shared by every YAML reader, and each reader refusing what hangs OpenCV.
+  mocap_add_test(fuzz yaml_guard SOURCES yaml_guard_test.cc LIBS mocap_client mocap_common)
 endif()

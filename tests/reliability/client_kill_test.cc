@@ -117,8 +117,8 @@ TEST(ClientKill, OthersKeepTriangulatingAndTheTakeHoldsEveryFrameTheySent) {
   EXPECT_EQ(after_kill_triangulated, after_kill);
   // --expect-cameras 3 does not make the others wait for the killed camera (the group timeout
   // under seq is 1 s): the whole run's latency stays far below it.
-  std::cout << "latency p50 / p99 over the run: " << figures.value("latency_p50_ms", -1.0)
-            << " / " << figures.value("latency_p99_ms", -1.0) << " ms\n";
+  std::cout << "latency p50 / p99 over the run: " << figures.value("latency_p50_ms", -1.0) << " / "
+            << figures.value("latency_p99_ms", -1.0) << " ms\n";
   EXPECT_LT(figures.value("latency_p99_ms", 1e9), 500.0) << figures.dump();
 }
 

@@ -1,0 +1,30 @@
+// Checks on YAML text before OpenCV's parser (cv::FileStorage) sees it. OpenCV 4.6's YAML reader
+// never returns on some inputs (scripts/fuzz: a '%' directive line after the first, a mangled
+// header line, a NUL byte) and allocates what a corrupt file asks for, so every reader of a YAML
+// file we did not write (camera, marker set, face markers, client init file) reads the file here,
+// bounded, and passes its text through GuardYamlText first.
+//
+// Units: bytes. Pure functions of their input (ReadYamlFile reads one file); thread-safe.
+// Failure: an Error naming the source (file name or label) and, for the text checks, the line.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "common/util/status.h"
+
+namespace mocap {
+
+constexpr size_t kMaxYamlBytes = 1 << 20;  // no YAML file of ours is near this
+
+// The bytes of the regular file at `path`, at most kMaxYamlBytes. `what` names the kind of file
+// in the errors ("a camera file").
+StatusOr<std::string> ReadYamlFile(const std::string& path, const std::string& what);
+
+// `yaml` ready for cv::FileStorage (MEMORY | FORMAT_YAML): "%YAML:1.0\n" is put in front when it
+// does not start with "%YAML". Refused: more than kMaxYamlBytes, a NUL byte, a first line that is
+// not exactly "%YAML:1.0", "%YAML 1.0", "%YAML:1.2" or "%YAML 1.2", and a line after the first
+// that starts with '%' (a directive inside the document).
+StatusOr<std::string> GuardYamlText(const std::string& yaml, const std::string& source);
+
+}  // namespace mocap

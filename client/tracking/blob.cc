@@ -21,191 +21,673 @@ double Blob::Aspect() const {
   return static_cast<double>(std::max(w, h)) / std::min(w, h);
 }
 
-void VisitMap::Resize(int width, int height) {
-  MOCAP_CHECK(width > 0 && height > 0);
-  if (width == width_ && height == height_) return;
-  width_ = width;
-  height_ = height;
-  stamps_.assign(static_cast<size_t>(width) * height, 0);
-  rows_.resize(height);
-  for (int y = 0; y < height; ++y) rows_[y] = stamps_.data() + static_cast<size_t>(y) * width;
-  base_ = next_ = 0;
+void FrameBlobs::Clear() {
+  blobs_.clear();
+  first_run_.assign(1, 0);
+  runs_.clear();
 }
 
-void VisitMap::BeginFrame() {
-  // Leave room for a frame of up to 2^24 blobs before the stamps would wrap.
-  if (next_ > std::numeric_limits<uint32_t>::max() - (1u << 24)) {
-    std::fill(stamps_.begin(), stamps_.end(), 0u);
-    next_ = 0;
+int FrameBlobs::Add(const Blob& blob, const std::vector<BlobRun>& runs) {
+  blobs_.push_back(blob);
+  runs_.insert(runs_.end(), runs.begin(), runs.end());
+  first_run_.push_back(static_cast<int>(runs_.size()));
+  return size() - 1;
+}
+
+int FrameBlobs::Find(int x, int y) const {
+  for (int b = 0; b < size(); ++b) {
+    const Blob& blob = blobs_[b];
+    if (x < blob.min_x || x > blob.max_x || y < blob.min_y || y > blob.max_y) continue;
+    // Every row of a blob has a run: row y's runs start at least (y - min_y) runs in.
+    for (int r = first_run_[b] + (y - blob.min_y); r < first_run_[b + 1]; ++r) {
+      const BlobRun& run = runs_[r];
+      if (run.y > y) break;
+      if (run.y == y && x >= run.x0 && x <= run.x1) return b;
+    }
   }
-  base_ = next_;
+  return -1;
 }
-
-uint32_t VisitMap::NewStamp() { return ++next_; }
 
 namespace {
 
-// One flood fill: a run-based sweep. Each filled run continues into the first unvisited run it
-// touches on the next row (same direction); other runs touched are pushed as seeds, as are runs
-// touched by the part of a run that overhangs its predecessor. For compact blobs this reads each
-// pixel about once, with no per-pixel stack traffic.
-class RunFill {
- public:
-  RunFill(const cv::Mat& grey, uint8_t threshold, VisitMap* visits, BlobScratch* scratch)
-      : grey_(grey),
-        threshold_(threshold),
-        visits_(visits),
-        seeds_(scratch->seeds),
-        stamp_(visits->NewStamp()) {}
+constexpr int kMaxRefinedArea = 400;  // blobs up to this area get the background-weighted centroid
 
-  Blob Run(int seed_x, int seed_y) {
-    min_x_ = max_x_ = seed_x;
-    min_y_ = max_y_ = seed_y;
-    seeds_.clear();
-    seeds_.emplace_back(seed_x, seed_y);
-    while (!seeds_.empty()) {
-      const Eigen::Vector2i seed = seeds_.back();
-      seeds_.pop_back();
-      if (visits_->Visited(seed.x(), seed.y())) continue;  // seeds are foreground
-      int l, r;
-      FillRun(seed.x(), seed.y(), &l, &r);
-      Sweep(seed.y(), l, r, -1);
-      Sweep(seed.y(), l, r, +1);
+// Row primitives. `row` holds `cols` bytes; nothing at or past row[cols] is read.
+
+#ifdef __SSE2__
+alignas(16) constexpr uint8_t kKeep[32] = {0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF,
+                                           0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF};
+
+// All ones in bytes [0, k) of a block, zeros after; k in [0, 16].
+inline __m128i KeepFirst(int k) {
+  return _mm_loadu_si128(reinterpret_cast<const __m128i*>(kKeep + 16 - k));
+}
+
+inline __m128i Load16(const uint8_t* p) {
+  return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+}
+
+// Bit i set when byte i > level.
+inline uint32_t AboveMask(__m128i v, __m128i level) {
+  return ~static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_max_epu8(v, level), level))) &
+         0xFFFFu;
+}
+
+inline int64_t HorizontalSum64(__m128i v) {
+  return _mm_cvtsi128_si64(v) + _mm_cvtsi128_si64(_mm_unpackhi_epi64(v, v));
+}
+
+inline int HorizontalSum32(__m128i v) {
+  v = _mm_add_epi32(v, _mm_shuffle_epi32(v, 0x4E));
+  v = _mm_add_epi32(v, _mm_shuffle_epi32(v, 0xB1));
+  return _mm_cvtsi128_si32(v);
+}
+#endif
+
+// Bit i set when row[x + i] > threshold, for i < n <= 64 (x + n <= cols).
+inline uint64_t AboveMask64(const uint8_t* row, int x, int n, int cols, uint8_t threshold) {
+  uint64_t mask = 0;
+  int i = 0;
+#ifdef __SSE2__
+  const __m128i level = _mm_set1_epi8(static_cast<char>(threshold));
+  const int blocks = (n + 15) >> 4;
+  if (x + 16 * blocks <= cols) {  // the common case: whole blocks, no bound checks
+    for (int b = 0; b < blocks; ++b) {
+      mask |= static_cast<uint64_t>(AboveMask(Load16(row + x + 16 * b), level)) << (16 * b);
     }
-    return MakeBlob();
+    return n < 64 ? mask & ((uint64_t{1} << n) - 1) : mask;
   }
-
- private:
-  const uint8_t* Row(int y) const { return grey_.ptr<uint8_t>(y); }
-
-  // Labels the whole foreground run through (x, y) (foreground, unvisited); returns its ends.
-  void FillRun(int x, int y, int* l, int* r) {
-    const uint8_t* row = Row(y);
-    const int width = grey_.cols;
-    int start = x;
-    while (start > 0 && row[start - 1] > threshold_) --start;
-    uint32_t* stamps = visits_->Row(y);
-    int64_t row_mass = 0, row_mass_x = 0;
-    int end = start;
-    for (; end < width && row[end] > threshold_; ++end) {
-      const int w = row[end] - threshold_;
-      row_mass += w;
-      row_mass_x += static_cast<int64_t>(w) * end;
-      stamps[end] = stamp_;
-    }
-    *l = start;
-    *r = end - 1;
-    area_ += end - start;
-    mass_ += row_mass;
-    mass_x_ += row_mass_x;
-    mass_y_ += row_mass * y;
-    min_x_ = std::min(min_x_, start);
-    max_x_ = std::max(max_x_, end - 1);
-    min_y_ = std::min(min_y_, y);
-    max_y_ = std::max(max_y_, y);
+  for (; i < n && x + i + 16 <= cols; i += 16) {
+    mask |= static_cast<uint64_t>(AboveMask(Load16(row + x + i), level)) << i;
   }
+#endif
+  for (; i < n; ++i) mask |= static_cast<uint64_t>(row[x + i] > threshold) << i;
+  return n < 64 ? mask & ((uint64_t{1} << n) - 1) : mask;
+}
 
-  // Unvisited runs of row y starting in [a, b]: fills the first (when `fill_first`, reporting its
-  // ends and returning true) and pushes the others as seeds.
-  bool ScanRow(int y, int a, int b, bool fill_first, int* l, int* r) {
-    const uint8_t* row = Row(y);
-    bool filled = false;
-    for (int x = std::max(a, 0); x <= b && x < grey_.cols; ++x) {
-      if (row[x] <= threshold_) continue;
-      if (!visits_->Visited(x, y)) {  // runs are labelled whole: one check per run
-        if (fill_first && !filled) {
-          FillRun(x, y, l, r);
-          filled = true;
-          x = *r + 1;
-          continue;
-        }
-        seeds_.emplace_back(x, y);
-      }
-      while (x <= b && row[x] > threshold_) ++x;
-    }
-    return filled;
+// First column in [x, b] whose byte is <= threshold, or b + 1.
+int RunEnd(const uint8_t* row, int x, int b, int cols, uint8_t threshold) {
+#ifdef __SSE2__
+  const __m128i level = _mm_set1_epi8(static_cast<char>(threshold));
+  for (; x <= b && x + 16 <= cols; x += 16) {
+    const uint32_t at_most = ~AboveMask(Load16(row + x), level) & 0xFFFFu;
+    if (at_most != 0) return std::min(x + __builtin_ctz(at_most), b + 1);
   }
-
-  void Sweep(int y, int l, int r, int dy) {
-    int unused_l, unused_r;
-    for (int next = y + dy; next >= 0 && next < grey_.rows; y = next, next += dy) {
-      int nl, nr;
-      if (!ScanRow(next, l - 1, r + 1, true, &nl, &nr)) return;
-      if (nl < l) ScanRow(y, nl - 1, l - 2, false, &unused_l, &unused_r);
-      if (nr > r) ScanRow(y, r + 2, nr + 1, false, &unused_l, &unused_r);
-      l = nl;
-      r = nr;
-    }
+#endif
+  for (; x <= b; ++x) {
+    if (row[x] <= threshold) return x;
   }
+  return b + 1;
+}
 
-  Blob MakeBlob() const {
-    Blob blob;
-    blob.area_px = static_cast<int>(area_);
-    blob.mass = mass_;
-    blob.centroid_px =
-        Eigen::Vector2d(static_cast<double>(mass_x_) / mass_, static_cast<double>(mass_y_) / mass_);
-    RefineCentroid(&blob);
-    blob.min_x = min_x_;
-    blob.max_x = max_x_;
-    blob.min_y = min_y_;
-    blob.max_y = max_y_;
-    blob.touches_border =
-        min_x_ == 0 || min_y_ == 0 || max_x_ == grey_.cols - 1 || max_y_ == grey_.rows - 1;
-    return blob;
-  }
-
-  // The centroid again over the blob and its 1-pixel ring, weighted by grey minus the ring's
-  // darkest level: the dim edge pixels below the threshold carry the sub-pixel position of a
-  // small marker too (a 2-pixel disc has half its light there). Ring pixels above the threshold
-  // belong to another blob and are left out. Only for small blobs (markers, not lamps).
-  void RefineCentroid(Blob* blob) const {
-    constexpr int64_t kMaxRefinedArea = 400;
-    if (area_ > kMaxRefinedArea) return;
-    const int x0 = std::max(min_x_ - 1, 0), x1 = std::min(max_x_ + 1, grey_.cols - 1);
-    const int y0 = std::max(min_y_ - 1, 0), y1 = std::min(max_y_ + 1, grey_.rows - 1);
-    auto in_blob = [&](int x, int y) { return visits_->Row(y)[x] == stamp_; };
-    int background = threshold_;
-    for (int y = y0; y <= y1; ++y) {
-      const uint8_t* row = Row(y);
-      for (int x = x0; x <= x1; ++x)
-        if (row[x] <= threshold_ && !in_blob(x, y)) background = std::min<int>(background, row[x]);
-    }
-    int64_t mass = 0, mass_x = 0, mass_y = 0;
-    for (int y = y0; y <= y1; ++y) {
-      const uint8_t* row = Row(y);
-      for (int x = x0; x <= x1; ++x) {
-        if (row[x] > threshold_ && !in_blob(x, y)) continue;
-        const int w = std::max(0, row[x] - background);
-        mass += w;
-        mass_x += static_cast<int64_t>(w) * x;
-        mass_y += static_cast<int64_t>(w) * y;
-      }
-    }
-    if (mass > 0) {
-      blob->centroid_px = Eigen::Vector2d(static_cast<double>(mass_x) / mass,
-                                          static_cast<double>(mass_y) / mass);
-    }
-  }
-
-  const cv::Mat& grey_;
-  const uint8_t threshold_;
-  VisitMap* visits_;
-  std::vector<Eigen::Vector2i>& seeds_;
-  const uint32_t stamp_;
-  int64_t area_ = 0, mass_ = 0, mass_x_ = 0, mass_y_ = 0;
-  int min_x_ = 0, max_x_ = 0, min_y_ = 0, max_y_ = 0;
+struct Sums {
+  int64_t mass = 0, mass_x = 0;  // sum of w, sum of w * column; w = max(0, grey - level)
 };
+
+// Over row[x0, x0 + n).
+Sums WeightedSums(const uint8_t* row, int x0, int n, int cols, uint8_t level) {
+  Sums sums;
+  int i = 0;
+#ifdef __SSE2__
+  const __m128i levels = _mm_set1_epi8(static_cast<char>(level)), zero = _mm_setzero_si128();
+  const __m128i step = _mm_set1_epi16(16);
+  while (i < n && x0 + i + 16 <= cols) {
+    // Chunks of at most 2048 pixels: 16-bit offsets and 32-bit lanes cannot overflow.
+    const int base = i, chunk_end = std::min(n, i + 2048);
+    __m128i sad = zero, moment = zero;
+    __m128i j_lo = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7);
+    __m128i j_hi = _mm_setr_epi16(8, 9, 10, 11, 12, 13, 14, 15);
+    for (; i < chunk_end && x0 + i + 16 <= cols; i += 16) {
+      __m128i w = _mm_subs_epu8(Load16(row + x0 + i), levels);
+      if (chunk_end - i < 16) w = _mm_and_si128(w, KeepFirst(chunk_end - i));
+      sad = _mm_add_epi64(sad, _mm_sad_epu8(w, zero));
+      moment = _mm_add_epi32(moment, _mm_madd_epi16(_mm_unpacklo_epi8(w, zero), j_lo));
+      moment = _mm_add_epi32(moment, _mm_madd_epi16(_mm_unpackhi_epi8(w, zero), j_hi));
+      j_lo = _mm_add_epi16(j_lo, step);
+      j_hi = _mm_add_epi16(j_hi, step);
+    }
+    const int64_t chunk_mass = HorizontalSum64(sad);
+    sums.mass += chunk_mass;
+    sums.mass_x += HorizontalSum32(moment) + chunk_mass * (x0 + base);
+  }
+#endif
+  for (; i < n; ++i) {
+    const int w = std::max(0, row[x0 + i] - level);
+    sums.mass += w;
+    sums.mass_x += static_cast<int64_t>(w) * (x0 + i);
+  }
+  return sums;
+}
+
+// Sums over a blob's box of w = max(0, grey - level), w * x, w * y, of max(0, grey - threshold)
+// (the blob's own mass) and of the box's darkest level. Level 0 for a small blob: its
+// background-weighted centroid follows once the background (the darkest level, or the threshold)
+// is known, as grey - background >= 0 for every pixel of the box: sum (grey - background) =
+// g - background * count, and so on. Level = threshold for a large blob. Pixels of other regions
+// in the box (all above the threshold) are taken out again with Exclude().
+struct BoxSums {
+  int level = 0;
+  int64_t g = 0, gx = 0, gy = 0, own = 0;
+  int64_t count = 0, sum_x = 0, sum_y = 0;
+  int darkest = 255;
+
+  void Exclude(int grey, int x, int y, int threshold) {
+    g -= grey - level;
+    gx -= static_cast<int64_t>(grey - level) * x;
+    gy -= static_cast<int64_t>(grey - level) * y;
+    own -= grey - threshold;
+    count -= 1;
+    sum_x -= x;
+    sum_y -= y;
+  }
+};
+
+// Row y of the box: row[x0, x0 + n), n <= 2048.
+inline void SumBoxRow(const uint8_t* row, int x0, int n, int cols, int y, uint8_t threshold,
+                      BoxSums* sums) {
+  int64_t g = 0, gx = 0;  // gx relative to x0 until the end
+  int i = 0;
+#ifdef __SSE2__
+  const __m128i level = _mm_set1_epi8(static_cast<char>(threshold));
+  const __m128i base = _mm_set1_epi8(static_cast<char>(sums->level));
+  const __m128i zero = _mm_setzero_si128(), ones = _mm_set1_epi8(-1), step = _mm_set1_epi16(16);
+  __m128i j_lo = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7);
+  __m128i j_hi = _mm_setr_epi16(8, 9, 10, 11, 12, 13, 14, 15);
+  __m128i sad = zero, own = zero, moment = zero, darkest = ones;
+  for (; i < n && x0 + i + 16 <= cols; i += 16) {
+    __m128i v = Load16(row + x0 + i);
+    if (n - i < 16) {
+      const __m128i keep = KeepFirst(n - i);
+      darkest = _mm_min_epu8(darkest, _mm_or_si128(v, _mm_andnot_si128(keep, ones)));
+      v = _mm_and_si128(v, keep);
+    } else {
+      darkest = _mm_min_epu8(darkest, v);
+    }
+    const __m128i w = _mm_subs_epu8(v, base);
+    sad = _mm_add_epi64(sad, _mm_sad_epu8(w, zero));
+    own = _mm_add_epi64(own, _mm_sad_epu8(_mm_subs_epu8(v, level), zero));
+    moment = _mm_add_epi32(moment, _mm_madd_epi16(_mm_unpacklo_epi8(w, zero), j_lo));
+    moment = _mm_add_epi32(moment, _mm_madd_epi16(_mm_unpackhi_epi8(w, zero), j_hi));
+    j_lo = _mm_add_epi16(j_lo, step);
+    j_hi = _mm_add_epi16(j_hi, step);
+  }
+  darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 8));
+  darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 4));
+  darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 2));
+  darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 1));
+  sums->darkest = std::min(sums->darkest, _mm_cvtsi128_si32(darkest) & 0xFF);
+  g = HorizontalSum64(sad);
+  gx = HorizontalSum32(moment);
+  sums->own += HorizontalSum64(own);
+#endif
+  for (; i < n; ++i) {
+    const int grey = row[x0 + i];
+    const int w = std::max(0, grey - sums->level);
+    g += w;
+    gx += static_cast<int64_t>(w) * i;
+    sums->own += std::max(0, grey - threshold);
+    sums->darkest = std::min(sums->darkest, grey);
+  }
+  sums->g += g;
+  sums->gx += gx + g * x0;
+  sums->gy += g * y;
+  sums->count += n;
+  sums->sum_x += static_cast<int64_t>(n) * x0 + static_cast<int64_t>(n) * (n - 1) / 2;
+  sums->sum_y += static_cast<int64_t>(n) * y;
+}
+
+// The box [x0, x1] x [y0, y1]: vector sums over all its rows, reduced once, when the box is at
+// most 64 px wide and its last block can be loaded whole; else row by row.
+void SumBox(const cv::Mat& grey, int x0, int x1, int y0, int y1, uint8_t threshold, BoxSums* sums) {
+  const int n = x1 - x0 + 1, cols = grey.cols;
+#ifdef __SSE2__
+  const int blocks = (n + 15) >> 4;
+  if (n <= 64 && x0 + 16 * blocks <= cols) {
+    const __m128i level = _mm_set1_epi8(static_cast<char>(threshold));
+    const __m128i base = _mm_set1_epi8(static_cast<char>(sums->level));
+    const __m128i zero = _mm_setzero_si128(), ones = _mm_set1_epi8(-1);
+    const __m128i keep = KeepFirst(n - 16 * (blocks - 1));
+    const __m128i fill = _mm_andnot_si128(keep, ones);
+    __m128i j_lo[4], j_hi[4];
+    for (int b = 0; b < blocks; ++b) {
+      j_lo[b] = _mm_add_epi16(_mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7), _mm_set1_epi16(16 * b));
+      j_hi[b] = _mm_add_epi16(j_lo[b], _mm_set1_epi16(8));
+    }
+    __m128i g = zero, gy = zero, own = zero, moment = zero, darkest = ones;
+    for (int y = y0; y <= y1; ++y) {
+      const uint8_t* row = grey.ptr<uint8_t>(y) + x0;
+      const __m128i y64 = _mm_set1_epi64x(y);
+      for (int b = 0; b < blocks; ++b) {
+        __m128i v = Load16(row + 16 * b);
+        if (b == blocks - 1) {
+          darkest = _mm_min_epu8(darkest, _mm_or_si128(v, fill));
+          v = _mm_and_si128(v, keep);
+        } else {
+          darkest = _mm_min_epu8(darkest, v);
+        }
+        const __m128i w = _mm_subs_epu8(v, base);
+        const __m128i row_g = _mm_sad_epu8(w, zero);
+        g = _mm_add_epi64(g, row_g);
+        gy = _mm_add_epi64(gy, _mm_mul_epu32(row_g, y64));
+        own = _mm_add_epi64(own, _mm_sad_epu8(_mm_subs_epu8(v, level), zero));
+        moment = _mm_add_epi32(moment, _mm_madd_epi16(_mm_unpacklo_epi8(w, zero), j_lo[b]));
+        moment = _mm_add_epi32(moment, _mm_madd_epi16(_mm_unpackhi_epi8(w, zero), j_hi[b]));
+      }
+    }
+    darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 8));
+    darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 4));
+    darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 2));
+    darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 1));
+    const int64_t rows = y1 - y0 + 1;
+    sums->darkest = std::min(sums->darkest, _mm_cvtsi128_si32(darkest) & 0xFF);
+    sums->g += HorizontalSum64(g);
+    sums->gx += HorizontalSum32(moment) + HorizontalSum64(g) * x0;
+    sums->gy += HorizontalSum64(gy);
+    sums->own += HorizontalSum64(own);
+    sums->count += n * rows;
+    sums->sum_x += rows * (static_cast<int64_t>(n) * x0 + static_cast<int64_t>(n) * (n - 1) / 2);
+    sums->sum_y += n * (y0 + y1) * rows / 2;
+    return;
+  }
+#endif
+  for (int y = y0; y <= y1; ++y) SumBoxRow(grey.ptr<uint8_t>(y), x0, n, cols, y, threshold, sums);
+}
+
+// The centroid and own mass from the box's sums: background-weighted (level 0), or weighted by
+// grey - threshold (level = threshold).
+void SetFromBoxSums(const BoxSums& sums, uint8_t threshold, Blob* blob) {
+  const int64_t background = sums.level == 0 ? std::min<int>(threshold, sums.darkest) : 0;
+  const int64_t mass = sums.g - background * sums.count;
+  const int64_t mass_x = sums.gx - background * sums.sum_x;
+  const int64_t mass_y = sums.gy - background * sums.sum_y;
+  blob->mass = sums.own;
+  blob->centroid_px = Eigen::Vector2d(static_cast<double>(mass_x) / static_cast<double>(mass),
+                                      static_cast<double>(mass_y) / static_cast<double>(mass));
+}
+
+inline uint64_t Dilate(uint64_t bits) { return bits | (bits << 1) | (bits >> 1); }
+
+// The runs of `fg` holding a bit of `seeds` (seeds within fg): upwards from each run's lowest
+// seed by a carry, then downwards by a doubling (Kogge-Stone) fill.
+inline uint64_t RunsHolding(uint64_t seeds, uint64_t fg) {
+  uint64_t gen = fg & (((fg + seeds) ^ fg) | seeds);
+  uint64_t pro = fg;
+  gen |= pro & (gen >> 1);
+  pro &= pro >> 1;
+  gen |= pro & (gen >> 2);
+  pro &= pro >> 2;
+  gen |= pro & (gen >> 4);
+  pro &= pro >> 4;
+  gen |= pro & (gen >> 8);
+  pro &= pro >> 8;
+  gen |= pro & (gen >> 16);
+  pro &= pro >> 16;
+  gen |= pro & (gen >> 32);
+  return gen;
+}
 
 }  // namespace
 
-Blob FloodFillBlob(const cv::Mat& grey, uint8_t threshold, int seed_x, int seed_y, VisitMap* visits,
-                   BlobScratch* scratch) {
-  return RunFill(grey, threshold, visits, scratch).Run(seed_x, seed_y);
+void BlobLabeller::Begin(const cv::Mat& grey, uint8_t threshold, cv::Rect window) {
+  MOCAP_CHECK(grey.type() == CV_8UC1);
+  grey_ = &grey;
+  threshold_ = threshold;
+  window_ = window & cv::Rect(0, 0, grey.cols, grey.rows);
+  runs_.clear();
+  nodes_.clear();
+  row_begin_.assign(1, 0);
+  finished_.clear();
+}
+
+// Runs of row y within the window. `skip_empty`: jump over background with FindFirstAbove
+// (128 bytes a step) before looking at 64 bytes bit by bit.
+void BlobLabeller::ScanRow(int y, bool skip_empty) {
+  const uint8_t* row = grey_->ptr<uint8_t>(y);
+  const int cols = grey_->cols, b = window_.x + window_.width - 1;
+  int x = window_.x;
+  while (x <= b) {
+    if (skip_empty) {
+      const int hit = FindFirstAbove(row + x, b + 1 - x, threshold_);
+      if (hit < 0) return;
+      x += hit;
+    }
+    const int n = std::min(64, b + 1 - x);
+    uint64_t mask = AboveMask64(row, x, n, cols, threshold_);
+    int next = x + n;
+    while (mask != 0) {
+      const int s = __builtin_ctzll(mask);
+      const uint64_t from_s = mask >> s;
+      const int len = ~from_s == 0 ? 64 : __builtin_ctzll(~from_s);
+      if (s + len >= n) {  // reaches the end of the 64 bytes: may go on
+        const int end = RunEnd(row, x + n, b, cols, threshold_);
+        AddRun(y, x + s, end - 1);
+        next = end + 1;  // `end` is background (or past the window)
+        break;
+      }
+      AddRun(y, x + s, x + s + len - 1);
+      mask &= ~uint64_t{0} << (s + len);
+    }
+    x = next;
+  }
+}
+
+inline void BlobLabeller::AddRun(int y, int x0, int x1) {
+  Node node;
+  node.parent = static_cast<int>(runs_.size());
+  node.last_y = y;
+  node.area = x1 - x0 + 1;
+  node.min_x = x0;
+  node.max_x = x1;
+  node.min_y = node.max_y = y;
+  runs_.push_back({y, x0, x1});
+  nodes_.push_back(node);
+}
+
+int BlobLabeller::Find(int run) {
+  while (nodes_[run].parent != run) {
+    nodes_[run].parent = nodes_[nodes_[run].parent].parent;  // path halving
+    run = nodes_[run].parent;
+  }
+  return run;
+}
+
+// The root is the region's first run in raster order (the smaller index), which keeps the
+// order of LabelFrame's output and names the region's first pixel.
+void BlobLabeller::Union(int a, int b) {
+  int keep = Find(a), gone = Find(b);
+  if (keep == gone) return;
+  if (gone < keep) std::swap(keep, gone);
+  Node& k = nodes_[keep];
+  const Node& g = nodes_[gone];
+  nodes_[gone].parent = keep;
+  k.area += g.area;
+  k.min_x = std::min(k.min_x, g.min_x);
+  k.max_x = std::max(k.max_x, g.max_x);
+  k.min_y = std::min(k.min_y, g.min_y);
+  k.max_y = std::max(k.max_y, g.max_y);
+  k.last_y = std::max(k.last_y, g.last_y);
+}
+
+// 8-connected: runs of adjacent rows touch when their column ranges, grown by one, overlap.
+void BlobLabeller::ConnectRows(int prev_begin, int prev_end, int cur_begin, int cur_end) {
+  int i = prev_begin, j = cur_begin;
+  while (i < prev_end && j < cur_end) {
+    const BlobRun& p = runs_[i];
+    const BlobRun& c = runs_[j];
+    if (p.x0 <= c.x1 + 1 && c.x0 <= p.x1 + 1) Union(i, j);
+    if (p.x1 < c.x1) {
+      ++i;
+    } else {
+      ++j;
+    }
+  }
+}
+
+void BlobLabeller::LabelRows(bool stream) {
+  const int y0 = window_.y, y_end = window_.y + window_.height;
+  for (int y = y0; y < y_end; ++y) {
+    const int prev_begin = y > y0 ? row_begin_[y - y0 - 1] : 0;
+    const int cur_begin = static_cast<int>(runs_.size());
+    ScanRow(y, /*skip_empty=*/stream);
+    const int cur_end = static_cast<int>(runs_.size());
+    row_begin_.push_back(cur_end);
+    if (y == y0) continue;
+    if (prev_begin < cur_begin && cur_begin < cur_end) {
+      ConnectRows(prev_begin, cur_begin, cur_begin, cur_end);
+    }
+    if (!stream) continue;
+    for (int r = cur_begin; r < cur_end; ++r) nodes_[Find(r)].last_y = y;
+    if (prev_begin < cur_begin) FinishRowsAbove(y);
+  }
+  if (!stream || window_.height == 0) return;
+  const int last = window_.height - 1;
+  for (int r = row_begin_[last]; r < row_begin_[last + 1]; ++r) {
+    const int root = Find(r);
+    if (!nodes_[root].done) Finish(root);
+  }
+}
+
+// Regions with a run on row y - 1 and none on row y are complete.
+void BlobLabeller::FinishRowsAbove(int y) {
+  const int r = y - 1 - window_.y;
+  for (int k = row_begin_[r]; k < row_begin_[r + 1]; ++k) {
+    const int root = Find(k);
+    if (!nodes_[root].done && nodes_[root].last_y < y) Finish(root);
+  }
+}
+
+void BlobLabeller::Finish(int root) {
+  nodes_[root].done = true;
+  if (known_ != nullptr && known_->Find(runs_[root].x0, runs_[root].y) >= 0) return;
+  Blob blob = MakeBlob(nodes_[root]);
+  if (accept_ != nullptr && *accept_ && !(*accept_)(blob)) return;
+  if (blob.area_px <= kMaxRefinedArea) {
+    MeasureSmall(root, &blob);
+  } else {
+    MeasureLarge(root, &blob);
+  }
+  finished_.emplace_back(root, blob);
+}
+
+void BlobLabeller::LabelFrame(const cv::Mat& grey, uint8_t threshold, const FrameBlobs* known,
+                              const Accept& accept, std::vector<Blob>* blobs) {
+  Begin(grey, threshold, cv::Rect(0, 0, grey.cols, grey.rows));
+  known_ = known;
+  accept_ = &accept;
+  LabelRows(/*stream=*/true);
+  known_ = nullptr;
+  accept_ = nullptr;
+  std::sort(finished_.begin(), finished_.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [root, blob] : finished_) blobs->push_back(blob);
+}
+
+int BlobLabeller::RunAt(int x, int y) const {
+  const int r = y - window_.y;
+  for (int k = row_begin_[r]; k < row_begin_[r + 1]; ++k) {
+    if (x >= runs_[k].x0 && x <= runs_[k].x1) return k;
+  }
+  return -1;
+}
+
+bool BlobLabeller::TouchesWindowEdge(const Node& region) const {
+  const int x_end = window_.x + window_.width, y_end = window_.y + window_.height;
+  return (region.min_x == window_.x && window_.x > 0) ||
+         (region.max_x == x_end - 1 && x_end < grey_->cols) ||
+         (region.min_y == window_.y && window_.y > 0) ||
+         (region.max_y == y_end - 1 && y_end < grey_->rows);
+}
+
+Blob BlobLabeller::BlobAt(const cv::Mat& grey, uint8_t threshold, int seed_x, int seed_y,
+                          cv::Rect first_window) {
+  MOCAP_CHECK(grey.type() == CV_8UC1);
+  MOCAP_CHECK(seed_x >= 0 && seed_y >= 0 && seed_x < grey.cols && seed_y < grey.rows);
+  MOCAP_CHECK(grey.ptr<uint8_t>(seed_y)[seed_x] > threshold);
+  cv::Rect window = first_window.empty() ? cv::Rect(seed_x - 8, seed_y - 8, 17, 17) : first_window;
+  window |= cv::Rect(seed_x, seed_y, 1, 1);
+  while (true) {
+    Begin(grey, threshold, window);
+    if (window_.width <= 64) {
+      const Node region = FillBits(seed_x, seed_y);
+      if (!TouchesWindowEdge(region)) return BlobFromBits(region);
+    } else {
+      LabelRows(/*stream=*/false);
+      const int root = Find(RunAt(seed_x, seed_y));
+      if (!TouchesWindowEdge(nodes_[root])) {
+        Blob blob = MakeBlob(nodes_[root]);
+        if (blob.area_px <= kMaxRefinedArea) {
+          MeasureSmall(root, &blob);
+        } else {
+          MeasureLarge(root, &blob);
+        }
+        blob_runs_.clear();
+        for (int k = root; k < static_cast<int>(runs_.size()); ++k) {
+          if (Find(k) == root) blob_runs_.push_back(runs_[k]);
+        }
+        return blob;
+      }
+    }
+    // Possibly cut by the window: label a larger one (at worst the whole image, never cut).
+    const int grow = std::max(window_.width, window_.height) / 2 + 1;
+    window = cv::Rect(window_.x - grow, window_.y - grow, window_.width + 2 * grow,
+                      window_.height + 2 * grow);
+  }
+}
+
+// Area, box and border flag; mass and centroid come from the Measure functions.
+Blob BlobLabeller::MakeBlob(const Node& region) const {
+  Blob blob;
+  blob.area_px = region.area;
+  blob.min_x = region.min_x;
+  blob.max_x = region.max_x;
+  blob.min_y = region.min_y;
+  blob.max_y = region.max_y;
+  blob.touches_border = region.min_x == 0 || region.min_y == 0 || region.max_x == grey_->cols - 1 ||
+                        region.max_y == grey_->rows - 1;
+  return blob;
+}
+
+// A large blob: mass and centroid weighted by (grey - threshold) over its own runs.
+void BlobLabeller::MeasureLarge(int root, Blob* blob) {
+  const Node& n = nodes_[root];
+  int64_t mass = 0, mass_x = 0, mass_y = 0;
+  for (int y = n.min_y; y <= n.max_y; ++y) {
+    const uint8_t* row = grey_->ptr<uint8_t>(y);
+    const int r = y - window_.y;
+    for (int k = row_begin_[r]; k < row_begin_[r + 1]; ++k) {
+      if (runs_[k].x0 > n.max_x) break;
+      if (runs_[k].x1 < n.min_x || Find(k) != root) continue;
+      const Sums sums =
+          WeightedSums(row, runs_[k].x0, runs_[k].x1 - runs_[k].x0 + 1, grey_->cols, threshold_);
+      mass += sums.mass;
+      mass_x += sums.mass_x;
+      mass_y += sums.mass * y;
+    }
+  }
+  blob->mass = mass;
+  blob->centroid_px = Eigen::Vector2d(static_cast<double>(mass_x) / static_cast<double>(mass),
+                                      static_cast<double>(mass_y) / static_cast<double>(mass));
+}
+
+// A small blob's centroid over its bounding box grown by one pixel, weighted by grey minus the
+// box's darkest level (the background: blob pixels are all above the threshold, so the darkest
+// pixel at or below it is the box's minimum): the dim edge pixels below the threshold carry the
+// sub-pixel position of a small marker too (a 2-pixel disc has half its light there). Pixels of
+// other regions inside the box are left out. One vectorized pass over the box's rows, which also
+// gives the blob's own mass. Every row of the box is labelled (LabelFrame finishes a region one
+// row below its last; BlobAt's window holds the grown box).
+void BlobLabeller::MeasureSmall(int root, Blob* blob) {
+  const int cols = grey_->cols;
+  const int x0 = std::max(blob->min_x - 1, 0), x1 = std::min(blob->max_x + 1, cols - 1);
+  const int y0 = std::max(blob->min_y - 1, 0), y1 = std::min(blob->max_y + 1, grey_->rows - 1);
+  BoxSums sums;
+  SumBox(*grey_, x0, x1, y0, y1, threshold_, &sums);
+  for (int y = y0; y <= y1; ++y) {
+    const uint8_t* row = grey_->ptr<uint8_t>(y);
+    const int r = y - window_.y;
+    for (int k = row_begin_[r]; k < row_begin_[r + 1]; ++k) {  // other regions' pixels
+      if (runs_[k].x1 < x0) continue;
+      if (runs_[k].x0 > x1) break;
+      if (Find(k) == root) continue;
+      for (int x = std::max(runs_[k].x0, x0); x <= std::min(runs_[k].x1, x1); ++x) {
+        sums.Exclude(row[x], x, y, threshold_);
+      }
+    }
+  }
+  SetFromBoxSums(sums, threshold_, blob);
+}
+
+// The seed's region within the window (at most 64 px wide), as bits: fg_bits_ is the foreground,
+// blob_bits_ the region. Rows are swept down and up, each taking the runs of its foreground that
+// touch the region's bits on the neighbouring row, until nothing changes; a sweep stops at the
+// first row without any (the region's rows are contiguous). Returns the region's area and box.
+BlobLabeller::Node BlobLabeller::FillBits(int seed_x, int seed_y) {
+  const int h = window_.height, cols = grey_->cols;
+  fg_bits_.resize(h);
+  blob_bits_.assign(h, 0);
+  for (int r = 0; r < h; ++r) {
+    fg_bits_[r] =
+        AboveMask64(grey_->ptr<uint8_t>(window_.y + r), window_.x, window_.width, cols, threshold_);
+  }
+  const int seed_r = seed_y - window_.y;
+  blob_bits_[seed_r] = RunsHolding(uint64_t{1} << (seed_x - window_.x), fg_bits_[seed_r]);
+  int lo = seed_r, hi = seed_r;
+  // Down, then up; again while the up sweep gave a row bits that reach into the row below it
+  // (a region that turns back, like a U); the down sweep's gains are all seen by the up sweep.
+  for (bool again = true; again;) {
+    again = false;
+    bool back = false;  // a row's new bits reach runs of the row above that are not taken yet
+    for (int r = lo + 1; r < h; ++r) {
+      const uint64_t touch = fg_bits_[r] & Dilate(blob_bits_[r - 1]) & ~blob_bits_[r];
+      if (touch != 0) {
+        blob_bits_[r] |= RunsHolding(touch, fg_bits_[r]);
+        back = back || (fg_bits_[r - 1] & Dilate(blob_bits_[r]) & ~blob_bits_[r - 1]) != 0;
+      }
+      if (blob_bits_[r] == 0) break;
+      hi = std::max(hi, r);
+    }
+    // Without `back`, rows lo..hi are complete with respect to both neighbours.
+    for (int r = back ? hi - 1 : lo - 1; r >= 0; --r) {
+      const uint64_t touch = fg_bits_[r] & Dilate(blob_bits_[r + 1]) & ~blob_bits_[r];
+      if (touch != 0) {
+        blob_bits_[r] |= RunsHolding(touch, fg_bits_[r]);
+        again = again || (fg_bits_[r + 1] & Dilate(blob_bits_[r]) & ~blob_bits_[r + 1]) != 0;
+      }
+      if (blob_bits_[r] == 0) break;
+      lo = std::min(lo, r);
+    }
+  }
+  Node region;
+  uint64_t columns = 0;
+  blob_runs_.clear();
+  for (int r = lo; r <= hi; ++r) {
+    columns |= blob_bits_[r];
+    for (uint64_t bits = blob_bits_[r]; bits != 0;) {
+      // The lowest run: adding its lowest bit carries just past its end.
+      const uint64_t past = bits + (bits & (~bits + 1));
+      const int s = __builtin_ctzll(bits), end = past == 0 ? 64 : __builtin_ctzll(past);
+      blob_runs_.push_back({window_.y + r, window_.x + s, window_.x + end - 1});
+      region.area += end - s;
+      bits &= past;  // past == 0: the run reached bit 63, nothing is left
+    }
+  }
+  region.min_x = window_.x + __builtin_ctzll(columns);
+  region.max_x = window_.x + 63 - __builtin_clzll(columns);
+  region.min_y = window_.y + lo;
+  region.max_y = window_.y + hi;
+  return region;
+}
+
+Blob BlobLabeller::BlobFromBits(const Node& region) {
+  Blob blob = MakeBlob(region);
+  const int cols = grey_->cols;
+  // Small: the box grown by one pixel, background-weighted. Large: the box, (grey - threshold).
+  const bool small = blob.area_px <= kMaxRefinedArea;
+  const int ring = small ? 1 : 0;
+  const int x0 = std::max(blob.min_x - ring, 0), x1 = std::min(blob.max_x + ring, cols - 1);
+  const int y0 = std::max(blob.min_y - ring, 0);
+  const int y1 = std::min(blob.max_y + ring, grey_->rows - 1);
+  BoxSums sums;
+  sums.level = small ? 0 : threshold_;
+  SumBox(*grey_, x0, x1, y0, y1, threshold_, &sums);
+  for (int y = y0; y <= y1; ++y) {  // other regions' pixels
+    const uint8_t* row = grey_->ptr<uint8_t>(y);
+    const int r = y - window_.y;
+    uint64_t others = fg_bits_[r] & ~blob_bits_[r];
+    others &= ~uint64_t{0} << (x0 - window_.x);
+    if (x1 - window_.x < 63) others &= (uint64_t{2} << (x1 - window_.x)) - 1;
+    for (; others != 0; others &= others - 1) {
+      const int x = window_.x + __builtin_ctzll(others);
+      sums.Exclude(row[x], x, y, threshold_);
+    }
+  }
+  SetFromBoxSums(sums, threshold_, &blob);
+  return blob;
 }
 
 std::optional<Eigen::Vector2i> RingSearch(const cv::Mat& grey, uint8_t threshold,
                                           const Eigen::Vector2d& centre_px, int max_radius,
-                                          const VisitMap* visits,
+                                          const FrameBlobs* blobs,
                                           const std::vector<char>* skip_claimed) {
   const int width = grey.cols, height = grey.rows;
   if (!std::isfinite(centre_px.x()) || !std::isfinite(centre_px.y())) return std::nullopt;
@@ -220,9 +702,9 @@ std::optional<Eigen::Vector2i> RingSearch(const cv::Mat& grey, uint8_t threshold
   auto consider = [&](int x, int y) {
     if (x < 0 || y < 0 || x >= width || y >= height) return;
     if (grey.ptr<uint8_t>(y)[x] <= threshold) return;
-    if (skip_claimed != nullptr && visits->Visited(x, y) &&
-        (*skip_claimed)[visits->BlobIndex(x, y)]) {
-      return;
+    if (skip_claimed != nullptr) {
+      const int b = blobs->Find(x, y);
+      if (b >= 0 && (*skip_claimed)[b]) return;
     }
     const double d2 =
         (x - centre_px.x()) * (x - centre_px.x()) + (y - centre_px.y()) * (y - centre_px.y());
@@ -251,28 +733,26 @@ std::optional<Eigen::Vector2i> RingSearch(const cv::Mat& grey, uint8_t threshold
 int FindFirstAbove(const uint8_t* row, int n, uint8_t threshold) {
   int i = 0;
 #ifdef __SSE2__
-  const __m128i level = _mm_set1_epi8(static_cast<char>(threshold));
-  auto none_above = [&](__m128i v) {  // max(v, level) == level in every byte
-    return _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_max_epu8(v, level), level)) == 0xFFFF;
-  };
-  for (; i + 128 <= n; i += 128) {
-    const auto* p = reinterpret_cast<const __m128i*>(row + i);
-    const __m128i a = _mm_max_epu8(_mm_max_epu8(_mm_loadu_si128(p), _mm_loadu_si128(p + 1)),
-                                   _mm_max_epu8(_mm_loadu_si128(p + 2), _mm_loadu_si128(p + 3)));
-    const __m128i b = _mm_max_epu8(_mm_max_epu8(_mm_loadu_si128(p + 4), _mm_loadu_si128(p + 5)),
-                                   _mm_max_epu8(_mm_loadu_si128(p + 6), _mm_loadu_si128(p + 7)));
-    if (!none_above(_mm_max_epu8(a, b))) break;  // found by the loops below, in these 128 bytes
-  }
-  for (; i + 64 <= n; i += 64) {
-    const auto* p = reinterpret_cast<const __m128i*>(row + i);
-    const __m128i m = _mm_max_epu8(_mm_max_epu8(_mm_loadu_si128(p), _mm_loadu_si128(p + 1)),
-                                   _mm_max_epu8(_mm_loadu_si128(p + 2), _mm_loadu_si128(p + 3)));
-    if (!none_above(m)) break;  // the 16-byte loop below finds it within these 64 bytes
-  }
-  for (; i + 16 <= n; i += 16) {
-    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + i));
-    const int below = _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_max_epu8(v, level), level));
-    if (below != 0xFFFF) return i + __builtin_ctz(~below & 0xFFFF);
+  if (n >= 16) {
+    const __m128i level = _mm_set1_epi8(static_cast<char>(threshold));
+    uint32_t above = AboveMask(Load16(row), level);
+    if (above != 0) return __builtin_ctz(above);
+    // Then aligned blocks: their loads fold into the max instructions.
+    i = 16 - static_cast<int>(reinterpret_cast<uintptr_t>(row) & 15);
+    auto at = [&](int k) { return _mm_load_si128(reinterpret_cast<const __m128i*>(row + i) + k); };
+    for (; i + 128 <= n; i += 128) {
+      const __m128i a = _mm_max_epu8(_mm_max_epu8(at(0), at(1)), _mm_max_epu8(at(2), at(3)));
+      const __m128i b = _mm_max_epu8(_mm_max_epu8(at(4), at(5)), _mm_max_epu8(at(6), at(7)));
+      if (AboveMask(_mm_max_epu8(a, b), level) != 0) break;  // found below, in these 128 bytes
+    }
+    for (; i + 16 <= n; i += 16) {
+      above = AboveMask(at(0), level);
+      if (above != 0) return i + __builtin_ctz(above);
+    }
+    if (i == n) return -1;
+    // The last 16 bytes, unaligned, without the ones already tested.
+    above = AboveMask(Load16(row + n - 16), level) >> (i - (n - 16));
+    return above != 0 ? i + __builtin_ctz(above) : -1;
   }
 #endif
   for (; i < n; ++i) {

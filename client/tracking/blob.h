@@ -1,23 +1,28 @@
-// Blob primitives of the tracker and the detector: a visit map that never needs clearing, a
-// scanline flood fill that computes the intensity-weighted centroid while it labels, a
-// concentric ring search, and a vectorized "first byte above the threshold" row scan.
+// Blob primitives of the tracker and the detector: a run-based labeller of 8-connected
+// foreground regions (a window around one seed, grown until the blob fits, or the whole frame in
+// one streaming pass), the index of a frame's blobs found so far, a concentric ring search, and a
+// vectorized "first byte above the threshold" row scan.
 //
 // Units and frames: pixels as in common/camera/camera.h (origin at the centre of the top-left
 // pixel, x right, y down). Images are 8-bit grey (CV_8UC1); a pixel is foreground when its grey
 // level is strictly greater than the threshold. The centroid of a small blob (up to 400 px) is
 // weighted by grey minus the local background (the darkest pixel of its 1-pixel ring) over the
 // blob and the ring's pixels below the threshold, so that the dim anti-aliased edge counts; a
-// bigger blob's by (grey - threshold) of its pixels. All on the grey image (no binary image).
-// Connectivity: 8-connected.
+// bigger blob's by (grey - threshold) of its pixels. All on the grey image (no binary image, no
+// per-pixel label map: labels live on runs, so the work and the memory touched follow the blobs'
+// rows, not the frame's area). Connectivity: 8-connected.
 //
-// Threading: VisitMap and BlobScratch are bound to one thread; the free functions are reentrant.
-// Failure: nothing here fails on image content; contracts (image type, sizes) are MOCAP_CHECKed.
+// Threading: BlobLabeller and FrameBlobs are bound to one thread; the free functions are
+// reentrant. Failure: nothing here fails on image content; contracts (image type, a foreground
+// seed) are MOCAP_CHECKed.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <opencv2/core.hpp>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace mocap {
@@ -37,51 +42,99 @@ struct Blob {
   double Aspect() const;
 };
 
-// Per-pixel labels of the blobs of the current frame, without a per-frame clear: a frame starts
-// at a base stamp, each blob gets the next stamp, and a pixel belongs to this frame's blob
-// (stamp - base - 1) when its stamp is greater than the base. Clears itself only when the 32-bit
-// stamp would wrap (every ~4e9 blobs).
-class VisitMap {
- public:
-  // Allocates (and clears) when the size changes; otherwise keeps the labels.
-  void Resize(int width, int height);
-  // Invalidates every label of the previous frame. Call once per frame.
-  void BeginFrame();
-  // Stamp for the next blob of this frame; its index is NumBlobs() - 1 afterwards.
-  uint32_t NewStamp();
-  int NumBlobs() const { return static_cast<int>(next_ - base_); }
+// A maximal horizontal run of foreground pixels: row y, columns x0..x1 inclusive.
+struct BlobRun {
+  int y = 0, x0 = 0, x1 = 0;
+};
 
-  bool Visited(int x, int y) const { return rows_[y][x] > base_; }
-  // Index (in this frame's order) of the blob that owns (x, y); call only when Visited.
-  int BlobIndex(int x, int y) const { return static_cast<int>(rows_[y][x] - base_ - 1); }
-  uint32_t* Row(int y) { return rows_[y]; }
-  int width() const { return width_; }
-  int height() const { return height_; }
+// The blobs found so far in one frame, by index (in the order added), with their runs, so that a
+// pixel can be traced to the blob that holds it. Find() checks bounding boxes, then the runs of
+// the row: O(blobs) per call, for the tens to hundreds of markers of a frame.
+class FrameBlobs {
+ public:
+  void Clear();
+  // `runs`: the blob's runs in raster order (BlobLabeller::blob_runs()). Returns its index.
+  int Add(const Blob& blob, const std::vector<BlobRun>& runs);
+  // Index of the blob holding pixel (x, y), or -1.
+  int Find(int x, int y) const;
+  int size() const { return static_cast<int>(blobs_.size()); }
+  const Blob& operator[](int i) const { return blobs_[i]; }
 
  private:
-  std::vector<uint32_t> stamps_;
-  std::vector<uint32_t*> rows_;
-  int width_ = 0, height_ = 0;
-  uint32_t base_ = 0, next_ = 0;
+  std::vector<Blob> blobs_;
+  std::vector<int> first_run_{0};  // blob i's runs are runs_[first_run_[i], first_run_[i + 1])
+  std::vector<BlobRun> runs_;
 };
 
-// Reusable stack of the flood fill (kept to avoid allocating per blob).
-struct BlobScratch {
-  std::vector<Eigen::Vector2i> seeds;
-};
+// Labels 8-connected foreground regions run by run (vectorized row scans, union-find on runs)
+// and computes each region's statistics and centroid. Keeps its buffers between calls: no
+// allocation per frame once warmed up.
+class BlobLabeller {
+ public:
+  // The whole blob holding (seed_x, seed_y), which must be foreground. Labels `first_window`
+  // (clipped to the image; an empty one means 8 px around the seed; it is extended to hold the
+  // seed) and, while the blob reaches the window's edge inside the image, a larger one: only
+  // about the blob's own rows are read when the window fits it. blob_runs() holds its runs after.
+  Blob BlobAt(const cv::Mat& grey, uint8_t threshold, int seed_x, int seed_y,
+              cv::Rect first_window = {});
+  const std::vector<BlobRun>& blob_runs() const { return blob_runs_; }
 
-// Labels the 8-connected foreground region containing (seed_x, seed_y) with a new stamp of
-// `visits` and returns its statistics. Precondition: the seed is foreground and not visited.
-Blob FloodFillBlob(const cv::Mat& grey, uint8_t threshold, int seed_x, int seed_y, VisitMap* visits,
-                   BlobScratch* scratch);
+  // Every blob of the frame, in raster order of its first pixel, in one pass: a blob is finished
+  // (and its centroid computed while its rows are still in cache) on the first row without any of
+  // its pixels. Blobs holding a pixel of `known` (may be null) are skipped; so are those for which
+  // `accept` (given the blob's area, box and border flag, before its mass and centroid are
+  // measured) returns false. Appends to `blobs`.
+  using Accept = std::function<bool(const Blob&)>;
+  void LabelFrame(const cv::Mat& grey, uint8_t threshold, const FrameBlobs* known,
+                  const Accept& accept, std::vector<Blob>* blobs);
+
+ private:
+  struct Node {  // per run; a root run holds its whole region's area and box
+    int parent = 0;
+    int last_y = 0;  // last row with a run of the region (roots)
+    int area = 0;
+    int min_x = 0, max_x = 0, min_y = 0, max_y = 0;
+    bool done = false;
+  };
+  void Begin(const cv::Mat& grey, uint8_t threshold, cv::Rect window);
+  void LabelRows(bool stream);
+  void ScanRow(int y, bool skip_empty);
+  void AddRun(int y, int x0, int x1);
+  void ConnectRows(int prev_begin, int prev_end, int cur_begin, int cur_end);
+  void FinishRowsAbove(int y);
+  void Finish(int root);
+  int Find(int run);
+  void Union(int a, int b);
+  int RunAt(int x, int y) const;
+  Blob MakeBlob(const Node& region) const;
+  void MeasureSmall(int root, Blob* blob);
+  void MeasureLarge(int root, Blob* blob);
+  bool TouchesWindowEdge(const Node& region) const;
+  // Windows up to 64 px wide: one foreground bit mask per row and a bit-parallel fill.
+  Node FillBits(int seed_x, int seed_y);
+  Blob BlobFromBits(const Node& region);
+
+  const cv::Mat* grey_ = nullptr;
+  uint8_t threshold_ = 0;
+  cv::Rect window_;
+  std::vector<BlobRun> runs_;
+  std::vector<Node> nodes_;
+  std::vector<int> row_begin_;  // runs of window row r: runs_[row_begin_[r], row_begin_[r + 1])
+  std::vector<BlobRun> blob_runs_;
+  std::vector<uint64_t> fg_bits_, blob_bits_;  // per window row, bit i = column window_.x + i
+  // LabelFrame's state.
+  const FrameBlobs* known_ = nullptr;
+  const Accept* accept_ = nullptr;
+  std::vector<std::pair<int, Blob>> finished_;  // (root run, blob)
+};
 
 // Searches outward from `centre_px` in concentric square rings (radius 0, 1, ... `max_radius`)
 // for a foreground pixel; within the first ring that has one, returns the one nearest to
 // `centre_px`. Pixels outside the image are skipped. When `skip_claimed` is given, pixels that
-// belong to a visited blob whose entry in it is true are skipped as well.
+// belong to a blob of `blobs` whose entry in it is true are skipped as well.
 std::optional<Eigen::Vector2i> RingSearch(const cv::Mat& grey, uint8_t threshold,
                                           const Eigen::Vector2d& centre_px, int max_radius,
-                                          const VisitMap* visits = nullptr,
+                                          const FrameBlobs* blobs = nullptr,
                                           const std::vector<char>* skip_claimed = nullptr);
 
 // Offset of the first byte of row[0, n) greater than `threshold`, or -1. SSE2, 128 bytes a step.

@@ -37,15 +37,14 @@ int MarkerTracker::NumTracked() const {
 
 void MarkerTracker::BeginFrame(const cv::Mat& grey) {
   MOCAP_CHECK(grey.type() == CV_8UC1 && !grey.empty());
-  if (visits_.width() != grey.cols || visits_.height() != grey.rows) {
-    const bool size_changed = visits_.width() != 0;
-    visits_.Resize(grey.cols, grey.rows);
+  if (frame_size_ != grey.size()) {
+    const bool size_changed = !frame_size_.empty();
+    frame_size_ = grey.size();
     if (size_changed) {  // positions in the old frames mean nothing: all lost
       for (auto& m : markers_) m.frames_since_fix = options_.max_coast_frames + 1;
     }
   }
-  visits_.BeginFrame();
-  blobs_.clear();
+  blobs_.Clear();
   claim_head_.clear();
   claim_count_.clear();
   claimed_.clear();
@@ -78,24 +77,27 @@ int MarkerTracker::SearchRadius(int i) const {
   return std::clamp(static_cast<int>(std::ceil(radius)), 3, search_radius_px_);
 }
 
-// Asks the memory system for the image and label rows of marker i's expected blob, for all
-// markers before any is searched: a camera frame is not in cache, and the misses then overlap
-// instead of stalling each flood fill in turn.
-void MarkerTracker::PrefetchAround(const cv::Mat& grey, int i) {
+// Where marker i's blob and its 1-pixel ring should lie: its usual radius plus 2 px around the
+// prediction (clipped to the image; empty when the prediction is off the image). Without a usual
+// area: 8 px. A blob that does not fit makes BlobAt label a larger window.
+cv::Rect MarkerTracker::ExpectedBox(const cv::Mat& grey, int i) const {
   const Eigen::Vector2d& p = predicted_[i];
-  const int r = 2 + static_cast<int>(std::sqrt(motion_[i].usual_area_px / M_PI));
-  if (!(p.x() >= 0 && p.y() >= 0 && p.x() < grey.cols && p.y() < grey.rows)) return;
-  const int x0 = std::max(0, static_cast<int>(p.x()) - r);
-  const int x1 = std::min(grey.cols - 1, static_cast<int>(p.x()) + r);
-  const int y0 = std::max(0, static_cast<int>(p.y()) - r);
-  const int y1 = std::min(grey.rows - 1, static_cast<int>(p.y()) + r);
-  for (int y = y0; y <= y1; ++y) {
+  if (!(p.x() >= 0 && p.y() >= 0 && p.x() < grey.cols && p.y() < grey.rows)) return {};
+  const double area = motion_[i].usual_area_px;
+  const int r = area > 0 ? 2 + static_cast<int>(std::ceil(std::sqrt(area / M_PI))) : 8;
+  const int cx = static_cast<int>(p.x()), cy = static_cast<int>(p.y());
+  return cv::Rect(cx - r, cy - r, 2 * r + 1, 2 * r + 1) & cv::Rect(0, 0, grey.cols, grey.rows);
+}
+
+// Asks the memory system for the image rows of marker i's expected blob, for all markers before
+// any is searched: a camera frame is not in cache, and the misses then overlap instead of
+// stalling each blob's labelling in turn.
+void MarkerTracker::PrefetchAround(const cv::Mat& grey, int i) {
+  const cv::Rect box = ExpectedBox(grey, i);
+  for (int y = box.y; y < box.y + box.height; ++y) {
     const uint8_t* row = grey.ptr<uint8_t>(y);
-    __builtin_prefetch(row + x0);
-    __builtin_prefetch(row + x1);
-    uint32_t* stamps = visits_.Row(y);
-    for (int x = x0; x <= x1; x += 16) __builtin_prefetch(stamps + x, 1);
-    __builtin_prefetch(stamps + x1, 1);
+    __builtin_prefetch(row + box.x);
+    __builtin_prefetch(row + box.x + box.width - 1);
   }
 }
 
@@ -122,19 +124,16 @@ bool MarkerTracker::TrackableBlob(const Blob& blob) const {
 }
 
 int MarkerTracker::ClaimNearestBlob(const cv::Mat& grey, int i, bool skip_claimed) {
-  const auto hit = RingSearch(grey, threshold_, predicted_[i], SearchRadius(i), &visits_,
+  const auto hit = RingSearch(grey, threshold_, predicted_[i], SearchRadius(i), &blobs_,
                               skip_claimed ? &claimed_ : nullptr);
   if (!hit) return -1;
-  int b;
-  if (visits_.Visited(hit->x(), hit->y())) {
-    b = visits_.BlobIndex(hit->x(), hit->y());
-  } else {
-    blobs_.push_back(FloodFillBlob(grey, threshold_, hit->x(), hit->y(), &visits_, &scratch_));
+  int b = blobs_.Find(hit->x(), hit->y());
+  if (b < 0) {
+    const Blob blob = labeller_.BlobAt(grey, threshold_, hit->x(), hit->y(), ExpectedBox(grey, i));
+    b = blobs_.Add(blob, labeller_.blob_runs());
     claim_head_.push_back(-1);
     claim_count_.push_back(0);
     claimed_.push_back(0);
-    b = static_cast<int>(blobs_.size()) - 1;
-    MOCAP_CHECK(b == visits_.NumBlobs() - 1);
   }
   claim_next_[i] = claim_head_[b];
   claim_head_[b] = i;
@@ -170,7 +169,7 @@ void MarkerTracker::NoFix(int i, TrackState state) {
 }
 
 void MarkerTracker::ResolveClaims(std::vector<int>* losers) {
-  for (size_t b = 0; b < blobs_.size(); ++b) {
+  for (int b = 0; b < blobs_.size(); ++b) {
     if (claim_count_[b] == 0) continue;
     const Blob& blob = blobs_[b];
     claimed_[b] = 1;
@@ -187,7 +186,7 @@ void MarkerTracker::ResolveClaims(std::vector<int>* losers) {
       }
       continue;
     }
-    ResolveSharedBlob(static_cast<int>(b), losers);
+    ResolveSharedBlob(b, losers);
   }
 }
 
@@ -220,6 +219,7 @@ void MarkerTracker::ResolveSharedBlob(int b, std::vector<int>* losers) {
       losers->push_back(i);
     }
   }
+  if (merged) unclaimed_.push_back(blob);  // nobody's measurement: sent as an unlabelled point
   if (!merged) Fix(nearest, blob);
 }
 
@@ -247,7 +247,7 @@ void MarkerTracker::SecondChance(const cv::Mat& grey, const std::vector<int>& lo
 
 void MarkerTracker::DetectAndReacquire(const cv::Mat& grey, double radius_px) {
   detector_ran_ = true;
-  DetectBlobsInto(grey, threshold_, options_.detector, &visits_, &scratch_, &detected_);
+  DetectBlobsInto(grey, threshold_, options_.detector, &blobs_, &labeller_, &detected_);
   std::vector<std::tuple<double, int, int>> pairs;  // (squared distance, marker, detected blob)
   for (size_t i = 0; i < markers_.size(); ++i) {
     if (markers_[i].state != TrackState::kMissing || Searchable(static_cast<int>(i))) continue;

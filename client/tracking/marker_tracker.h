@@ -2,9 +2,11 @@
 //
 // Per frame, for each marker: predict its position (constant velocity from its last two
 // measurements), search outward from the prediction in concentric rings (RingSearch, bounded by
-// `search_radius_px`) for a foreground pixel, flood-fill that blob (FloodFillBlob) and take its
-// intensity-weighted centroid. Only the blobs' own pixels and the few ring pixels are touched: no
-// full-frame pass while every marker is found.
+// `search_radius_px`) for a foreground pixel, label that blob (BlobLabeller::BlobAt, on a window
+// the size of the marker's usual blob around its prediction, grown when the blob does not fit)
+// and take its intensity-weighted centroid. Only the rows of the blobs' windows and the few ring
+// pixels are touched: no full-frame pass and no per-pixel label map while every marker is found.
+// A pixel is traced to a blob already found this frame through FrameBlobs (boxes, then runs).
 // - Two markers claiming one blob: when both predictions fall on the blob, or its area is
 //   >= merge_area_ratio times the larger of their usual areas, it is a merge: both are flagged
 //   kMerged and carried on their predictions (kept apart, and kept on the merged blob's box),
@@ -82,8 +84,9 @@ class MarkerTracker {
   // Tracks one frame; the result has one entry per marker, in Initialize order.
   const std::vector<TrackedMarker>& Track(const cv::Mat& grey);
   const std::vector<TrackedMarker>& markers() const { return markers_; }
-  // Blobs of the last frame claimed by no marker; filled only in frames where the detector ran
-  // (detect_every_frame, Initialize, or re-acquisition of a lost marker).
+  // Blobs of the last frame no marker was fixed on: those markers merged on (every frame), and
+  // those claimed by no marker (only in frames where the detector ran: detect_every_frame,
+  // Initialize, or re-acquisition of a lost marker).
   const std::vector<Blob>& unclaimed_blobs() const { return unclaimed_; }
   bool detector_ran() const { return detector_ran_; }
   int NumTracked() const;
@@ -102,6 +105,7 @@ class MarkerTracker {
   Eigen::Vector2d Predict(int i) const;
   bool Searchable(int i) const;
   bool Plausible(int i, const Blob& blob) const;
+  cv::Rect ExpectedBox(const cv::Mat& grey, int i) const;
   void PrefetchAround(const cv::Mat& grey, int i);
   int SearchRadius(int i) const;
   bool TrackableBlob(const Blob& blob) const;
@@ -120,13 +124,13 @@ class MarkerTracker {
   uint8_t threshold_;
   std::vector<TrackedMarker> markers_;
   std::vector<Motion> motion_;
-  VisitMap visits_;
-  BlobScratch scratch_;
-  std::vector<Blob> blobs_;       // this frame's ring-searched blobs, by VisitMap blob index
-  std::vector<int> claim_head_;   // per blob: first claiming marker, -1 if none
-  std::vector<int> claim_count_;  // per blob: how many markers found it
-  std::vector<char> claimed_;     // per blob: owned by a marker (or merged, or rejected)
-  std::vector<int> claim_next_;   // per marker: next marker claiming the same blob
+  BlobLabeller labeller_;
+  FrameBlobs blobs_;                        // this frame's ring-searched blobs
+  cv::Size frame_size_;                     // of the previous frame
+  std::vector<int> claim_head_;             // per blob: first claiming marker, -1 if none
+  std::vector<int> claim_count_;            // per blob: how many markers found it
+  std::vector<char> claimed_;               // per blob: owned by a marker (or merged, or rejected)
+  std::vector<int> claim_next_;             // per marker: next marker claiming the same blob
   std::vector<Eigen::Vector2d> predicted_;  // per marker, this frame
   std::vector<char> done_;                  // per marker: resolved this frame
   std::vector<Blob> detected_;              // this frame's detector output

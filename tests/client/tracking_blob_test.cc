@@ -1,10 +1,12 @@
-// Blob primitives and the full-frame detector: flood fill statistics, ring search order, the
-// vectorized row scan, the automatic threshold, and the detector's centroid accuracy on
-// anti-aliased discs (RenderDisc), clean and with sensor noise.
+// Blob primitives and the full-frame detector: the labeller's statistics (one blob in a window
+// that grows, and the whole frame in one pass, both against OpenCV's components), the frame's
+// blob index, ring search order, the vectorized row scan, the automatic threshold, and the
+// detector's centroid accuracy on anti-aliased discs (RenderDisc), clean and with sensor noise.
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <tuple>
 
 #include "client/source/disc_renderer.h"
 #include "client/tracking/blob.h"
@@ -26,45 +28,48 @@ TEST(FindFirstAbove, FindsEveryPositionAndLength) {
   }
 }
 
-TEST(FloodFillBlob, CountsEightConnectedPixelsAndWeightedCentroid) {
+TEST(BlobLabeller, CountsEightConnectedPixelsAndWeightedCentroid) {
   cv::Mat grey(20, 20, CV_8UC1, cv::Scalar(0));
   grey.at<uint8_t>(5, 5) = 110;  // weight 100 at (5, 5)
   grey.at<uint8_t>(6, 6) = 40;   // diagonal neighbour, weight 30 at (6, 6)
   grey.at<uint8_t>(7, 4) = 200;  // not connected to either
-  VisitMap visits;
-  visits.Resize(20, 20);
-  visits.BeginFrame();
-  BlobScratch scratch;
-  const Blob blob = FloodFillBlob(grey, 10, 5, 5, &visits, &scratch);
+  BlobLabeller labeller;
+  const Blob blob = labeller.BlobAt(grey, 10, 5, 5);
   EXPECT_EQ(blob.area_px, 2);
   EXPECT_EQ(blob.mass, 130);
   // Small blob: weights are grey minus the ring's darkest level (0) over the blob and its ring;
   // (7, 4) is above the threshold but another blob's, so it is left out.
   EXPECT_NEAR(blob.centroid_px.x(), (5 * 110 + 6 * 40) / 150.0, 1e-12);
   EXPECT_NEAR(blob.centroid_px.y(), (5 * 110 + 6 * 40) / 150.0, 1e-12);
-  EXPECT_TRUE(visits.Visited(6, 6));
-  EXPECT_FALSE(visits.Visited(4, 7));
   EXPECT_FALSE(blob.touches_border);
-  visits.BeginFrame();  // a new frame forgets the labels without clearing
-  EXPECT_FALSE(visits.Visited(5, 5));
+  FrameBlobs blobs;
+  EXPECT_EQ(blobs.Add(blob, labeller.blob_runs()), 0);
+  EXPECT_EQ(blobs.Find(5, 5), 0);
+  EXPECT_EQ(blobs.Find(6, 6), 0);
+  EXPECT_EQ(blobs.Find(4, 7), -1);
+  EXPECT_EQ(blobs.Find(6, 5), -1);  // inside the box, not in the blob
+  blobs.Clear();                    // a new frame forgets the blobs
+  EXPECT_EQ(blobs.Find(5, 5), -1);
 }
 
-TEST(FloodFillBlob, FillsConcaveShapes) {
+TEST(BlobLabeller, FillsConcaveShapesBeyondItsFirstWindow) {
   cv::Mat grey(30, 30, CV_8UC1, cv::Scalar(0));
   cv::rectangle(grey, cv::Rect(2, 2, 20, 3), cv::Scalar(255), cv::FILLED);    // top bar
   cv::rectangle(grey, cv::Rect(2, 2, 3, 20), cv::Scalar(255), cv::FILLED);    // left bar
   cv::rectangle(grey, cv::Rect(19, 2, 3, 20), cv::Scalar(255), cv::FILLED);   // right bar (U)
   cv::rectangle(grey, cv::Rect(10, 20, 3, 10), cv::Scalar(255), cv::FILLED);  // touches bottom
-  VisitMap visits;
-  visits.Resize(30, 30);
-  visits.BeginFrame();
-  BlobScratch scratch;
-  const Blob u = FloodFillBlob(grey, 100, 20, 21, &visits, &scratch);  // seed at the U's foot
+  BlobLabeller labeller;
+  // Seed at the U's foot, first window 3x3 around it: the U leaves it, and comes back into
+  // windows that hold only part of it.
+  const Blob u = labeller.BlobAt(grey, 100, 20, 21, cv::Rect(19, 20, 3, 3));
   EXPECT_EQ(u.area_px, 3 * 60 - 2 * 9);  // three 20x3 bars overlapping in two 3x3 corners
-  const Blob bar = FloodFillBlob(grey, 100, 11, 28, &visits, &scratch);
+  EXPECT_EQ(u.min_x, 2);
+  EXPECT_EQ(u.max_y, 21);
+  EXPECT_EQ(static_cast<int>(labeller.blob_runs().size()), 3 + 17 * 2);
+  const Blob bar = labeller.BlobAt(grey, 100, 11, 28);
   EXPECT_EQ(bar.area_px, 30);
   EXPECT_TRUE(bar.touches_border);
-  EXPECT_EQ(visits.NumBlobs(), 2);
+  EXPECT_FALSE(u.touches_border);
 }
 
 // The centroid as blob.h defines it, computed independently from OpenCV's component labels.
@@ -84,8 +89,8 @@ Eigen::Vector2d ExpectedCentroid(const cv::Mat& grey, const cv::Mat& labels, int
         }
     return {mass_x / mass, mass_y / mass};
   }
-  const cv::Rect ring =
-      cv::Rect(box.x - 1, box.y - 1, box.width + 2, box.height + 2) & cv::Rect(0, 0, grey.cols, grey.rows);
+  const cv::Rect ring = cv::Rect(box.x - 1, box.y - 1, box.width + 2, box.height + 2) &
+                        cv::Rect(0, 0, grey.cols, grey.rows);
   int background = threshold;
   for (int y = ring.y; y < ring.y + ring.height; ++y)
     for (int x = ring.x; x < ring.x + ring.width; ++x)
@@ -102,12 +107,14 @@ Eigen::Vector2d ExpectedCentroid(const cv::Mat& grey, const cv::Mat& labels, int
 }
 
 // Random images: every blob's area and centroid equal those computed independently from
-// OpenCV's 8-connected components (large tangled ones and small ones).
-TEST(FloodFillBlob, MatchesOpenCVConnectedComponentsOnRandomImages) {
+// OpenCV's 8-connected components (large tangled ones and small ones), found from a seed (small
+// first windows, so that most must grow) and by the whole-frame pass alike.
+TEST(BlobLabeller, MatchesOpenCVConnectedComponentsOnRandomImages) {
   cv::theRNG().state = 5;
   int small = 0, big = 0;
-  for (int trial = 0; trial < 20; ++trial) {
-    cv::Mat grey(37, 53, CV_8UC1);
+  for (int trial = 0; trial < 40; ++trial) {
+    // Narrow images (windows up to 64 px wide: bit masks) and wide ones (runs) alike.
+    cv::Mat grey(37, trial < 20 ? 53 : 157, CV_8UC1);
     cv::randu(grey, 0, 256);
     const uint8_t threshold = trial % 2 ? 150 : 220;  // tangled components, or sparse small ones
     cv::Mat binary = grey > threshold, labels;
@@ -115,23 +122,45 @@ TEST(FloodFillBlob, MatchesOpenCVConnectedComponentsOnRandomImages) {
     std::vector<int> areas(n, 0);
     for (int y = 0; y < grey.rows; ++y)
       for (int x = 0; x < grey.cols; ++x) ++areas[labels.at<int>(y, x)];
-    VisitMap visits;
-    visits.Resize(grey.cols, grey.rows);
-    visits.BeginFrame();
-    BlobScratch scratch;
+    BlobLabeller labeller;
+    FrameBlobs found;
+    std::vector<std::vector<BlobRun>> runs;
+    std::vector<Eigen::Vector2d> expected(n);
     for (int y = 0; y < grey.rows; ++y) {
       for (int x = 0; x < grey.cols; ++x) {
-        if (grey.at<uint8_t>(y, x) <= threshold || visits.Visited(x, y)) continue;
-        const Blob blob = FloodFillBlob(grey, threshold, x, y, &visits, &scratch);
+        if (grey.at<uint8_t>(y, x) <= threshold || found.Find(x, y) >= 0) continue;
+        const Blob blob = labeller.BlobAt(grey, threshold, x, y, cv::Rect(x - 1, y - 1, 3, 3));
+        found.Add(blob, labeller.blob_runs());
+        runs.push_back(labeller.blob_runs());
         const int label = labels.at<int>(y, x);
         ASSERT_EQ(blob.area_px, areas[label]) << "trial " << trial;
-        const Eigen::Vector2d expected = ExpectedCentroid(grey, labels, label, threshold);
-        ASSERT_NEAR(blob.centroid_px.x(), expected.x(), 1e-9) << "trial " << trial ;
-        ASSERT_NEAR(blob.centroid_px.y(), expected.y(), 1e-9) << "trial " << trial;
+        expected[label] = ExpectedCentroid(grey, labels, label, threshold);
+        ASSERT_NEAR(blob.centroid_px.x(), expected[label].x(), 1e-9) << "trial " << trial;
+        ASSERT_NEAR(blob.centroid_px.y(), expected[label].y(), 1e-9) << "trial " << trial;
         (areas[label] > 400 ? big : small) += 1;
       }
     }
-    EXPECT_EQ(visits.NumBlobs(), n - 1);
+    EXPECT_EQ(found.size(), n - 1);
+    // The whole frame in one pass: the same blobs, in raster order of their first pixel.
+    std::vector<Blob> all;
+    labeller.LabelFrame(grey, threshold, nullptr, nullptr, &all);
+    ASSERT_EQ(static_cast<int>(all.size()), n - 1) << "trial " << trial;
+    for (int b = 0; b < found.size(); ++b) {
+      EXPECT_EQ(all[b].area_px, found[b].area_px) << "trial " << trial << " blob " << b;
+      EXPECT_EQ(all[b].mass, found[b].mass);
+      EXPECT_EQ(all[b].centroid_px, found[b].centroid_px);
+      EXPECT_EQ(std::tie(all[b].min_x, all[b].min_y, all[b].max_x, all[b].max_y),
+                std::tie(found[b].min_x, found[b].min_y, found[b].max_x, found[b].max_y));
+      EXPECT_EQ(all[b].touches_border, found[b].touches_border);
+    }
+    // Blobs already known (here every other one) are not reported again.
+    FrameBlobs some;
+    for (int b = 0; b < found.size(); b += 2) {
+      some.Add(found[b], runs[b]);
+    }
+    std::vector<Blob> rest;
+    labeller.LabelFrame(grey, threshold, &some, nullptr, &rest);
+    EXPECT_EQ(static_cast<int>(rest.size()), (n - 1) / 2) << "trial " << trial;
   }
   EXPECT_GT(small, 100);
   EXPECT_GT(big, 0);
@@ -139,21 +168,19 @@ TEST(FloodFillBlob, MatchesOpenCVConnectedComponentsOnRandomImages) {
 
 // A 25 mm marker 6 m from a 640x480 webcam is a disc of radius ~1 px: its centroid must still
 // be good to a few hundredths of a pixel (the anti-aliased edge below the threshold counts).
-TEST(FloodFillBlob, SmallRenderedDiscCentroidIsSubPixel) {
+TEST(BlobLabeller, SmallRenderedDiscCentroidIsSubPixel) {
   cv::theRNG().state = 11;
   double sum_sq = 0;
   const int discs = 200;
   for (int i = 0; i < discs; ++i) {
     cv::Mat grey(16, 16, CV_8UC1, cv::Scalar(0));
-    const Eigen::Vector2d centre(7 + cv::theRNG().uniform(0.0, 1.0), 7 + cv::theRNG().uniform(0.0, 1.0));
+    const Eigen::Vector2d centre(7 + cv::theRNG().uniform(0.0, 1.0),
+                                 7 + cv::theRNG().uniform(0.0, 1.0));
     RenderDisc(&grey, centre, 0.95, 8);
-    VisitMap visits;
-    visits.Resize(16, 16);
-    visits.BeginFrame();
-    BlobScratch scratch;
+    BlobLabeller labeller;
     const auto seed = RingSearch(grey, 16, Eigen::Vector2d(8, 8), 4);
     ASSERT_TRUE(seed.has_value());
-    const Blob blob = FloodFillBlob(grey, 16, seed->x(), seed->y(), &visits, &scratch);
+    const Blob blob = labeller.BlobAt(grey, 16, seed->x(), seed->y());
     sum_sq += (blob.centroid_px - centre).squaredNorm();
   }
   EXPECT_LT(std::sqrt(sum_sq / discs), 0.04);
@@ -177,13 +204,12 @@ TEST(RingSearch, SkipsClaimedBlobs) {
   cv::Mat grey(40, 40, CV_8UC1, cv::Scalar(0));
   grey.at<uint8_t>(10, 22) = 255;
   grey.at<uint8_t>(10, 15) = 255;
-  VisitMap visits;
-  visits.Resize(40, 40);
-  visits.BeginFrame();
-  BlobScratch scratch;
-  FloodFillBlob(grey, 16, 22, 10, &visits, &scratch);
+  BlobLabeller labeller;
+  FrameBlobs blobs;
+  const Blob blob = labeller.BlobAt(grey, 16, 22, 10);
+  blobs.Add(blob, labeller.blob_runs());
   const std::vector<char> claimed = {1};
-  const auto hit = RingSearch(grey, 16, Eigen::Vector2d(20, 10), 8, &visits, &claimed);
+  const auto hit = RingSearch(grey, 16, Eigen::Vector2d(20, 10), 8, &blobs, &claimed);
   ASSERT_TRUE(hit);
   EXPECT_EQ(*hit, Eigen::Vector2i(15, 10));
 }

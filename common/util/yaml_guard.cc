@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <string_view>
 
 namespace mocap {
 
@@ -29,6 +30,26 @@ StatusOr<std::string> ReadYamlFile(const std::string& path, const std::string& w
 
 namespace {
 
+std::string_view TrimRight(std::string_view line) {
+  while (!line.empty() && (line.back() == ' ' || line.back() == '\t' || line.back() == '\r')) {
+    line.remove_suffix(1);
+  }
+  return line;
+}
+
+bool IsLetter(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
+
+bool IsKeyChar(char c) { return IsLetter(c) || (c >= '0' && c <= '9') || c == '-'; }
+
+// "key:" at the very start: a letter or '_' first, then letters, digits, '_' or '-', spaces.
+bool StartsWithKey(std::string_view line) {
+  if (line.empty() || !IsLetter(line[0])) return false;
+  size_t i = 1;
+  while (i < line.size() && IsKeyChar(line[i])) ++i;
+  while (i < line.size() && line[i] == ' ') ++i;
+  return i < line.size() && line[i] == ':';
+}
+
 bool IsYamlHeader(const std::string& line) {
   return line == "%YAML:1.0" || line == "%YAML 1.0" || line == "%YAML:1.2" || line == "%YAML 1.2";
 }
@@ -51,13 +72,27 @@ StatusOr<std::string> GuardYamlText(const std::string& yaml, const std::string& 
     return Error{source + ": line 1: '" + first_line.substr(0, 40) +
                  "' is not a YAML header (%YAML:1.0)"};
   // Lines are numbered as in `yaml` (the header we add is not one of them).
-  const size_t added_lines = has_header ? 0 : 1;
+  const size_t first_number = has_header ? 1 : 0;
+  auto fail = [&](size_t number, const std::string& what) {
+    return Error{source + ": line " + std::to_string(number) + ": " + what};
+  };
+  bool content_seen = false;
+  size_t number = first_number;
   for (size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at + 1)) {
-    if (at + 1 < text.size() && text[at + 1] == '%') {
-      const size_t line = 1 + std::count(text.begin(), text.begin() + at + 1, '\n') - added_lines;
-      return Error{source + ": line " + std::to_string(line) +
-                   ": a '%' directive inside the document"};
+    ++number;
+    const size_t end = std::min(text.find('\n', at + 1), text.size());
+    const std::string_view line = TrimRight(std::string_view(text).substr(at + 1, end - at - 1));
+    if (!line.empty() && line[0] == '%') return fail(number, "a '%' directive inside the document");
+    if (line.rfind("---", 0) == 0 && line != "---") {
+      return fail(number, "'---' must be alone on its line");
     }
+    if (content_seen || line.empty() || line[0] == '#' || line == "---") continue;
+    if (!StartsWithKey(line)) {
+      return fail(number,
+                  "expected a map of keys ('name: value' at the start of the line), found '" +
+                      std::string(line.substr(0, 40)) + "'");
+    }
+    content_seen = true;
   }
   return text;
 }

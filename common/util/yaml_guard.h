@@ -23,8 +23,11 @@ StatusOr<std::string> ReadYamlFile(const std::string& path, const std::string& w
 
 // `yaml` ready for cv::FileStorage (MEMORY | FORMAT_YAML): "%YAML:1.0\n" is put in front when it
 // does not start with "%YAML". Refused: more than kMaxYamlBytes, a NUL byte, a first line that is
-// not exactly "%YAML:1.0", "%YAML 1.0", "%YAML:1.2" or "%YAML 1.2", and a line after the first
-// that starts with '%' (a directive inside the document).
+// not exactly "%YAML:1.0", "%YAML 1.0", "%YAML:1.2" or "%YAML 1.2", a line after the first that
+// starts with '%' (a directive inside the document), a line that starts with "---" and holds
+// more, and a document that is not a map of keys: its first line that is not blank, a comment
+// or "---" must start with "key:" (every file of ours is such a map). The last two: scripts/fuzz,
+// "---[a]T" or an indented "[a]T" followed by a "-" line, OpenCV never returned.
 StatusOr<std::string> GuardYamlText(const std::string& yaml, const std::string& source);
 
 }  // namespace mocap

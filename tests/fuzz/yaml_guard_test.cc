@@ -53,11 +53,26 @@ TEST(GuardYamlText, RefusesWhatHangsOpenCVNamingTheLine) {
       {"markers: [A]\n%x\n", "m.yaml: line 2: a '%' directive inside"},  // lines of the input
       {"%YAML:1.0_matrix:\n  rows: 3\n", "m.yaml: line 1: '%YAML:1.0_matrix:' is not a YAML"},
       {"%YAML\n", "is not a YAML header"},
+      {"%YAML:1.0\n---[a]T\n-\n", "m.yaml: line 2: '---' must be alone on its line"},
+      {"%YAML:1.0\n---\n# c\n        [a]T\n\n-\n", "m.yaml: line 4: expected a map of keys"},
+      {"\n{a: 1}T\n-\n", "m.yaml: line 2: expected a map of keys"},
+      {"- a\n", "m.yaml: line 1: expected a map of keys"},
+      {"9a: 1\n", "m.yaml: line 1: expected a map of keys"},
   };
   for (const auto& [yaml, expected] : cases) {
     const auto text = GuardYamlText(yaml, "m.yaml");
     ASSERT_FALSE(text.ok()) << expected;
     EXPECT_NE(text.error().find(expected), std::string::npos) << text.error();
+  }
+}
+
+TEST(GuardYamlText, AcceptsTheFilesWeWrite) {
+  for (const char* yaml :
+       {"%YAML:1.0\n---\nimage_width: 640\ncamera_matrix: !!opencv-matrix\n",
+        "%YAML:1.0\n---\n# a comment\n\nmarkers: [A, B]\nbones: [[A, B]]\n",
+        "markers:\n  - {name: A, x: 1, y: 2}\n", "\r\nrigid_nose : 1\r\n", "%YAML:1.0\n"}) {
+    const auto text = GuardYamlText(yaml, "m.yaml");
+    EXPECT_TRUE(text.ok()) << text.error();
   }
 }
 

@@ -1,0 +1,4 @@
+%YAML:1.0
+---zimage_width%YAML:1.0
+,---
+iímagžigase_žh_ÿÿpencvÿa

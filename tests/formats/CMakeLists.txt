@@ -6,4 +6,5 @@ mocap_add_test(formats take_reader SOURCES take_reader_test.cc LIBS mocap_common
 mocap_add_test(formats c3d_writer SOURCES c3d_writer_test.cc LIBS mocap_common)
 mocap_add_test(formats bvh_writer SOURCES bvh_writer_test.cc LIBS mocap_common)
 mocap_add_test(formats bvh_rotational SOURCES bvh_rotational_test.cc LIBS mocap_common)
+mocap_add_test(formats bvh_reader SOURCES bvh_reader_test.cc LIBS mocap_common)
 mocap_add_test(formats motion_analysis SOURCES motion_analysis_test.cc LIBS mocap_common)

@@ -74,11 +74,11 @@ TEST(BvhRotational, ForwardKinematicsGiveBackTheBoneDirectionsOnTheCmuWalk) {
     EXPECT_EQ(bvh.joints[j + 1].name, walk.take.marker_names[tree[j].marker]);
     EXPECT_EQ(bvh.joints[j + 1].parent, tree[j].parent + 1);
     EXPECT_EQ(bvh.joints[j + 1].channels,
-              (std::vector<std::string>{"Zrotation", "Xrotation", "Yrotation"}));
+              (std::vector<BvhChannel>{BvhChannel::kZrotation, BvhChannel::kXrotation,
+                                       BvhChannel::kYrotation}));
   }
-  EXPECT_EQ(bvh.frames, walk.take.frame_count());
-  ASSERT_EQ(bvh.motion.size(), static_cast<size_t>(walk.take.frame_count()));
-  EXPECT_NEAR(bvh.frame_time, 1.0 / walk.take.frame_rate_hz, 1e-9);
+  ASSERT_EQ(bvh.frame_count(), walk.take.frame_count());
+  EXPECT_NEAR(bvh.frame_time_s, 1.0 / walk.take.frame_rate_hz, 1e-9);
 
   double worst_rad = 0;
   int checked = 0;
@@ -111,9 +111,8 @@ TEST(BvhRotational, OffsetsAreMedianBoneLengths) {
     }
     ASSERT_FALSE(lengths.empty());
     std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
-    const testing::FkJoint& joint = bvh.joints[j + 1];
-    const Eigen::Vector3d rest =
-        joint.has_end_site ? joint.end_offset : bvh.joints[joint.children[0]].offset;
+    const BvhJoint& joint = bvh.joints[j + 1];
+    const Eigen::Vector3d rest = testing::RestBone(bvh, static_cast<int>(j) + 1);
     EXPECT_NEAR(rest.norm(), lengths[lengths.size() / 2], 1e-4) << joint.name;
     if (tree[j].parent < 0) {
       EXPECT_EQ(joint.offset.norm(), 0) << joint.name;

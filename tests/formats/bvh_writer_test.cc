@@ -4,6 +4,8 @@
 
 #include <sstream>
 
+#include "common/formats/bvh_reader.h"
+
 namespace mocap {
 namespace {
 
@@ -22,44 +24,14 @@ MarkerTake WalkTake(bool with_pelvis) {
   return take;
 }
 
-struct ParsedBvh {
-  std::vector<std::string> joints;  // ROOT first
-  std::vector<Eigen::Vector3d> offsets;
-  int frames = 0;
-  double frame_time = 0;
-  std::vector<std::vector<double>> motion;
-};
-
-ParsedBvh Parse(const std::string& text) {
-  ParsedBvh bvh;
+BvhMotion Parse(const std::string& text) {
   std::istringstream in(text);
-  std::string word;
-  bool in_end_site = false;
-  while (in >> word) {
-    if (word == "ROOT" || word == "JOINT") {
-      bvh.joints.emplace_back();
-      in >> bvh.joints.back();
-    } else if (word == "End") {
-      in_end_site = true;
-    } else if (word == "OFFSET") {
-      Eigen::Vector3d o;
-      in >> o.x() >> o.y() >> o.z();
-      if (!in_end_site) bvh.offsets.push_back(o);
-      in_end_site = false;
-    } else if (word == "Frames:") {
-      in >> bvh.frames;
-    } else if (word == "Time:") {
-      in >> bvh.frame_time;
-      std::string line;
-      std::getline(in, line);
-      while (std::getline(in, line)) {
-        std::istringstream row(line);
-        bvh.motion.emplace_back();
-        for (double v; row >> v;) bvh.motion.back().push_back(v);
-      }
-    }
+  StatusOr<BvhMotion> bvh = ReadBvh(in, "written.bvh");
+  if (!bvh.ok()) {
+    ADD_FAILURE() << bvh.error();
+    return {};
   }
-  return bvh;
+  return std::move(*bvh);
 }
 
 // BVH Y up back to the take's Z up.
@@ -69,16 +41,19 @@ TEST(BvhWriter, PelvisRootOneJointPerMarkerEveryFrame) {
   const MarkerTake take = WalkTake(true);
   std::ostringstream out;
   WriteBvh(out, take);
-  const ParsedBvh bvh = Parse(out.str());
+  const BvhMotion bvh = Parse(out.str());
   ASSERT_EQ(bvh.joints.size(), 7u);
-  EXPECT_EQ(bvh.joints[0], "pelvis");
-  for (int m = 0; m < 6; ++m) EXPECT_EQ(bvh.joints[m + 1], take.marker_names[m]);
-  EXPECT_EQ(bvh.frames, 4);
-  EXPECT_NEAR(bvh.frame_time, 1.0 / 120, 1e-9);
-  ASSERT_EQ(bvh.motion.size(), 4u);
+  EXPECT_EQ(bvh.joints[0].name, "pelvis");
+  for (int m = 0; m < 6; ++m) {
+    EXPECT_EQ(bvh.joints[m + 1].name, take.marker_names[m]);
+    EXPECT_EQ(bvh.joints[m + 1].parent, 0);
+    EXPECT_TRUE(bvh.joints[m + 1].end_site.has_value());
+  }
+  EXPECT_NEAR(bvh.frame_time_s, 1.0 / 120, 1e-9);
+  ASSERT_EQ(bvh.frame_count(), 4);
   for (int f = 0; f < 4; ++f) {
-    ASSERT_EQ(bvh.motion[f].size(), 3u * 7);
-    const std::vector<double>& r = bvh.motion[f];
+    ASSERT_EQ(bvh.frames[f].size(), 3u * 7);
+    const std::vector<double>& r = bvh.frames[f];
     const Eigen::Vector3d root = FromBvh(r[0], r[1], r[2]);
     Eigen::Vector3d pelvis = Eigen::Vector3d::Zero();
     for (int m = 2; m < 6; ++m) pelvis += take.positions[f][m] / 4;
@@ -88,7 +63,7 @@ TEST(BvhWriter, PelvisRootOneJointPerMarkerEveryFrame) {
       if (take.IsVisible(f, m)) {
         EXPECT_LT((root + local - take.positions[f][m]).norm(), 1e-5) << f << " " << m;
       } else {  // missing: at its rest offset, not at the root, not stale
-        const Eigen::Vector3d& o = bvh.offsets[m + 1];
+        const Eigen::Vector3d& o = bvh.joints[m + 1].offset;
         EXPECT_LT((local - FromBvh(o.x(), o.y(), o.z())).norm(), 1e-5);
       }
     }
@@ -99,14 +74,14 @@ TEST(BvhWriter, RestOffsetIsTheMeanLocalPosition) {
   const MarkerTake take = WalkTake(true);
   std::ostringstream out;
   WriteBvh(out, take);
-  const ParsedBvh bvh = Parse(out.str());
+  const BvhMotion bvh = Parse(out.str());
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (int f = 0; f < 4; ++f) {
     Eigen::Vector3d pelvis = Eigen::Vector3d::Zero();
     for (int m = 2; m < 6; ++m) pelvis += take.positions[f][m] / 4;
     mean += (take.positions[f][0] - pelvis) / 4;
   }
-  const Eigen::Vector3d& o = bvh.offsets[1];
+  const Eigen::Vector3d& o = bvh.joints[1].offset;
   EXPECT_LT((FromBvh(o.x(), o.y(), o.z()) - mean).norm(), 1e-5);
 }
 
@@ -114,10 +89,11 @@ TEST(BvhWriter, ReferenceMarkerIsTheRoot) {
   const MarkerTake take = WalkTake(true);
   std::ostringstream out;
   WriteBvh(out, take, BvhOptions{1});
-  const ParsedBvh bvh = Parse(out.str());
+  const BvhMotion bvh = Parse(out.str());
   ASSERT_EQ(bvh.joints.size(), 6u);  // C7 is the root, not a joint
-  EXPECT_EQ(bvh.joints[0], "C7");
-  const std::vector<double>& r = bvh.motion[0];
+  EXPECT_EQ(bvh.joints[0].name, "C7");
+  ASSERT_EQ(bvh.frame_count(), 4);
+  const std::vector<double>& r = bvh.frames[0];
   EXPECT_LT((FromBvh(r[0], r[1], r[2]) - take.positions[0][1]).norm(), 1e-5);
 }
 

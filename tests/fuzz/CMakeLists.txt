@@ -2,7 +2,7 @@
 # scripts/fuzz builds and runs them). Each is also built as a plain replay binary that runs its
 # seed corpus, so the entry points compile and run in every build.
 set(MOCAP_FUZZ_TARGETS protocol_decode c3d trc camera_yaml matlab_extrinsic journal
-  marker_set_yaml)
+  marker_set_yaml bvh)
 if(MOCAP_BUILD_FUZZ)
   # The parsers live in the libraries: without coverage instrumentation there libFuzzer only sees
   # the few edges of the *_fuzz.cc file (cov: 13 on camera_yaml) and mutates blind.
@@ -38,9 +38,12 @@ if(NOT MOCAP_BUILD_FUZZ)
     ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_length_error.yaml
     ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_huge_rows.yaml
     ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_hang_directive.yaml
-    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_hang_header.yaml)
+    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_hang_header.yaml
+    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_hang_document_line.yaml)
   add_test(NAME fuzz/marker_set_yaml_replay COMMAND fuzz_marker_set_yaml
     ${PROJECT_SOURCE_DIR}/data/markersets ${CMAKE_CURRENT_SOURCE_DIR}/regressions)
+  # Our writer's BVH (both skeletons, 3 frames of the CMU walk) and another layout.
+  add_test(NAME fuzz/bvh_replay COMMAND fuzz_bvh ${CMAKE_CURRENT_SOURCE_DIR}/seeds/bvh)
   # The YAML pre-checks shared by every YAML reader, and each reader refusing what hangs OpenCV.
   mocap_add_test(fuzz yaml_guard SOURCES yaml_guard_test.cc LIBS mocap_client mocap_common)
 endif()

@@ -63,8 +63,10 @@ int64_t FrameSynchronizer::SequenceKey(const View& view) {
     c.returned = false;
     const auto raw_key = static_cast<int64_t>(view.frame.sequence + c.sequence_offset);
     if (released_any_ && raw_key <= last_released_key_) {
-      const int64_t target = groups_.empty() ? last_released_key_ + 1 : groups_.rbegin()->first;
-      c.sequence_offset = static_cast<uint64_t>(target) - view.frame.sequence;
+      // Unsigned: wraps instead of overflowing on a client's wild sequence numbers.
+      const uint64_t target = groups_.empty() ? static_cast<uint64_t>(last_released_key_) + 1
+                                              : static_cast<uint64_t>(groups_.rbegin()->first);
+      c.sequence_offset = target - view.frame.sequence;
     }
   }
   return static_cast<int64_t>(view.frame.sequence + c.sequence_offset);
@@ -87,7 +89,8 @@ std::map<int64_t, Group>::iterator FrameSynchronizer::FindOrCreate(const View& v
   const int64_t half = HalfPeriod();
   // The nearest open group within half a period.
   auto best = groups_.end();
-  for (auto it = groups_.lower_bound(t - half); it != groups_.end() && it->first <= t + half; ++it) {
+  for (auto it = groups_.lower_bound(t - half); it != groups_.end() && it->first <= t + half;
+       ++it) {
     if (best == groups_.end() || std::llabs(it->first - t) < std::llabs(best->first - t)) best = it;
   }
   if (best != groups_.end()) return best;

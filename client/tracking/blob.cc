@@ -9,6 +9,9 @@
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace mocap {
 
@@ -23,34 +26,64 @@ double Blob::Aspect() const {
 
 void FrameBlobs::Clear() {
   blobs_.clear();
-  first_run_.assign(1, 0);
+  shapes_.clear();
+  rows_.clear();
   runs_.clear();
 }
 
 int FrameBlobs::Add(const Blob& blob, const std::vector<BlobRun>& runs) {
-  blobs_.push_back(blob);
+  Shape shape;
+  shape.first_run = static_cast<int>(runs_.size());
   runs_.insert(runs_.end(), runs.begin(), runs.end());
-  first_run_.push_back(static_cast<int>(runs_.size()));
+  shape.end_run = static_cast<int>(runs_.size());
+  blobs_.push_back(blob);
+  shapes_.push_back(shape);
   return size() - 1;
+}
+
+int FrameBlobs::AddRows(const Blob& blob, const uint64_t* rows) {
+  MOCAP_CHECK(blob.BoxWidth() <= 64);
+  Shape shape;
+  shape.first_row = static_cast<int>(rows_.size());
+  rows_.insert(rows_.end(), rows, rows + blob.BoxHeight());
+  blobs_.push_back(blob);
+  shapes_.push_back(shape);
+  return size() - 1;
+}
+
+bool FrameBlobs::Holds(int b, int x, int y) const {
+  const Blob& blob = blobs_[b];
+  if (x < blob.min_x || x > blob.max_x || y < blob.min_y || y > blob.max_y) return false;
+  const Shape& shape = shapes_[b];
+  if (shape.first_row >= 0)
+    return (rows_[shape.first_row + y - blob.min_y] >> (x - blob.min_x)) & 1;
+  // Every row of a blob has a run: row y's runs start at least (y - min_y) runs in.
+  for (int r = shape.first_run + (y - blob.min_y); r < shape.end_run; ++r) {
+    const BlobRun& run = runs_[r];
+    if (run.y > y) break;
+    if (run.y == y && x >= run.x0 && x <= run.x1) return true;
+  }
+  return false;
 }
 
 int FrameBlobs::Find(int x, int y) const {
   for (int b = 0; b < size(); ++b) {
     const Blob& blob = blobs_[b];
-    if (x < blob.min_x || x > blob.max_x || y < blob.min_y || y > blob.max_y) continue;
-    // Every row of a blob has a run: row y's runs start at least (y - min_y) runs in.
-    for (int r = first_run_[b] + (y - blob.min_y); r < first_run_[b + 1]; ++r) {
-      const BlobRun& run = runs_[r];
-      if (run.y > y) break;
-      if (run.y == y && x >= run.x0 && x <= run.x1) return b;
-    }
+    // One branch per blob (bitwise &: the box tests are not predictable one by one).
+    const bool in_box =
+        (x >= blob.min_x) & (x <= blob.max_x) & (y >= blob.min_y) & (y <= blob.max_y);
+    if (in_box && Holds(b, x, y)) return b;
   }
   return -1;
 }
 
 namespace {
 
-constexpr int kMaxRefinedArea = 400;  // blobs up to this area get the background-weighted centroid
+constexpr int kMaxRefinedArea = 400;
+
+// Bit k set when a byte of row[128 k, min(n, 128 k + 128)) is above the threshold (n <= 8192);
+// a bit may also be set for a block without one (the last, partial block). Defined below.
+uint64_t NonEmptyBlocks(const uint8_t* row, int n, uint8_t threshold);  // blobs up to this area get the background-weighted centroid
 
 // Row primitives. `row` holds `cols` bytes; nothing at or past row[cols] is read.
 
@@ -105,21 +138,6 @@ inline uint64_t AboveMask64(const uint8_t* row, int x, int n, int cols, uint8_t 
   return n < 64 ? mask & ((uint64_t{1} << n) - 1) : mask;
 }
 
-// First column in [x, b] whose byte is <= threshold, or b + 1.
-int RunEnd(const uint8_t* row, int x, int b, int cols, uint8_t threshold) {
-#ifdef __SSE2__
-  const __m128i level = _mm_set1_epi8(static_cast<char>(threshold));
-  for (; x <= b && x + 16 <= cols; x += 16) {
-    const uint32_t at_most = ~AboveMask(Load16(row + x), level) & 0xFFFFu;
-    if (at_most != 0) return std::min(x + __builtin_ctz(at_most), b + 1);
-  }
-#endif
-  for (; x <= b; ++x) {
-    if (row[x] <= threshold) return x;
-  }
-  return b + 1;
-}
-
 struct Sums {
   int64_t mass = 0, mass_x = 0;  // sum of w, sum of w * column; w = max(0, grey - level)
 };
@@ -169,6 +187,7 @@ struct BoxSums {
   int level = 0;
   int64_t g = 0, gx = 0, gy = 0, own = 0;
   int64_t count = 0, sum_x = 0, sum_y = 0;
+  int64_t above = 0;  // pixels above the threshold (the blob's, and other regions')
   int darkest = 255;
 
   void Exclude(int grey, int x, int y, int threshold) {
@@ -179,6 +198,7 @@ struct BoxSums {
     count -= 1;
     sum_x -= x;
     sum_y -= y;
+    above -= 1;
   }
 };
 
@@ -193,7 +213,8 @@ inline void SumBoxRow(const uint8_t* row, int x0, int n, int cols, int y, uint8_
   const __m128i zero = _mm_setzero_si128(), ones = _mm_set1_epi8(-1), step = _mm_set1_epi16(16);
   __m128i j_lo = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7);
   __m128i j_hi = _mm_setr_epi16(8, 9, 10, 11, 12, 13, 14, 15);
-  __m128i sad = zero, own = zero, moment = zero, darkest = ones;
+  const __m128i one = _mm_set1_epi8(1);
+  __m128i sad = zero, own = zero, moment = zero, darkest = ones, above = zero;
   for (; i < n && x0 + i + 16 <= cols; i += 16) {
     __m128i v = Load16(row + x0 + i);
     if (n - i < 16) {
@@ -206,11 +227,15 @@ inline void SumBoxRow(const uint8_t* row, int x0, int n, int cols, int y, uint8_
     const __m128i w = _mm_subs_epu8(v, base);
     sad = _mm_add_epi64(sad, _mm_sad_epu8(w, zero));
     own = _mm_add_epi64(own, _mm_sad_epu8(_mm_subs_epu8(v, level), zero));
+    above = _mm_add_epi64(
+        above, _mm_sad_epu8(_mm_andnot_si128(_mm_cmpeq_epi8(_mm_max_epu8(v, level), level), one),
+                            zero));
     moment = _mm_add_epi32(moment, _mm_madd_epi16(_mm_unpacklo_epi8(w, zero), j_lo));
     moment = _mm_add_epi32(moment, _mm_madd_epi16(_mm_unpackhi_epi8(w, zero), j_hi));
     j_lo = _mm_add_epi16(j_lo, step);
     j_hi = _mm_add_epi16(j_hi, step);
   }
+  sums->above += HorizontalSum64(above);
   darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 8));
   darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 4));
   darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 2));
@@ -226,6 +251,7 @@ inline void SumBoxRow(const uint8_t* row, int x0, int n, int cols, int y, uint8_
     g += w;
     gx += static_cast<int64_t>(w) * i;
     sums->own += std::max(0, grey - threshold);
+    sums->above += grey > threshold ? 1 : 0;
     sums->darkest = std::min(sums->darkest, grey);
   }
   sums->g += g;
@@ -236,58 +262,82 @@ inline void SumBoxRow(const uint8_t* row, int x0, int n, int cols, int y, uint8_
   sums->sum_y += static_cast<int64_t>(n) * y;
 }
 
-// The box [x0, x1] x [y0, y1]: vector sums over all its rows, reduced once, when the box is at
-// most 64 px wide and its last block can be loaded whole; else row by row.
+#ifdef __SSE2__
+// SumBox for a box of at most 64 px whose last 16-byte block can be loaded whole: vector sums over
+// all its rows, reduced once.
+template <int kBlocks>
+void SumBoxBlocks(const cv::Mat& grey, int x0, int n, int y0, int y1, uint8_t threshold,
+                  BoxSums* sums) {
+  const __m128i level = _mm_set1_epi8(static_cast<char>(threshold));
+  const __m128i base = _mm_set1_epi8(static_cast<char>(sums->level));
+  const __m128i zero = _mm_setzero_si128(), ones = _mm_set1_epi8(-1);
+  const __m128i keep = KeepFirst(n - 16 * (kBlocks - 1));
+  const __m128i fill = _mm_andnot_si128(keep, ones);
+  __m128i j_lo[kBlocks], j_hi[kBlocks];
+  for (int b = 0; b < kBlocks; ++b) {
+    j_lo[b] = _mm_add_epi16(_mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7),
+                            _mm_set1_epi16(static_cast<int16_t>(16 * b)));
+    j_hi[b] = _mm_add_epi16(j_lo[b], _mm_set1_epi16(8));
+  }
+  const __m128i one = _mm_set1_epi8(1);
+  __m128i g = zero, gy = zero, own = zero, moment = zero, darkest = ones, above = zero;
+  for (int y = y0; y <= y1; ++y) {
+    const uint8_t* row = grey.ptr<uint8_t>(y) + x0;
+    const __m128i y64 = _mm_set1_epi64x(y);
+    __m128i row_g = zero;
+    for (int b = 0; b < kBlocks; ++b) {
+      __m128i v = Load16(row + 16 * b);
+      if (b == kBlocks - 1) {
+        darkest = _mm_min_epu8(darkest, _mm_or_si128(v, fill));
+        v = _mm_and_si128(v, keep);
+      } else {
+        darkest = _mm_min_epu8(darkest, v);
+      }
+      const __m128i w = _mm_subs_epu8(v, base);
+      row_g = _mm_add_epi64(row_g, _mm_sad_epu8(w, zero));
+      own = _mm_add_epi64(own, _mm_sad_epu8(_mm_subs_epu8(v, level), zero));
+      above = _mm_add_epi64(
+          above,
+          _mm_sad_epu8(_mm_andnot_si128(_mm_cmpeq_epi8(_mm_max_epu8(v, level), level), one), zero));
+      moment = _mm_add_epi32(moment, _mm_madd_epi16(_mm_unpacklo_epi8(w, zero), j_lo[b]));
+      moment = _mm_add_epi32(moment, _mm_madd_epi16(_mm_unpackhi_epi8(w, zero), j_hi[b]));
+    }
+    g = _mm_add_epi64(g, row_g);
+    gy = _mm_add_epi64(gy, _mm_mul_epu32(row_g, y64));
+  }
+  darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 8));
+  darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 4));
+  darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 2));
+  darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 1));
+  const int64_t rows = y1 - y0 + 1;
+  sums->darkest = std::min(sums->darkest, _mm_cvtsi128_si32(darkest) & 0xFF);
+  sums->g += HorizontalSum64(g);
+  sums->gx += HorizontalSum32(moment) + HorizontalSum64(g) * x0;
+  sums->gy += HorizontalSum64(gy);
+  sums->own += HorizontalSum64(own);
+  sums->above += HorizontalSum64(above);
+  sums->count += n * rows;
+  sums->sum_x += rows * (static_cast<int64_t>(n) * x0 + static_cast<int64_t>(n) * (n - 1) / 2);
+  sums->sum_y += n * (y0 + y1) * rows / 2;
+}
+#endif
+
+// The box [x0, x1] x [y0, y1] into `sums`.
 void SumBox(const cv::Mat& grey, int x0, int x1, int y0, int y1, uint8_t threshold, BoxSums* sums) {
   const int n = x1 - x0 + 1, cols = grey.cols;
 #ifdef __SSE2__
   const int blocks = (n + 15) >> 4;
   if (n <= 64 && x0 + 16 * blocks <= cols) {
-    const __m128i level = _mm_set1_epi8(static_cast<char>(threshold));
-    const __m128i base = _mm_set1_epi8(static_cast<char>(sums->level));
-    const __m128i zero = _mm_setzero_si128(), ones = _mm_set1_epi8(-1);
-    const __m128i keep = KeepFirst(n - 16 * (blocks - 1));
-    const __m128i fill = _mm_andnot_si128(keep, ones);
-    __m128i j_lo[4], j_hi[4];
-    for (int b = 0; b < blocks; ++b) {
-      j_lo[b] = _mm_add_epi16(_mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7), _mm_set1_epi16(16 * b));
-      j_hi[b] = _mm_add_epi16(j_lo[b], _mm_set1_epi16(8));
+    switch (blocks) {
+      case 1:
+        return SumBoxBlocks<1>(grey, x0, n, y0, y1, threshold, sums);
+      case 2:
+        return SumBoxBlocks<2>(grey, x0, n, y0, y1, threshold, sums);
+      case 3:
+        return SumBoxBlocks<3>(grey, x0, n, y0, y1, threshold, sums);
+      default:
+        return SumBoxBlocks<4>(grey, x0, n, y0, y1, threshold, sums);
     }
-    __m128i g = zero, gy = zero, own = zero, moment = zero, darkest = ones;
-    for (int y = y0; y <= y1; ++y) {
-      const uint8_t* row = grey.ptr<uint8_t>(y) + x0;
-      const __m128i y64 = _mm_set1_epi64x(y);
-      for (int b = 0; b < blocks; ++b) {
-        __m128i v = Load16(row + 16 * b);
-        if (b == blocks - 1) {
-          darkest = _mm_min_epu8(darkest, _mm_or_si128(v, fill));
-          v = _mm_and_si128(v, keep);
-        } else {
-          darkest = _mm_min_epu8(darkest, v);
-        }
-        const __m128i w = _mm_subs_epu8(v, base);
-        const __m128i row_g = _mm_sad_epu8(w, zero);
-        g = _mm_add_epi64(g, row_g);
-        gy = _mm_add_epi64(gy, _mm_mul_epu32(row_g, y64));
-        own = _mm_add_epi64(own, _mm_sad_epu8(_mm_subs_epu8(v, level), zero));
-        moment = _mm_add_epi32(moment, _mm_madd_epi16(_mm_unpacklo_epi8(w, zero), j_lo[b]));
-        moment = _mm_add_epi32(moment, _mm_madd_epi16(_mm_unpackhi_epi8(w, zero), j_hi[b]));
-      }
-    }
-    darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 8));
-    darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 4));
-    darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 2));
-    darkest = _mm_min_epu8(darkest, _mm_srli_si128(darkest, 1));
-    const int64_t rows = y1 - y0 + 1;
-    sums->darkest = std::min(sums->darkest, _mm_cvtsi128_si32(darkest) & 0xFF);
-    sums->g += HorizontalSum64(g);
-    sums->gx += HorizontalSum32(moment) + HorizontalSum64(g) * x0;
-    sums->gy += HorizontalSum64(gy);
-    sums->own += HorizontalSum64(own);
-    sums->count += n * rows;
-    sums->sum_x += rows * (static_cast<int64_t>(n) * x0 + static_cast<int64_t>(n) * (n - 1) / 2);
-    sums->sum_y += n * (y0 + y1) * rows / 2;
-    return;
   }
 #endif
   for (int y = y0; y <= y1; ++y) SumBoxRow(grey.ptr<uint8_t>(y), x0, n, cols, y, threshold, sums);
@@ -307,8 +357,15 @@ void SetFromBoxSums(const BoxSums& sums, uint8_t threshold, Blob* blob) {
 
 inline uint64_t Dilate(uint64_t bits) { return bits | (bits << 1) | (bits >> 1); }
 
+inline int BitCount(uint64_t bits) {  // SWAR: no POPCNT in the baseline x86-64 instruction set
+  bits -= (bits >> 1) & 0x5555555555555555u;
+  bits = (bits & 0x3333333333333333u) + ((bits >> 2) & 0x3333333333333333u);
+  bits = (bits + (bits >> 4)) & 0x0F0F0F0F0F0F0F0Fu;
+  return static_cast<int>((bits * 0x0101010101010101u) >> 56);
+}
+
 // The runs of `fg` holding a bit of `seeds` (seeds within fg): upwards from each run's lowest
-// seed by a carry, then downwards by a doubling (Kogge-Stone) fill.
+// seed by a carry, then downwards by a doubling (Kogge-Stone) fill. No branches: 0 gives 0.
 inline uint64_t RunsHolding(uint64_t seeds, uint64_t fg) {
   uint64_t gen = fg & (((fg + seeds) ^ fg) | seeds);
   uint64_t pro = fg;
@@ -326,6 +383,48 @@ inline uint64_t RunsHolding(uint64_t seeds, uint64_t fg) {
   return gen;
 }
 
+// Foreground bit masks of rows y0 .. y0 + h - 1, columns x .. x + n - 1 (n <= 64), kBlocks = the
+// 16-byte blocks that cover n, all within the rows.
+template <int kBlocks>
+void RowMasks(const cv::Mat& grey, int x, int n, int y0, int h, uint8_t threshold,
+              uint64_t* masks) {
+  const uint64_t keep = n < 64 ? (uint64_t{1} << n) - 1 : ~uint64_t{0};
+#ifdef __SSE2__
+  const __m128i level = _mm_set1_epi8(static_cast<char>(threshold));
+  for (int r = 0; r < h; ++r) {
+    const uint8_t* row = grey.ptr<uint8_t>(y0 + r) + x;
+    uint64_t mask = 0;
+    for (int b = 0; b < kBlocks; ++b) {
+      mask |= static_cast<uint64_t>(AboveMask(Load16(row + 16 * b), level)) << (16 * b);
+    }
+    masks[r] = mask & keep;
+  }
+#else
+  for (int r = 0; r < h; ++r)
+    masks[r] = AboveMask64(grey.ptr<uint8_t>(y0 + r), x, n, grey.cols, threshold);
+#endif
+}
+
+void WindowMasks(const cv::Mat& grey, cv::Rect window, uint8_t threshold, uint64_t* masks) {
+  const int blocks = (window.width + 15) >> 4;
+  if (window.x + 16 * blocks <= grey.cols) {
+    switch (blocks) {
+      case 1:
+        return RowMasks<1>(grey, window.x, window.width, window.y, window.height, threshold, masks);
+      case 2:
+        return RowMasks<2>(grey, window.x, window.width, window.y, window.height, threshold, masks);
+      case 3:
+        return RowMasks<3>(grey, window.x, window.width, window.y, window.height, threshold, masks);
+      default:
+        return RowMasks<4>(grey, window.x, window.width, window.y, window.height, threshold, masks);
+    }
+  }
+  for (int r = 0; r < window.height; ++r) {
+    masks[r] =
+        AboveMask64(grey.ptr<uint8_t>(window.y + r), window.x, window.width, grey.cols, threshold);
+  }
+}
+
 }  // namespace
 
 void BlobLabeller::Begin(const cv::Mat& grey, uint8_t threshold, cv::Rect window) {
@@ -339,36 +438,58 @@ void BlobLabeller::Begin(const cv::Mat& grey, uint8_t threshold, cv::Rect window
   finished_.clear();
 }
 
-// Runs of row y within the window. `skip_empty`: jump over background with FindFirstAbove
-// (128 bytes a step) before looking at 64 bytes bit by bit.
-void BlobLabeller::ScanRow(int y, bool skip_empty) {
-  const uint8_t* row = grey_->ptr<uint8_t>(y);
-  const int cols = grey_->cols, b = window_.x + window_.width - 1;
-  int x = window_.x;
-  while (x <= b) {
-    if (skip_empty) {
-      const int hit = FindFirstAbove(row + x, b + 1 - x, threshold_);
-      if (hit < 0) return;
-      x += hit;
+// Runs of row y within the window: which 128-byte blocks hold foreground (NonEmptyBlocks, no
+// branch per block), then the runs of those blocks from 64-bit masks, joined across words. Few
+// data-dependent branches: a mispredicted one costs as much as a 128-byte block's test.
+void BlobLabeller::ScanRow(int y) {
+  const uint8_t* row = grey_->ptr<uint8_t>(y) + window_.x;
+  const int len = window_.width, x0 = window_.x;
+  int open = -1;           // start of a run reaching the end of the last word looked at
+  int looked_end = -1;     // one past that word
+  auto take_word = [&](uint64_t w, int base) {
+    if (open >= 0 && base != looked_end) {  // the words between were empty
+      AddRun(y, x0 + open, x0 + looked_end - 1);
+      open = -1;
     }
-    const int n = std::min(64, b + 1 - x);
-    uint64_t mask = AboveMask64(row, x, n, cols, threshold_);
-    int next = x + n;
-    while (mask != 0) {
-      const int s = __builtin_ctzll(mask);
-      const uint64_t from_s = mask >> s;
-      const int len = ~from_s == 0 ? 64 : __builtin_ctzll(~from_s);
-      if (s + len >= n) {  // reaches the end of the 64 bytes: may go on
-        const int end = RunEnd(row, x + n, b, cols, threshold_);
-        AddRun(y, x + s, end - 1);
-        next = end + 1;  // `end` is background (or past the window)
+    if (open >= 0) {
+      if (w & 1) {
+        if (~w == 0) {  // the run goes on through this word
+          looked_end = base + 64;
+          return;
+        }
+        const int run_len = __builtin_ctzll(~w);
+        AddRun(y, x0 + open, x0 + base + run_len - 1);
+        w &= ~uint64_t{0} << run_len;
+      } else {
+        AddRun(y, x0 + open, x0 + base - 1);
+      }
+      open = -1;
+    }
+    while (w != 0) {
+      const int s = __builtin_ctzll(w);
+      const uint64_t past = w + (w & (~w + 1));  // carries just past the lowest run
+      if (past == 0) {  // it reaches bit 63: may go on in the next word
+        open = base + s;
         break;
       }
-      AddRun(y, x + s, x + s + len - 1);
-      mask &= ~uint64_t{0} << (s + len);
+      AddRun(y, x0 + base + s, x0 + base + __builtin_ctzll(past) - 1);
+      w &= past;
     }
-    x = next;
+    looked_end = base + 64;
+  };
+  for (int chunk = 0; chunk < len; chunk += 8192) {
+    const int chunk_len = std::min(8192, len - chunk);
+    for (uint64_t blocks = NonEmptyBlocks(row + chunk, chunk_len, threshold_); blocks != 0;
+         blocks &= blocks - 1) {
+      const int base = chunk + 128 * __builtin_ctzll(blocks);
+      take_word(AboveMask64(row, base, std::min(64, len - base), len, threshold_), base);
+      if (len - base > 64) {
+        take_word(AboveMask64(row, base + 64, std::min(64, len - base - 64), len, threshold_),
+                  base + 64);
+      }
+    }
   }
+  if (open >= 0) AddRun(y, x0 + open, x0 + std::min(looked_end, len) - 1);
 }
 
 inline void BlobLabeller::AddRun(int y, int x0, int x1) {
@@ -428,7 +549,7 @@ void BlobLabeller::LabelRows(bool stream) {
   for (int y = y0; y < y_end; ++y) {
     const int prev_begin = y > y0 ? row_begin_[y - y0 - 1] : 0;
     const int cur_begin = static_cast<int>(runs_.size());
-    ScanRow(y, /*skip_empty=*/stream);
+    ScanRow(y);
     const int cur_end = static_cast<int>(runs_.size());
     row_begin_.push_back(cur_end);
     if (y == y0) continue;
@@ -436,7 +557,7 @@ void BlobLabeller::LabelRows(bool stream) {
       ConnectRows(prev_begin, cur_begin, cur_begin, cur_end);
     }
     if (!stream) continue;
-    for (int r = cur_begin; r < cur_end; ++r) nodes_[Find(r)].last_y = y;
+    // A region with a run on row y has last_y == y: the run's own, kept by Union.
     if (prev_begin < cur_begin) FinishRowsAbove(y);
   }
   if (!stream || window_.height == 0) return;
@@ -509,7 +630,11 @@ Blob BlobLabeller::BlobAt(const cv::Mat& grey, uint8_t threshold, int seed_x, in
     Begin(grey, threshold, window);
     if (window_.width <= 64) {
       const Node region = FillBits(seed_x, seed_y);
-      if (!TouchesWindowEdge(region)) return BlobFromBits(region);
+      if (!TouchesWindowEdge(region)) {
+        last_blob_ = BlobFromBits(region);
+        last_from_bits_ = true;
+        return last_blob_;
+      }
     } else {
       LabelRows(/*stream=*/false);
       const int root = Find(RunAt(seed_x, seed_y));
@@ -524,6 +649,8 @@ Blob BlobLabeller::BlobAt(const cv::Mat& grey, uint8_t threshold, int seed_x, in
         for (int k = root; k < static_cast<int>(runs_.size()); ++k) {
           if (Find(k) == root) blob_runs_.push_back(runs_[k]);
         }
+        last_blob_ = blob;
+        last_from_bits_ = false;
         return blob;
       }
     }
@@ -532,6 +659,30 @@ Blob BlobLabeller::BlobAt(const cv::Mat& grey, uint8_t threshold, int seed_x, in
     window = cv::Rect(window_.x - grow, window_.y - grow, window_.width + 2 * grow,
                       window_.height + 2 * grow);
   }
+}
+
+int BlobLabeller::AddLastBlobTo(FrameBlobs* blobs) const {
+  if (!last_from_bits_) return blobs->Add(last_blob_, blob_runs_);
+  const int first = last_blob_.min_y - window_.y, shift = last_blob_.min_x - window_.x;
+  shifted_rows_.resize(last_blob_.BoxHeight());
+  for (int r = 0; r < last_blob_.BoxHeight(); ++r)
+    shifted_rows_[r] = blob_bits_[first + r] >> shift;
+  return blobs->AddRows(last_blob_, shifted_rows_.data());
+}
+
+std::vector<BlobRun> BlobLabeller::LastBlobRuns() const {
+  if (!last_from_bits_) return blob_runs_;
+  std::vector<BlobRun> runs;
+  for (int y = last_blob_.min_y; y <= last_blob_.max_y; ++y) {
+    const uint64_t bits = blob_bits_[y - window_.y];
+    for (int i = 0; i < 64; ++i) {
+      if (!((bits >> i) & 1)) continue;
+      const int start = i;
+      while (i + 1 < 64 && ((bits >> (i + 1)) & 1)) ++i;
+      runs.push_back({y, window_.x + start, window_.x + i});
+    }
+  }
+  return runs;
 }
 
 // Area, box and border flag; mass and centroid come from the Measure functions.
@@ -582,7 +733,8 @@ void BlobLabeller::MeasureSmall(int root, Blob* blob) {
   const int y0 = std::max(blob->min_y - 1, 0), y1 = std::min(blob->max_y + 1, grey_->rows - 1);
   BoxSums sums;
   SumBox(*grey_, x0, x1, y0, y1, threshold_, &sums);
-  for (int y = y0; y <= y1; ++y) {
+  // Only the blob above the threshold in its box (the usual case): nothing to take out.
+  for (int y = y0; y <= y1 && sums.above != blob->area_px; ++y) {
     const uint8_t* row = grey_->ptr<uint8_t>(y);
     const int r = y - window_.y;
     for (int k = row_begin_[r]; k < row_begin_[r + 1]; ++k) {  // other regions' pixels
@@ -602,54 +754,43 @@ void BlobLabeller::MeasureSmall(int root, Blob* blob) {
 // touch the region's bits on the neighbouring row, until nothing changes; a sweep stops at the
 // first row without any (the region's rows are contiguous). Returns the region's area and box.
 BlobLabeller::Node BlobLabeller::FillBits(int seed_x, int seed_y) {
-  const int h = window_.height, cols = grey_->cols;
-  fg_bits_.resize(h);
-  blob_bits_.assign(h, 0);
-  for (int r = 0; r < h; ++r) {
-    fg_bits_[r] =
-        AboveMask64(grey_->ptr<uint8_t>(window_.y + r), window_.x, window_.width, cols, threshold_);
+  const int h = window_.height;
+  if (static_cast<int>(fg_bits_.size()) < h) {
+    fg_bits_.resize(h);
+    blob_bits_.resize(h);
   }
+  std::fill(blob_bits_.begin(), blob_bits_.begin() + h, 0);
+  WindowMasks(*grey_, window_, threshold_, fg_bits_.data());
+  const uint64_t* fg = fg_bits_.data();
+  uint64_t* bits = blob_bits_.data();
   const int seed_r = seed_y - window_.y;
-  blob_bits_[seed_r] = RunsHolding(uint64_t{1} << (seed_x - window_.x), fg_bits_[seed_r]);
+  bits[seed_r] = RunsHolding(uint64_t{1} << (seed_x - window_.x), fg[seed_r]);
   int lo = seed_r, hi = seed_r;
   // Down, then up; again while the up sweep gave a row bits that reach into the row below it
   // (a region that turns back, like a U); the down sweep's gains are all seen by the up sweep.
-  for (bool again = true; again;) {
-    again = false;
-    bool back = false;  // a row's new bits reach runs of the row above that are not taken yet
+  // Branch-free rows (RunsHolding(0, fg) is 0): which rows gain is not predictable.
+  for (uint64_t again = 1; again != 0;) {
+    again = 0;
+    uint64_t back = 0;  // a row's bits reach runs of the row above that are not taken yet
     for (int r = lo + 1; r < h; ++r) {
-      const uint64_t touch = fg_bits_[r] & Dilate(blob_bits_[r - 1]) & ~blob_bits_[r];
-      if (touch != 0) {
-        blob_bits_[r] |= RunsHolding(touch, fg_bits_[r]);
-        back = back || (fg_bits_[r - 1] & Dilate(blob_bits_[r]) & ~blob_bits_[r - 1]) != 0;
-      }
-      if (blob_bits_[r] == 0) break;
-      hi = std::max(hi, r);
+      bits[r] |= RunsHolding(fg[r] & Dilate(bits[r - 1]) & ~bits[r], fg[r]);
+      back |= fg[r - 1] & Dilate(bits[r]) & ~bits[r - 1];
+      if (bits[r] == 0) break;
+      hi = r;
     }
     // Without `back`, rows lo..hi are complete with respect to both neighbours.
-    for (int r = back ? hi - 1 : lo - 1; r >= 0; --r) {
-      const uint64_t touch = fg_bits_[r] & Dilate(blob_bits_[r + 1]) & ~blob_bits_[r];
-      if (touch != 0) {
-        blob_bits_[r] |= RunsHolding(touch, fg_bits_[r]);
-        again = again || (fg_bits_[r + 1] & Dilate(blob_bits_[r]) & ~blob_bits_[r + 1]) != 0;
-      }
-      if (blob_bits_[r] == 0) break;
+    for (int r = back != 0 ? hi - 1 : lo - 1; r >= 0; --r) {
+      bits[r] |= RunsHolding(fg[r] & Dilate(bits[r + 1]) & ~bits[r], fg[r]);
+      again |= fg[r + 1] & Dilate(bits[r]) & ~bits[r + 1];
+      if (bits[r] == 0) break;
       lo = std::min(lo, r);
     }
   }
   Node region;
   uint64_t columns = 0;
-  blob_runs_.clear();
   for (int r = lo; r <= hi; ++r) {
-    columns |= blob_bits_[r];
-    for (uint64_t bits = blob_bits_[r]; bits != 0;) {
-      // The lowest run: adding its lowest bit carries just past its end.
-      const uint64_t past = bits + (bits & (~bits + 1));
-      const int s = __builtin_ctzll(bits), end = past == 0 ? 64 : __builtin_ctzll(past);
-      blob_runs_.push_back({window_.y + r, window_.x + s, window_.x + end - 1});
-      region.area += end - s;
-      bits &= past;  // past == 0: the run reached bit 63, nothing is left
-    }
+    columns |= bits[r];
+    region.area += BitCount(bits[r]);
   }
   region.min_x = window_.x + __builtin_ctzll(columns);
   region.max_x = window_.x + 63 - __builtin_clzll(columns);
@@ -670,10 +811,11 @@ Blob BlobLabeller::BlobFromBits(const Node& region) {
   BoxSums sums;
   sums.level = small ? 0 : threshold_;
   SumBox(*grey_, x0, x1, y0, y1, threshold_, &sums);
-  for (int y = y0; y <= y1; ++y) {  // other regions' pixels
+  for (int y = y0; y <= y1 && sums.above != blob.area_px; ++y) {  // other regions' pixels
     const uint8_t* row = grey_->ptr<uint8_t>(y);
     const int r = y - window_.y;
     uint64_t others = fg_bits_[r] & ~blob_bits_[r];
+    if (others == 0) continue;
     others &= ~uint64_t{0} << (x0 - window_.x);
     if (x1 - window_.x < 63) others &= (uint64_t{2} << (x1 - window_.x)) - 1;
     for (; others != 0; others &= others - 1) {
@@ -730,7 +872,9 @@ std::optional<Eigen::Vector2i> RingSearch(const cv::Mat& grey, uint8_t threshold
   return best;
 }
 
-int FindFirstAbove(const uint8_t* row, int n, uint8_t threshold) {
+namespace {
+
+int FindFirstAboveSse2(const uint8_t* row, int n, uint8_t threshold) {
   int i = 0;
 #ifdef __SSE2__
   if (n >= 16) {
@@ -759,6 +903,136 @@ int FindFirstAbove(const uint8_t* row, int n, uint8_t threshold) {
     if (row[i] > threshold) return i;
   }
   return -1;
+}
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#define MOCAP_HAVE_AVX2_SCAN 1
+// The same with 32-byte AVX2 compares (half the instructions), for processors that have them.
+// Bit k set when byte k of v is above the level.
+__attribute__((target("avx2"), always_inline)) inline uint64_t Above32(__m256i v, __m256i level) {
+  return static_cast<uint32_t>(
+      ~_mm256_movemask_epi8(_mm256_cmpeq_epi8(_mm256_max_epu8(v, level), level)));
+}
+
+__attribute__((target("avx2"))) int FindFirstAboveAvx2(const uint8_t* row, int n,
+                                                       uint8_t threshold) {
+  if (n < 32) return FindFirstAboveSse2(row, n, threshold);
+  const __m256i level = _mm256_set1_epi8(static_cast<char>(threshold));
+  const auto* p = reinterpret_cast<const __m256i*>(row);
+  int i = 0;
+  for (; i + 128 <= n; i += 128, p += 4) {
+    const __m256i a = _mm256_loadu_si256(p), b = _mm256_loadu_si256(p + 1);
+    const __m256i c = _mm256_loadu_si256(p + 2), d = _mm256_loadu_si256(p + 3);
+    const __m256i m = _mm256_max_epu8(_mm256_max_epu8(a, b), _mm256_max_epu8(c, d));
+    if (_mm256_movemask_epi8(_mm256_cmpeq_epi8(_mm256_max_epu8(m, level), level)) != -1) {
+      // In these 128 bytes: the first one from the four 32-byte masks, without a loop.
+      const uint64_t lo = Above32(a, level) | Above32(b, level) << 32;
+      const uint64_t hi = Above32(c, level) | Above32(d, level) << 32;
+      return i + (lo != 0 ? __builtin_ctzll(lo) : 64 + __builtin_ctzll(hi));
+    }
+  }
+  // Bit k of `above`: byte k of the 32 at offset i is above the threshold.
+  for (; i + 32 <= n; i += 32) {
+    const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + i));
+    const uint32_t above = ~static_cast<uint32_t>(
+        _mm256_movemask_epi8(_mm256_cmpeq_epi8(_mm256_max_epu8(v, level), level)));
+    if (above != 0) return i + __builtin_ctz(above);
+  }
+  if (i == n) return -1;
+  // The last 32 bytes, without the ones already tested.
+  const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + n - 32));
+  const uint32_t above = ~static_cast<uint32_t>(_mm256_movemask_epi8(
+                             _mm256_cmpeq_epi8(_mm256_max_epu8(v, level), level))) >>
+                         (i - (n - 32));
+  return above != 0 ? i + __builtin_ctz(above) : -1;
+}
+#endif
+
+uint64_t NonEmptyBlocksSse2(const uint8_t* row, int n, uint8_t threshold) {
+  uint64_t blocks = 0;
+  int i = 0, k = 0;
+#ifdef __SSE2__
+  const __m128i level = _mm_set1_epi8(static_cast<char>(threshold));
+  auto max128 = [](const uint8_t* p) {
+    const __m128i a = _mm_max_epu8(_mm_max_epu8(Load16(p), Load16(p + 16)),
+                                   _mm_max_epu8(Load16(p + 32), Load16(p + 48)));
+    const __m128i b = _mm_max_epu8(_mm_max_epu8(Load16(p + 64), Load16(p + 80)),
+                                   _mm_max_epu8(Load16(p + 96), Load16(p + 112)));
+    return _mm_max_epu8(a, b);
+  };
+  for (; i + 128 <= n; i += 128, ++k) {
+    blocks |= static_cast<uint64_t>(AboveMask(max128(row + i), level) != 0) << k;
+  }
+  if (i < n && n >= 128) {  // the last 128 bytes, overlapping the block before
+    blocks |= static_cast<uint64_t>(AboveMask(max128(row + n - 128), level) != 0) << k;
+    return blocks;
+  }
+#endif
+  if (i < n) {
+    const int rest = n - i;
+    const uint64_t any = AboveMask64(row, i, std::min(64, rest), n, threshold) |
+                         (rest > 64 ? AboveMask64(row, i + 64, rest - 64, n, threshold) : 0);
+    blocks |= static_cast<uint64_t>(any != 0) << k;
+  }
+  return blocks;
+}
+
+#ifdef MOCAP_HAVE_AVX2_SCAN
+__attribute__((target("avx2"))) uint64_t NonEmptyBlocksAvx2(const uint8_t* row, int n,
+                                                            uint8_t threshold) {
+  if (n < 128) return NonEmptyBlocksSse2(row, n, threshold);
+  const __m256i level = _mm256_set1_epi8(static_cast<char>(threshold));
+  uint64_t blocks = 0;
+  int i = 0, k = 0;
+  for (; i + 128 <= n; i += 128, ++k) {
+    const auto* p = reinterpret_cast<const __m256i*>(row + i);
+    const __m256i m =
+        _mm256_max_epu8(_mm256_max_epu8(_mm256_loadu_si256(p), _mm256_loadu_si256(p + 1)),
+                        _mm256_max_epu8(_mm256_loadu_si256(p + 2), _mm256_loadu_si256(p + 3)));
+    blocks |= static_cast<uint64_t>(Above32(m, level) != 0) << k;
+  }
+  if (i < n) {  // the last 128 bytes, overlapping the block before
+    const auto* p = reinterpret_cast<const __m256i*>(row + n - 128);
+    const __m256i m =
+        _mm256_max_epu8(_mm256_max_epu8(_mm256_loadu_si256(p), _mm256_loadu_si256(p + 1)),
+                        _mm256_max_epu8(_mm256_loadu_si256(p + 2), _mm256_loadu_si256(p + 3)));
+    blocks |= static_cast<uint64_t>(Above32(m, level) != 0) << k;
+  }
+  return blocks;
+}
+#endif
+
+using NonEmptyBlocksFn = uint64_t (*)(const uint8_t*, int, uint8_t);
+
+NonEmptyBlocksFn ChooseNonEmptyBlocks() {
+#ifdef MOCAP_HAVE_AVX2_SCAN
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2")) return NonEmptyBlocksAvx2;
+#endif
+  return NonEmptyBlocksSse2;
+}
+
+const NonEmptyBlocksFn kNonEmptyBlocks = ChooseNonEmptyBlocks();
+
+uint64_t NonEmptyBlocks(const uint8_t* row, int n, uint8_t threshold) {
+  return kNonEmptyBlocks(row, n, threshold);
+}
+
+using FindFirstAboveFn = int (*)(const uint8_t*, int, uint8_t);
+
+FindFirstAboveFn ChooseFindFirstAbove() {
+#ifdef MOCAP_HAVE_AVX2_SCAN
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2")) return FindFirstAboveAvx2;
+#endif
+  return FindFirstAboveSse2;
+}
+
+}  // namespace
+
+int FindFirstAbove(const uint8_t* row, int n, uint8_t threshold) {
+  static const FindFirstAboveFn find = ChooseFindFirstAbove();
+  return find(row, n, threshold);
 }
 
 }  // namespace mocap

@@ -1,7 +1,7 @@
-// Blob primitives of the tracker and the detector: a run-based labeller of 8-connected
-// foreground regions (a window around one seed, grown until the blob fits, or the whole frame in
-// one streaming pass), the index of a frame's blobs found so far, a concentric ring search, and a
-// vectorized "first byte above the threshold" row scan.
+// Blob primitives of the tracker and the detector: a labeller of 8-connected foreground regions
+// (the blob holding a seed, on a window around it grown until the blob fits; or every blob of a
+// frame, from one vectorized scan), the index of a frame's blobs found so far, a concentric ring
+// search, and a vectorized "first byte above the threshold" row scan.
 //
 // Units and frames: pixels as in common/camera/camera.h (origin at the centre of the top-left
 // pixel, x right, y down). Images are 8-bit grey (CV_8UC1); a pixel is foreground when its grey
@@ -9,8 +9,8 @@
 // weighted by grey minus the local background (the darkest pixel of its 1-pixel ring) over the
 // blob and the ring's pixels below the threshold, so that the dim anti-aliased edge counts; a
 // bigger blob's by (grey - threshold) of its pixels. All on the grey image (no binary image, no
-// per-pixel label map: labels live on runs, so the work and the memory touched follow the blobs'
-// rows, not the frame's area). Connectivity: 8-connected.
+// per-pixel label map: labels live on bit masks or runs of the blob's window, so the work and the
+// memory touched follow the blobs, not the frame's area). Connectivity: 8-connected.
 //
 // Threading: BlobLabeller and FrameBlobs are bound to one thread; the free functions are
 // reentrant. Failure: nothing here fails on image content; contracts (image type, a foreground
@@ -47,43 +47,58 @@ struct BlobRun {
   int y = 0, x0 = 0, x1 = 0;
 };
 
-// The blobs found so far in one frame, by index (in the order added), with their runs, so that a
-// pixel can be traced to the blob that holds it. Find() checks bounding boxes, then the runs of
-// the row: O(blobs) per call, for the tens to hundreds of markers of a frame.
+// The blobs found so far in one frame, by index (in the order added), with their pixels (a bit
+// mask per row for blobs up to 64 px wide, else runs), so that a pixel can be traced to the blob
+// that holds it. Find() checks bounding boxes, then the row: O(blobs) per call, for the tens to
+// hundreds of markers of a frame.
 class FrameBlobs {
  public:
   void Clear();
-  // `runs`: the blob's runs in raster order (BlobLabeller::blob_runs()). Returns its index.
+  // `runs`: the blob's runs in raster order. Returns its index.
   int Add(const Blob& blob, const std::vector<BlobRun>& runs);
+  // `rows`: BoxHeight() masks, row min_y first, bit i = column min_x + i (BoxWidth() <= 64).
+  int AddRows(const Blob& blob, const uint64_t* rows);
   // Index of the blob holding pixel (x, y), or -1.
   int Find(int x, int y) const;
+  bool Holds(int b, int x, int y) const;  // blob b holds pixel (x, y)
   int size() const { return static_cast<int>(blobs_.size()); }
   const Blob& operator[](int i) const { return blobs_[i]; }
 
  private:
+  struct Shape {
+    int first_row = -1;            // into rows_, or -1: runs
+    int first_run = 0, end_run = 0;  // into runs_
+  };
   std::vector<Blob> blobs_;
-  std::vector<int> first_run_{0};  // blob i's runs are runs_[first_run_[i], first_run_[i + 1])
+  std::vector<Shape> shapes_;
+  std::vector<uint64_t> rows_;
   std::vector<BlobRun> runs_;
 };
 
-// Labels 8-connected foreground regions run by run (vectorized row scans, union-find on runs)
-// and computes each region's statistics and centroid. Keeps its buffers between calls: no
-// allocation per frame once warmed up.
+// Labels 8-connected foreground regions and computes their statistics and centroids. A window up
+// to 64 px wide is one foreground bit mask per row (16-byte compares), filled from the seed with
+// bit operations; a wider one, and the whole frame, run by run (union-find on runs). Keeps its
+// buffers between calls: no allocation per frame once warmed up.
 class BlobLabeller {
  public:
   // The whole blob holding (seed_x, seed_y), which must be foreground. Labels `first_window`
   // (clipped to the image; an empty one means 8 px around the seed; it is extended to hold the
   // seed) and, while the blob reaches the window's edge inside the image, a larger one: only
-  // about the blob's own rows are read when the window fits it. blob_runs() holds its runs after.
+  // about the blob's own rows are read when the window fits it.
   Blob BlobAt(const cv::Mat& grey, uint8_t threshold, int seed_x, int seed_y,
               cv::Rect first_window = {});
-  const std::vector<BlobRun>& blob_runs() const { return blob_runs_; }
+  // The last BlobAt's blob with its pixels into `blobs`; returns its index there.
+  int AddLastBlobTo(FrameBlobs* blobs) const;
+  // The last BlobAt's runs, in raster order.
+  std::vector<BlobRun> LastBlobRuns() const;
 
-  // Every blob of the frame, in raster order of its first pixel, in one pass: a blob is finished
-  // (and its centroid computed while its rows are still in cache) on the first row without any of
-  // its pixels. Blobs holding a pixel of `known` (may be null) are skipped; so are those for which
-  // `accept` (given the blob's area, box and border flag, before its mass and centroid are
-  // measured) returns false. Appends to `blobs`.
+  // Every blob of the frame, in raster order of its first pixel, in one streaming pass: rows are
+  // scanned for foreground (FindFirstAbove, then 64-byte bit masks), runs are joined to the
+  // previous row's by union-find, and a blob is finished (measured while its rows are still in
+  // cache) on the first row without any of its pixels. Blobs holding a pixel of `known` (may be
+  // null) are skipped; so are those for which `accept` (may be empty; given the blob's area, box
+  // and border flag, before its mass and centroid are measured) returns false. Appends to
+  // `blobs`.
   using Accept = std::function<bool(const Blob&)>;
   void LabelFrame(const cv::Mat& grey, uint8_t threshold, const FrameBlobs* known,
                   const Accept& accept, std::vector<Blob>* blobs);
@@ -98,11 +113,11 @@ class BlobLabeller {
   };
   void Begin(const cv::Mat& grey, uint8_t threshold, cv::Rect window);
   void LabelRows(bool stream);
-  void ScanRow(int y, bool skip_empty);
-  void AddRun(int y, int x0, int x1);
-  void ConnectRows(int prev_begin, int prev_end, int cur_begin, int cur_end);
   void FinishRowsAbove(int y);
   void Finish(int root);
+  void ScanRow(int y);
+  void AddRun(int y, int x0, int x1);
+  void ConnectRows(int prev_begin, int prev_end, int cur_begin, int cur_end);
   int Find(int run);
   void Union(int a, int b);
   int RunAt(int x, int y) const;
@@ -120,8 +135,12 @@ class BlobLabeller {
   std::vector<BlobRun> runs_;
   std::vector<Node> nodes_;
   std::vector<int> row_begin_;  // runs of window row r: runs_[row_begin_[r], row_begin_[r + 1])
+  // BlobAt's last blob: its runs (wide windows), or its rows of blob_bits_ (bit windows).
+  Blob last_blob_;
+  bool last_from_bits_ = false;
   std::vector<BlobRun> blob_runs_;
   std::vector<uint64_t> fg_bits_, blob_bits_;  // per window row, bit i = column window_.x + i
+  mutable std::vector<uint64_t> shifted_rows_;
   // LabelFrame's state.
   const FrameBlobs* known_ = nullptr;
   const Accept* accept_ = nullptr;
@@ -137,7 +156,8 @@ std::optional<Eigen::Vector2i> RingSearch(const cv::Mat& grey, uint8_t threshold
                                           const FrameBlobs* blobs = nullptr,
                                           const std::vector<char>* skip_claimed = nullptr);
 
-// Offset of the first byte of row[0, n) greater than `threshold`, or -1. SSE2, 128 bytes a step.
+// Offset of the first byte of row[0, n) greater than `threshold`, or -1. 128 bytes a step: AVX2
+// where the processor has it (chosen once, at the first call), else SSE2.
 int FindFirstAbove(const uint8_t* row, int n, uint8_t threshold);
 
 }  // namespace mocap

@@ -55,8 +55,10 @@ void MarkerTracker::BeginFrame(const cv::Mat& grey) {
   claim_next_.assign(n, -1);
   done_.assign(n, 0);
   predicted_.resize(n);
+  expected_box_.resize(n);
   for (size_t i = 0; i < n; ++i) {
     predicted_[i] = Predict(static_cast<int>(i));
+    expected_box_[i] = ExpectedBox(grey, static_cast<int>(i));
     markers_[i].reacquired = false;
   }
 }
@@ -89,11 +91,11 @@ cv::Rect MarkerTracker::ExpectedBox(const cv::Mat& grey, int i) const {
   return cv::Rect(cx - r, cy - r, 2 * r + 1, 2 * r + 1) & cv::Rect(0, 0, grey.cols, grey.rows);
 }
 
-// Asks the memory system for the image rows of marker i's expected blob, for all markers before
-// any is searched: a camera frame is not in cache, and the misses then overlap instead of
-// stalling each blob's labelling in turn.
+// Asks the memory system for the image rows of marker i's expected blob, a few markers before it
+// is searched: a camera frame is not in cache, and the misses then overlap instead of stalling
+// each blob's labelling in turn.
 void MarkerTracker::PrefetchAround(const cv::Mat& grey, int i) {
-  const cv::Rect box = ExpectedBox(grey, i);
+  const cv::Rect& box = expected_box_[i];
   for (int y = box.y; y < box.y + box.height; ++y) {
     const uint8_t* row = grey.ptr<uint8_t>(y);
     __builtin_prefetch(row + box.x);
@@ -129,8 +131,8 @@ int MarkerTracker::ClaimNearestBlob(const cv::Mat& grey, int i, bool skip_claime
   if (!hit) return -1;
   int b = blobs_.Find(hit->x(), hit->y());
   if (b < 0) {
-    const Blob blob = labeller_.BlobAt(grey, threshold_, hit->x(), hit->y(), ExpectedBox(grey, i));
-    b = blobs_.Add(blob, labeller_.blob_runs());
+    labeller_.BlobAt(grey, threshold_, hit->x(), hit->y(), expected_box_[i]);
+    b = labeller_.AddLastBlobTo(&blobs_);
     claim_head_.push_back(-1);
     claim_count_.push_back(0);
     claimed_.push_back(0);
@@ -280,10 +282,16 @@ const std::vector<TrackedMarker>& MarkerTracker::TrackWithin(const cv::Mat& grey
   BeginFrame(grey);
   const int n = static_cast<int>(markers_.size());
   bool any_lost = false;
-  for (int i = 0; i < n; ++i) {
+  // Prefetch a few markers ahead of the search: the misses overlap, and the lines are still in
+  // cache when their marker's turn comes (all markers at once overran the miss buffers).
+  constexpr int kPrefetchAhead = 8;
+  for (int i = 0; i < std::min(n, kPrefetchAhead); ++i) {
     if (Searchable(i)) PrefetchAround(grey, i);
   }
   for (int i = 0; i < n; ++i) {
+    if (i + kPrefetchAhead < n && Searchable(i + kPrefetchAhead)) {
+      PrefetchAround(grey, i + kPrefetchAhead);
+    }
     if (Searchable(i)) ClaimNearestBlob(grey, i, /*skip_claimed=*/false);
   }
   std::vector<int> losers;

@@ -132,6 +132,7 @@ class MarkerTracker {
   std::vector<char> claimed_;               // per blob: owned by a marker (or merged, or rejected)
   std::vector<int> claim_next_;             // per marker: next marker claiming the same blob
   std::vector<Eigen::Vector2d> predicted_;  // per marker, this frame
+  std::vector<cv::Rect> expected_box_;      // per marker, this frame (ExpectedBox)
   std::vector<char> done_;                  // per marker: resolved this frame
   std::vector<Blob> detected_;              // this frame's detector output
   std::vector<Blob> unclaimed_;

@@ -43,7 +43,7 @@ TEST(BlobLabeller, CountsEightConnectedPixelsAndWeightedCentroid) {
   EXPECT_NEAR(blob.centroid_px.y(), (5 * 110 + 6 * 40) / 150.0, 1e-12);
   EXPECT_FALSE(blob.touches_border);
   FrameBlobs blobs;
-  EXPECT_EQ(blobs.Add(blob, labeller.blob_runs()), 0);
+  EXPECT_EQ(labeller.AddLastBlobTo(&blobs), 0);
   EXPECT_EQ(blobs.Find(5, 5), 0);
   EXPECT_EQ(blobs.Find(6, 6), 0);
   EXPECT_EQ(blobs.Find(4, 7), -1);
@@ -65,7 +65,7 @@ TEST(BlobLabeller, FillsConcaveShapesBeyondItsFirstWindow) {
   EXPECT_EQ(u.area_px, 3 * 60 - 2 * 9);  // three 20x3 bars overlapping in two 3x3 corners
   EXPECT_EQ(u.min_x, 2);
   EXPECT_EQ(u.max_y, 21);
-  EXPECT_EQ(static_cast<int>(labeller.blob_runs().size()), 3 + 17 * 2);
+  EXPECT_EQ(static_cast<int>(labeller.LastBlobRuns().size()), 3 + 17 * 2);
   const Blob bar = labeller.BlobAt(grey, 100, 11, 28);
   EXPECT_EQ(bar.area_px, 30);
   EXPECT_TRUE(bar.touches_border);
@@ -130,8 +130,8 @@ TEST(BlobLabeller, MatchesOpenCVConnectedComponentsOnRandomImages) {
       for (int x = 0; x < grey.cols; ++x) {
         if (grey.at<uint8_t>(y, x) <= threshold || found.Find(x, y) >= 0) continue;
         const Blob blob = labeller.BlobAt(grey, threshold, x, y, cv::Rect(x - 1, y - 1, 3, 3));
-        found.Add(blob, labeller.blob_runs());
-        runs.push_back(labeller.blob_runs());
+        labeller.AddLastBlobTo(&found);
+        runs.push_back(labeller.LastBlobRuns());
         const int label = labels.at<int>(y, x);
         ASSERT_EQ(blob.area_px, areas[label]) << "trial " << trial;
         expected[label] = ExpectedCentroid(grey, labels, label, threshold);
@@ -206,8 +206,8 @@ TEST(RingSearch, SkipsClaimedBlobs) {
   grey.at<uint8_t>(10, 15) = 255;
   BlobLabeller labeller;
   FrameBlobs blobs;
-  const Blob blob = labeller.BlobAt(grey, 16, 22, 10);
-  blobs.Add(blob, labeller.blob_runs());
+  labeller.BlobAt(grey, 16, 22, 10);
+  labeller.AddLastBlobTo(&blobs);
   const std::vector<char> claimed = {1};
   const auto hit = RingSearch(grey, 16, Eigen::Vector2d(20, 10), 8, &blobs, &claimed);
   ASSERT_TRUE(hit);

@@ -83,7 +83,9 @@ constexpr int kMaxRefinedArea = 400;
 
 // Bit k set when a byte of row[128 k, min(n, 128 k + 128)) is above the threshold (n <= 8192);
 // a bit may also be set for a block without one (the last, partial block). Defined below.
-uint64_t NonEmptyBlocks(const uint8_t* row, int n, uint8_t threshold);  // blobs up to this area get the background-weighted centroid
+uint64_t NonEmptyBlocks(
+    const uint8_t* row, int n,
+    uint8_t threshold);  // blobs up to this area get the background-weighted centroid
 
 // Row primitives. `row` holds `cols` bytes; nothing at or past row[cols] is read.
 
@@ -228,8 +230,8 @@ inline void SumBoxRow(const uint8_t* row, int x0, int n, int cols, int y, uint8_
     sad = _mm_add_epi64(sad, _mm_sad_epu8(w, zero));
     own = _mm_add_epi64(own, _mm_sad_epu8(_mm_subs_epu8(v, level), zero));
     above = _mm_add_epi64(
-        above, _mm_sad_epu8(_mm_andnot_si128(_mm_cmpeq_epi8(_mm_max_epu8(v, level), level), one),
-                            zero));
+        above,
+        _mm_sad_epu8(_mm_andnot_si128(_mm_cmpeq_epi8(_mm_max_epu8(v, level), level), one), zero));
     moment = _mm_add_epi32(moment, _mm_madd_epi16(_mm_unpacklo_epi8(w, zero), j_lo));
     moment = _mm_add_epi32(moment, _mm_madd_epi16(_mm_unpackhi_epi8(w, zero), j_hi));
     j_lo = _mm_add_epi16(j_lo, step);
@@ -264,8 +266,8 @@ inline void SumBoxRow(const uint8_t* row, int x0, int n, int cols, int y, uint8_
 
 #ifdef __SSE2__
 // SumBox for a box of at most 64 px whose last 16-byte block can be loaded whole: vector sums over
-// all its rows, reduced once.
-template <int kBlocks>
+// all its rows, reduced once. kRaw: level 0 (w = grey); kCountAbove: count sums->above.
+template <int kBlocks, bool kRaw, bool kCountAbove>
 void SumBoxBlocks(const cv::Mat& grey, int x0, int n, int y0, int y1, uint8_t threshold,
                   BoxSums* sums) {
   const __m128i level = _mm_set1_epi8(static_cast<char>(threshold));
@@ -293,12 +295,14 @@ void SumBoxBlocks(const cv::Mat& grey, int x0, int n, int y0, int y1, uint8_t th
       } else {
         darkest = _mm_min_epu8(darkest, v);
       }
-      const __m128i w = _mm_subs_epu8(v, base);
+      const __m128i w = kRaw ? v : _mm_subs_epu8(v, base);
+      const __m128i over = _mm_subs_epu8(v, level);
       row_g = _mm_add_epi64(row_g, _mm_sad_epu8(w, zero));
-      own = _mm_add_epi64(own, _mm_sad_epu8(_mm_subs_epu8(v, level), zero));
-      above = _mm_add_epi64(
-          above,
-          _mm_sad_epu8(_mm_andnot_si128(_mm_cmpeq_epi8(_mm_max_epu8(v, level), level), one), zero));
+      own = _mm_add_epi64(own, _mm_sad_epu8(over, zero));
+      if (kCountAbove) {
+        above = _mm_add_epi64(
+            above, _mm_sad_epu8(_mm_andnot_si128(_mm_cmpeq_epi8(over, zero), one), zero));
+      }
       moment = _mm_add_epi32(moment, _mm_madd_epi16(_mm_unpacklo_epi8(w, zero), j_lo[b]));
       moment = _mm_add_epi32(moment, _mm_madd_epi16(_mm_unpackhi_epi8(w, zero), j_hi[b]));
     }
@@ -322,22 +326,37 @@ void SumBoxBlocks(const cv::Mat& grey, int x0, int n, int y0, int y1, uint8_t th
 }
 #endif
 
-// The box [x0, x1] x [y0, y1] into `sums`.
-void SumBox(const cv::Mat& grey, int x0, int x1, int y0, int y1, uint8_t threshold, BoxSums* sums) {
+#ifdef __SSE2__
+template <bool kRaw, bool kCountAbove>
+void SumBoxBlocksOf(int blocks, const cv::Mat& grey, int x0, int n, int y0, int y1,
+                    uint8_t threshold, BoxSums* sums) {
+  switch (blocks) {
+    case 1:
+      return SumBoxBlocks<1, kRaw, kCountAbove>(grey, x0, n, y0, y1, threshold, sums);
+    case 2:
+      return SumBoxBlocks<2, kRaw, kCountAbove>(grey, x0, n, y0, y1, threshold, sums);
+    case 3:
+      return SumBoxBlocks<3, kRaw, kCountAbove>(grey, x0, n, y0, y1, threshold, sums);
+    default:
+      return SumBoxBlocks<4, kRaw, kCountAbove>(grey, x0, n, y0, y1, threshold, sums);
+  }
+}
+#endif
+
+// The box [x0, x1] x [y0, y1] into `sums`; sums->above only when `count_above` (else left 0).
+void SumBox(const cv::Mat& grey, int x0, int x1, int y0, int y1, uint8_t threshold,
+            bool count_above, BoxSums* sums) {
   const int n = x1 - x0 + 1, cols = grey.cols;
 #ifdef __SSE2__
   const int blocks = (n + 15) >> 4;
   if (n <= 64 && x0 + 16 * blocks <= cols) {
-    switch (blocks) {
-      case 1:
-        return SumBoxBlocks<1>(grey, x0, n, y0, y1, threshold, sums);
-      case 2:
-        return SumBoxBlocks<2>(grey, x0, n, y0, y1, threshold, sums);
-      case 3:
-        return SumBoxBlocks<3>(grey, x0, n, y0, y1, threshold, sums);
-      default:
-        return SumBoxBlocks<4>(grey, x0, n, y0, y1, threshold, sums);
-    }
+    const bool raw = sums->level == 0;
+    if (raw && count_above)
+      return SumBoxBlocksOf<true, true>(blocks, grey, x0, n, y0, y1, threshold, sums);
+    if (raw) return SumBoxBlocksOf<true, false>(blocks, grey, x0, n, y0, y1, threshold, sums);
+    if (count_above)
+      return SumBoxBlocksOf<false, true>(blocks, grey, x0, n, y0, y1, threshold, sums);
+    return SumBoxBlocksOf<false, false>(blocks, grey, x0, n, y0, y1, threshold, sums);
   }
 #endif
   for (int y = y0; y <= y1; ++y) SumBoxRow(grey.ptr<uint8_t>(y), x0, n, cols, y, threshold, sums);
@@ -444,8 +463,8 @@ void BlobLabeller::Begin(const cv::Mat& grey, uint8_t threshold, cv::Rect window
 void BlobLabeller::ScanRow(int y) {
   const uint8_t* row = grey_->ptr<uint8_t>(y) + window_.x;
   const int len = window_.width, x0 = window_.x;
-  int open = -1;           // start of a run reaching the end of the last word looked at
-  int looked_end = -1;     // one past that word
+  int open = -1;        // start of a run reaching the end of the last word looked at
+  int looked_end = -1;  // one past that word
   auto take_word = [&](uint64_t w, int base) {
     if (open >= 0 && base != looked_end) {  // the words between were empty
       AddRun(y, x0 + open, x0 + looked_end - 1);
@@ -468,7 +487,7 @@ void BlobLabeller::ScanRow(int y) {
     while (w != 0) {
       const int s = __builtin_ctzll(w);
       const uint64_t past = w + (w & (~w + 1));  // carries just past the lowest run
-      if (past == 0) {  // it reaches bit 63: may go on in the next word
+      if (past == 0) {                           // it reaches bit 63: may go on in the next word
         open = base + s;
         break;
       }
@@ -732,7 +751,7 @@ void BlobLabeller::MeasureSmall(int root, Blob* blob) {
   const int x0 = std::max(blob->min_x - 1, 0), x1 = std::min(blob->max_x + 1, cols - 1);
   const int y0 = std::max(blob->min_y - 1, 0), y1 = std::min(blob->max_y + 1, grey_->rows - 1);
   BoxSums sums;
-  SumBox(*grey_, x0, x1, y0, y1, threshold_, &sums);
+  SumBox(*grey_, x0, x1, y0, y1, threshold_, /*count_above=*/true, &sums);
   // Only the blob above the threshold in its box (the usual case): nothing to take out.
   for (int y = y0; y <= y1 && sums.above != blob->area_px; ++y) {
     const uint8_t* row = grey_->ptr<uint8_t>(y);
@@ -810,8 +829,8 @@ Blob BlobLabeller::BlobFromBits(const Node& region) {
   const int y1 = std::min(blob.max_y + ring, grey_->rows - 1);
   BoxSums sums;
   sums.level = small ? 0 : threshold_;
-  SumBox(*grey_, x0, x1, y0, y1, threshold_, &sums);
-  for (int y = y0; y <= y1 && sums.above != blob.area_px; ++y) {  // other regions' pixels
+  SumBox(*grey_, x0, x1, y0, y1, threshold_, /*count_above=*/false, &sums);
+  for (int y = y0; y <= y1; ++y) {  // other regions' pixels
     const uint8_t* row = grey_->ptr<uint8_t>(y);
     const int r = y - window_.y;
     uint64_t others = fg_bits_[r] & ~blob_bits_[r];
@@ -837,8 +856,12 @@ std::optional<Eigen::Vector2i> RingSearch(const cv::Mat& grey, uint8_t threshold
       centre_px.x() > width + max_radius || centre_px.y() > height + max_radius) {
     return std::nullopt;
   }
-  const int cx = static_cast<int>(std::lround(centre_px.x()));
-  const int cy = static_cast<int>(std::lround(centre_px.y()));
+  // Rounded half away from zero, as std::lround (a library call), for |value| < 2^31.
+  auto round = [](double v) {
+    return v >= 0 ? static_cast<int>(v + 0.5) : -static_cast<int>(0.5 - v);
+  };
+  const int cx = round(centre_px.x());
+  const int cy = round(centre_px.y());
   std::optional<Eigen::Vector2i> best;
   double best_d2 = 0;
   auto consider = [&](int x, int y) {

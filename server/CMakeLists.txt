@@ -4,8 +4,10 @@ add_subdirectory(render)
 add_library(mocap_server
   server_command.cc
   frame_synchronizer.cc
-  group_triangulation.cc
-  marker_labeller.cc
+  reconstruction/group_reconstructor.cc
+  reconstruction/group_triangulation.cc
+  reconstruction/marker_labeller.cc
+  reconstruction/merged_blobs.cc
   mocap_server.cc
   pipeline.cc
   server_stats.cc

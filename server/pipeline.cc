@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 
-#include "server/group_triangulation.h"
 
 namespace mocap {
 
@@ -119,7 +118,7 @@ void Pipeline::Handle(Event& event) {
     stats_.OnCameraLeft(left->slot);
   } else if (auto* set = std::get_if<MarkerSetDefined>(&event)) {
     marker_set_ = std::move(set->marker_set);
-    labeller_.SetBones(marker_set_->bones);
+    reconstructor_.SetBones(marker_set_->bones);
     if (options_.recorder) options_.recorder->OnMarkerSet(*marker_set_);
   } else if (auto* frame = std::get_if<FrameArrived>(&event)) {
     View view;
@@ -135,11 +134,7 @@ void Pipeline::Handle(Event& event) {
 
 void Pipeline::Process(const Group& group) {
   const int marker_count = marker_set_ ? marker_set_->size() : max_label_seen_ + 1;
-  Group labelled = group;
-  labeller_.Relabel(&labelled, camera_ptrs_, marker_count);
-  Frame3D frame = TriangulateGroup(labelled, camera_ptrs_, marker_count);
-  labeller_.Validate(&frame);
-  labeller_.Update(frame);
+  Frame3D frame = reconstructor_.Reconstruct(group, camera_ptrs_, marker_count);
   if (live_filter_) live_filter_->Apply(&frame, MeanCaptureTimeNs(group));  // labeller saw raw
   frame.available_t_ns = SteadyNowNs();
   auto shared = std::make_shared<const Frame3D>(std::move(frame));

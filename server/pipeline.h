@@ -31,7 +31,7 @@
 #include "server/export/filters.h"
 #include "server/frame3d.h"
 #include "server/frame_synchronizer.h"
-#include "server/marker_labeller.h"
+#include "server/reconstruction/group_reconstructor.h"
 #include "server/server_stats.h"
 #include "server/take_recorder.h"
 
@@ -102,7 +102,7 @@ class Pipeline {
   std::vector<std::unique_ptr<Camera>> cameras_;  // by slot
   std::vector<const Camera*> camera_ptrs_;
   std::optional<MarkerSet> marker_set_;
-  MarkerLabeller labeller_;  // 3D tracks -> 2D labels (pipeline thread)
+  GroupReconstructor reconstructor_;  // 2D views -> 3D markers (pipeline thread)
   std::optional<LiveMarkerFilter> live_filter_;  // --filter: on the published frames only
   int max_label_seen_ = -1;
   std::function<void(const Frame3D&)> callback_;

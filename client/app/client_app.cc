@@ -146,7 +146,8 @@ void Streaming::Send(const Frame& frame) {
   const MarkerTracker& tracker = context_->tracker;
   const bool unlabeled = context_->options.send_unlabeled || context_->options.auto_init;
   link_->SendFrame(MakeFrame2D(context_->options.camera_id, frame, tracker.markers(), server_index_,
-                               unlabeled ? &tracker.unclaimed_blobs() : nullptr));
+                               unlabeled ? &tracker.unclaimed_blobs() : nullptr,
+                               unlabeled ? &tracker.merged_blobs() : nullptr));
   ++frames_queued_;
 }
 

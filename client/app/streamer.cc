@@ -18,7 +18,8 @@ std::vector<int32_t> MapNamesToServerIndices(const std::vector<TrackedMarker>& m
 protocol::Frame2D MakeFrame2D(uint32_t camera_id, const Frame& frame,
                               const std::vector<TrackedMarker>& markers,
                               const std::vector<int32_t>& server_index,
-                              const std::vector<Blob>* unclaimed) {
+                              const std::vector<Blob>* unclaimed,
+                              const std::vector<Blob>* merged) {
   protocol::Frame2D out;
   out.camera_id = camera_id;
   out.sequence = frame.sequence;
@@ -29,9 +30,11 @@ protocol::Frame2D MakeFrame2D(uint32_t camera_id, const Frame& frame,
     out.points.push_back({index, markers[i].position_px.x(), markers[i].position_px.y(),
                           static_cast<float>(markers[i].area_px)});
   }
-  if (unclaimed != nullptr) {
-    for (const Blob& blob : *unclaimed) {
-      out.points.push_back({protocol::kUnlabeled, blob.centroid_px.x(), blob.centroid_px.y(),
+  for (const auto& [blobs, index] : {std::make_pair(unclaimed, protocol::kUnlabeled),
+                                      std::make_pair(merged, protocol::kMerged)}) {
+    if (blobs == nullptr) continue;
+    for (const Blob& blob : *blobs) {
+      out.points.push_back({index, blob.centroid_px.x(), blob.centroid_px.y(),
                             static_cast<float>(blob.area_px)});
     }
   }

@@ -24,12 +24,14 @@ namespace mocap {
 std::vector<int32_t> MapNamesToServerIndices(const std::vector<TrackedMarker>& markers,
                                              const MarkerSet* server_set);
 
-// Every kTracked marker (labelled through `server_index`), then, when `unclaimed` is given, the
-// blobs no marker claimed (unlabelled). Merged and missing markers are not sent.
+// Every kTracked marker (labelled through `server_index`), then, when given, the blobs no marker
+// was fixed on (unlabelled) and the blobs markers merged on (kMerged). Merged and missing
+// markers themselves are not sent.
 protocol::Frame2D MakeFrame2D(uint32_t camera_id, const Frame& frame,
                               const std::vector<TrackedMarker>& markers,
                               const std::vector<int32_t>& server_index,
-                              const std::vector<Blob>* unclaimed);
+                              const std::vector<Blob>* unclaimed,
+                              const std::vector<Blob>* merged = nullptr);
 
 // Counts over the last status interval.
 class FrameStats {

@@ -27,6 +27,7 @@ void MarkerTracker::Clear() {
   markers_.clear();
   motion_.clear();
   unclaimed_.clear();
+  merged_.clear();
 }
 
 int MarkerTracker::NumTracked() const {
@@ -50,6 +51,8 @@ void MarkerTracker::BeginFrame(const cv::Mat& grey) {
   claimed_.clear();
   detected_.clear();
   unclaimed_.clear();
+  fixed_on_.clear();
+  merged_.clear();
   detector_ran_ = false;
   const size_t n = markers_.size();
   claim_next_.assign(n, -1);
@@ -182,7 +185,7 @@ void MarkerTracker::ResolveClaims(std::vector<int>* losers) {
     if (claim_count_[b] == 1) {
       const int i = claim_head_[b];
       if (Plausible(i, blob)) {
-        Fix(i, blob);
+        FixOnBlob(i, b);
       } else {
         RideMergedBlob(i, blob);  // a neighbour merged in, or not this marker's blob at all
       }
@@ -221,8 +224,8 @@ void MarkerTracker::ResolveSharedBlob(int b, std::vector<int>* losers) {
       losers->push_back(i);
     }
   }
-  if (merged) unclaimed_.push_back(blob);  // nobody's measurement: sent as an unlabelled point
-  if (!merged) Fix(nearest, blob);
+  if (merged) MarkMerged(b);
+  if (!merged) FixOnBlob(nearest, b);
 }
 
 // A merged marker is somewhere on its blob: its prediction, kept on the blob's bounding box (so
@@ -243,8 +246,26 @@ void MarkerTracker::SecondChance(const cv::Mat& grey, const std::vector<int>& lo
     const int b = ClaimNearestBlob(grey, i, /*skip_claimed=*/true);
     if (b < 0 || claimed_[b] || !TrackableBlob(blobs_[b])) continue;
     claimed_[b] = 1;
-    Fix(i, blobs_[b]);
+    FixOnBlob(i, b);
   }
+}
+
+void MarkerTracker::FixOnBlob(int i, int b) {
+  if (static_cast<int>(fixed_on_.size()) <= b) fixed_on_.resize(blobs_.size(), 0);
+  fixed_on_[b] = 1;
+  Fix(i, blobs_[b]);
+}
+
+void MarkerTracker::MarkMerged(int b) {
+  if (static_cast<int>(fixed_on_.size()) <= b) fixed_on_.resize(blobs_.size(), 0);
+  fixed_on_[b] = 1;  // not unclaimed: reported as merged
+  merged_.push_back(blobs_[b]);
+}
+
+void MarkerTracker::CollectUnfixedBlobs() {
+  fixed_on_.resize(blobs_.size(), 0);
+  for (int b = 0; b < blobs_.size(); ++b)
+    if (!fixed_on_[b] && TrackableBlob(blobs_[b])) unclaimed_.push_back(blobs_[b]);
 }
 
 void MarkerTracker::DetectAndReacquire(const cv::Mat& grey, double radius_px) {
@@ -297,6 +318,7 @@ const std::vector<TrackedMarker>& MarkerTracker::TrackWithin(const cv::Mat& grey
   std::vector<int> losers;
   ResolveClaims(&losers);
   SecondChance(grey, losers);
+  CollectUnfixedBlobs();
   for (int i = 0; i < n; ++i) {
     if (!done_[i]) NoFix(i, TrackState::kMissing);
     any_lost = any_lost || (markers_[i].state == TrackState::kMissing && !Searchable(i));

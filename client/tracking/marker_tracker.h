@@ -84,10 +84,12 @@ class MarkerTracker {
   // Tracks one frame; the result has one entry per marker, in Initialize order.
   const std::vector<TrackedMarker>& Track(const cv::Mat& grey);
   const std::vector<TrackedMarker>& markers() const { return markers_; }
-  // Blobs of the last frame no marker was fixed on: those markers merged on (every frame), and
-  // those claimed by no marker (only in frames where the detector ran: detect_every_frame,
-  // Initialize, or re-acquisition of a lost marker).
+  // Blobs of the last frame no marker was fixed on and not merged: those the markers' searches
+  // found but did not take (implausible; every frame), and those no search reached (only in frames
+  // where the detector ran: detect_every_frame, Initialize, or re-acquisition of a lost marker).
   const std::vector<Blob>& unclaimed_blobs() const { return unclaimed_; }
+  // Blobs of the last frame that two or more markers merged on (each once).
+  const std::vector<Blob>& merged_blobs() const { return merged_; }
   bool detector_ran() const { return detector_ran_; }
   int NumTracked() const;
 
@@ -115,6 +117,9 @@ class MarkerTracker {
   void ResolveSharedBlob(int b, std::vector<int>* losers);
   void RideMergedBlob(int i, const Blob& blob);
   void SecondChance(const cv::Mat& grey, const std::vector<int>& losers);
+  void FixOnBlob(int i, int b);  // Fix on ring-searched blob b
+  void MarkMerged(int b);        // ring-searched blob b is a merge -> merged_
+  void CollectUnfixedBlobs();    // the ring-searched blobs nobody was fixed on -> unclaimed_
   // Runs the detector; gives lost markers the nearest new blob; the rest become unclaimed.
   void DetectAndReacquire(const cv::Mat& grey, double radius_px);
   void Fix(int i, const Blob& blob);
@@ -130,12 +135,14 @@ class MarkerTracker {
   std::vector<int> claim_head_;             // per blob: first claiming marker, -1 if none
   std::vector<int> claim_count_;            // per blob: how many markers found it
   std::vector<char> claimed_;               // per blob: owned by a marker (or merged, or rejected)
+  std::vector<char> fixed_on_;              // per blob: a marker was fixed on it
   std::vector<int> claim_next_;             // per marker: next marker claiming the same blob
   std::vector<Eigen::Vector2d> predicted_;  // per marker, this frame
   std::vector<cv::Rect> expected_box_;      // per marker, this frame (ExpectedBox)
   std::vector<char> done_;                  // per marker: resolved this frame
   std::vector<Blob> detected_;              // this frame's detector output
   std::vector<Blob> unclaimed_;
+  std::vector<Blob> merged_;
   bool detector_ran_ = false;
   int search_radius_px_ = 0;  // this frame's ring-search bound
   bool initializing_ = false;

@@ -15,7 +15,7 @@
 
 namespace mocap::protocol {
 
-constexpr uint16_t kProtocolVersion = 1;
+constexpr uint16_t kProtocolVersion = 2;  // 2: Frame2D marker index -2 (kMerged)
 
 enum class MessageType : uint16_t {
   kHello = 1,
@@ -46,9 +46,12 @@ struct MarkerSetMessage {
 };
 
 constexpr int32_t kUnlabeled = -1;
+// A blob that the camera's 2D tracker saw two or more of its markers merge on: it measures none
+// of them alone (the server may still use it for them together).
+constexpr int32_t kMerged = -2;
 
 struct Point2D {
-  int32_t marker_index = kUnlabeled;  // index into the marker set, or kUnlabeled
+  int32_t marker_index = kUnlabeled;  // index into the marker set, kUnlabeled or kMerged
   double x = 0, y = 0;                // pixels (distorted, as measured)
   float area_px = 0;                  // blob area in pixels
 };

@@ -171,7 +171,7 @@ bool Decode(ByteReader& r, MarkerSetMessage* m, std::string* error) {
 }
 
 // Frame2D: u32 camera_id, u64 sequence, i64 capture_t_ns, u32 point count, then per point
-// i32 marker_index (-1 unlabeled), f64 x_px, f64 y_px, f32 area_px.
+// i32 marker_index (-1 unlabeled, -2 merged), f64 x_px, f64 y_px, f32 area_px.
 bool Encode(const Frame2D& m, ByteWriter& w, std::string* error) {
   if (m.points.size() > kMaxPointsPerFrame) {
     return Fail(error, "Frame2D: " + std::to_string(m.points.size()) + " points, the limit is " +
@@ -207,9 +207,9 @@ bool Decode(ByteReader& r, Frame2D* m, std::string* error) {
     r.Get(&p.x);
     r.Get(&p.y);
     r.Get(&p.area_px);
-    if (p.marker_index < kUnlabeled || p.marker_index >= static_cast<int32_t>(kMaxMarkerNames)) {
+    if (p.marker_index < kMerged || p.marker_index >= static_cast<int32_t>(kMaxMarkerNames)) {
       return Fail(error, "Frame2D: marker index " + std::to_string(p.marker_index) +
-                             " outside -1.." + std::to_string(kMaxMarkerNames - 1));
+                             " outside -2.." + std::to_string(kMaxMarkerNames - 1));
     }
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.area_px)) {
       return Fail(error, "Frame2D: a point has a non-finite coordinate or area");

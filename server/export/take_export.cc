@@ -16,8 +16,7 @@
 #include "common/formats/trc_writer.h"
 #include "common/util/atomic_file.h"
 #include "server/export/filters.h"
-#include "server/group_triangulation.h"
-#include "server/marker_labeller.h"
+#include "server/reconstruction/group_reconstructor.h"
 #include "server/take/journal_file.h"
 #include "server/take/take_folder.h"
 
@@ -59,7 +58,7 @@ class Retriangulator : public take::JournalVisitor {
   }
   void OnMarkerSet(const MarkerSet& set) override {
     marker_set_ = set;
-    labeller_.SetBones(set.bones);
+    reconstructor_.SetBones(set.bones);
   }
   void OnGroup(const Group& group, const take::GroupEnd& end) override {
     int count = marker_set_ ? marker_set_->size() : 0;
@@ -69,13 +68,8 @@ class Retriangulator : public take::JournalVisitor {
       }
       count = max_label_ + 1;
     }
-    // The live pipeline's steps, in the same order: server-side labelling by the 3D tracks, then
-    // triangulation (the journal keeps the clients' raw labels).
-    Group labelled = group;
-    labeller_.Relabel(&labelled, pointers_, count);
-    Frame3D frame = TriangulateGroup(labelled, pointers_, count);
-    labeller_.Validate(&frame);
-    labeller_.Update(frame);
+    // As live (the journal keeps the clients' raw labels).
+    Frame3D frame = reconstructor_.Reconstruct(group, pointers_, count);
     TakeFrame row{frame.sequence, frame.t_ns, {}};
     row.positions_m.assign(frame.markers.size(), MarkerTake::Missing());
     for (size_t m = 0; m < frame.markers.size(); ++m) {
@@ -109,7 +103,7 @@ class Retriangulator : public take::JournalVisitor {
   std::vector<const Camera*> pointers_;
   std::function<void(double)> progress_;
   size_t size_ = 0;
-  MarkerLabeller labeller_;
+  GroupReconstructor reconstructor_;
 };
 
 double RateHz(int64_t period_ns) {

@@ -1,7 +1,6 @@
 // Export of a recorded take: reads the take folder's journal (up to its last good record),
-// re-processes every frame group with the server's own code, in the pipeline's order (labelling
-// by the 3D tracks, marker_labeller.h, then group_triangulation.h), and writes TRC, C3D, BVH or
-// CSV.
+// re-processes every frame group with the server's own code, as the pipeline does
+// (reconstruction/group_reconstructor.h), and writes TRC, C3D, BVH or CSV.
 //
 // Rows: seq sync: one row per sequence number from the first group to the last; time sync: one
 // row per frame period from the first group's time. A marker missing in a row (or a row no group

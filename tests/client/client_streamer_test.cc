@@ -52,6 +52,15 @@ TEST(MakeFrame2D, SendsTrackedMarkersThenUnclaimedBlobs) {
   EXPECT_EQ(out.points[2].marker_index, protocol::kUnlabeled);
   EXPECT_DOUBLE_EQ(out.points[2].x, 5);
   EXPECT_EQ(MakeFrame2D(4, frame, ThreeMarkers(), {}, nullptr).points.size(), 2u);
+  Blob merged_blob;
+  merged_blob.centroid_px = {7, 8};
+  merged_blob.area_px = 15;
+  const std::vector<Blob> merged = {merged_blob};
+  const auto with_merged = MakeFrame2D(4, frame, ThreeMarkers(), {1, 0, 2}, &unclaimed, &merged);
+  ASSERT_EQ(with_merged.points.size(), 4u);
+  EXPECT_EQ(with_merged.points[3].marker_index, protocol::kMerged);
+  EXPECT_DOUBLE_EQ(with_merged.points[3].y, 8);
+  EXPECT_FLOAT_EQ(with_merged.points[3].area_px, 15);
 }
 
 TEST(StatusLine, CountsMarkersAndShowsTheLink) {

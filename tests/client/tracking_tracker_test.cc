@@ -128,8 +128,16 @@ TEST(MarkerTracker, CrossingMarkersKeepIdentityAndMergeIsFlagged) {
         EXPECT_LT((markers[i].position_px - truth).norm(), 0.2) << "prediction, frame " << f;
       }
     }
-    merged_frames += markers[0].state == TrackState::kMerged ? 1 : 0;
+    const bool merged = markers[0].state == TrackState::kMerged;
+    merged_frames += merged ? 1 : 0;
     EXPECT_EQ(markers[0].state, markers[1].state) << "frame " << f;
+    // The merged blob is reported once, as merged (the server may use it), never as unclaimed.
+    ASSERT_EQ(tracker.merged_blobs().size(), merged ? 1u : 0u) << "frame " << f;
+    if (merged) {
+      const Eigen::Vector2d midpoint = (a(f) + b(f)) / 2;
+      EXPECT_LT((tracker.merged_blobs()[0].centroid_px - midpoint).norm(), 0.1) << "frame " << f;
+    }
+    EXPECT_TRUE(tracker.unclaimed_blobs().empty()) << "frame " << f;
   }
   EXPECT_GE(merged_frames, 1);
   EXPECT_LE(merged_frames, 4);

@@ -62,7 +62,7 @@ DecodeResult Roundtrip(const Message& m) {
 
 TEST(Codec, HeaderLayoutIsLittleEndian) {
   const Bytes bytes = Encode(EndOfStream{0x0102030405060708ull});
-  const Bytes expected = {'M', 'O', 'C', 'P', 1, 0, 5, 0, 8, 0, 0, 0, 8, 7, 6, 5, 4, 3, 2, 1};
+  const Bytes expected = {'M', 'O', 'C', 'P', 2, 0, 5, 0, 8, 0, 0, 0, 8, 7, 6, 5, 4, 3, 2, 1};
   EXPECT_EQ(bytes, expected);
 }
 
@@ -154,7 +154,7 @@ TEST(CodecBadInput, WrongVersionNamesBoth) {
   EXPECT_EQ(r.error_code, ErrorCode::kVersionMismatch);
   EXPECT_EQ(r.peer_version, 9);
   EXPECT_NE(r.error.find("version 9"), std::string::npos) << r.error;
-  EXPECT_NE(r.error.find("speaks 1"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("speaks 2"), std::string::npos) << r.error;
 }
 
 TEST(CodecBadInput, UnknownTypesAreBad) {
@@ -238,7 +238,9 @@ TEST(CodecBadInput, BadNumbersInPoints) {
   f.points[0].x = std::nan("");
   EXPECT_EQ(Decode(Encode(f)).status, DecodeStatus::kBad);
   f = TestFrame();
-  f.points[0].marker_index = -2;
+  f.points[0].marker_index = kMerged;  // -2: a merged blob, accepted
+  EXPECT_EQ(Decode(Encode(f)).status, DecodeStatus::kComplete);
+  f.points[0].marker_index = -3;
   EXPECT_EQ(Decode(Encode(f)).status, DecodeStatus::kBad);
   f.points[0].marker_index = static_cast<int32_t>(kMaxMarkerNames);
   EXPECT_EQ(Decode(Encode(f)).status, DecodeStatus::kBad);

@@ -206,13 +206,13 @@ TEST(Loopback, VersionMismatchGetsAnErrorNamingBoth) {
   Fixture fx;
   RawClient c(fx.server.port());
   std::vector<uint8_t> hello = protocol::Encode(protocol::Hello{"old", 0, 1, ""});
-  hello[4] = 2;  // header version 2
+  hello[4] = 1;  // header version 1 (before merged blobs)
   c.Send(hello);
   const auto error = c.ReadError();
   ASSERT_TRUE(error);
   EXPECT_EQ(error->code, protocol::ErrorCode::kVersionMismatch);
-  EXPECT_NE(error->text.find("version 2"), std::string::npos) << error->text;
-  EXPECT_NE(error->text.find("speaks 1"), std::string::npos) << error->text;
+  EXPECT_NE(error->text.find("version 1"), std::string::npos) << error->text;
+  EXPECT_NE(error->text.find("speaks 2"), std::string::npos) << error->text;
 }
 
 TEST(Loopback, WrongTokenIsRefusedAndNoTokenIsLogged) {

@@ -1,14 +1,14 @@
 // MarkerLabeller: labels carried from the 3D tracks to every camera's points, merged blobs
 // refused, lost markers re-acquired under their own name from unlabelled points, impossible
 // measurements dropped. Four cameras around a small set of moving markers (metres, Z up).
-#include "server/marker_labeller.h"
+#include "server/reconstruction/marker_labeller.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <memory>
 
-#include "server/group_triangulation.h"
+#include "server/reconstruction/group_triangulation.h"
 #include "tests/testing/synthetic_cameras.h"
 
 namespace mocap {

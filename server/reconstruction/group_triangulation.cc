@@ -1,4 +1,4 @@
-#include "server/group_triangulation.h"
+#include "server/reconstruction/group_triangulation.h"
 
 #include "common/geometry/robust_triangulation.h"
 

@@ -7,14 +7,16 @@
 // or not) are then assigned to the predicted markers by ascending pixel distance within
 // `gate_px`, one point per marker and one marker per point. A merged blob (two markers whose
 // images touch) has a centroid between them, off by up to a marker radius: it is given to
-// neither marker when two predictions fall within the blob's radius (+ `merge_margin_px`) of
-// it, or when its area exceeds `merge_area_ratio` times the area the marker should have at its
-// predicted depth in that camera. That expected area comes from the marker's physical size,
+// neither marker alone when the camera's tracker reported it merged (protocol::kMerged), when two
+// predictions fall within the blob's radius (+ `merge_margin_px`) of it, or when its area exceeds `merge_area_ratio` times the area the marker should have at
+// its predicted depth in that camera. That expected area comes from the marker's physical size,
 // learnt from the blobs it was given (area x (depth / focal length)^2 is the same in every
 // camera for a sphere: the median of its first samples, then a slow average of the clean ones).
-// A camera with a merged blob simply does not see the marker this frame. Markers without a live track keep the
-// client's labels (as initialized by the user or the synthetic truth) on the points no track
-// claimed. After triangulation, Update() feeds the results back into the tracks.
+// A blob that two or more predictions fell on (and not larger than they are together) is kept
+// as a MergedBlob of them (merged_blobs.h: it still measures where they are together). Markers
+// without a live track keep the client's labels (as initialized by the user or the synthetic
+// truth) on the points no track claimed. After triangulation, Update() feeds the results back
+// into the tracks.
 //
 // Units: pixels (distorted image), metres; groups are counted by sequence number.
 // Threading: bound to one thread (the pipeline). Failure: none; a marker no camera confirms
@@ -31,6 +33,7 @@
 #include "common/markers/marker_set.h"
 #include "server/frame3d.h"
 #include "server/frame_synchronizer.h"
+#include "server/reconstruction/merged_blobs.h"
 
 namespace mocap {
 
@@ -42,6 +45,9 @@ struct MarkerLabellerOptions {
   double merge_margin_px = 1.0;   // two predictions within blob radius + this: a merged blob
   double merge_area_ratio = 1.5;  // blob area / usual area above this: a merged blob
   double merge_area_ratio_any_marker = 2.2;  // before a marker's own size is known
+  // A merged blob is kept (MergedBlob) only when larger than this times its largest member's
+  // expected area: smaller, one member is hidden in that camera, not merged into it.
+  double merged_min_area_ratio = 1.15;
   int max_coast_groups = 5;      // a track predicts this many groups past its last measurement
   int min_views_to_start = 2;    // inlier views needed to start a track
   int min_views_to_name = 3;     // a marker named by one camera: cameras that must agree
@@ -92,6 +98,10 @@ class MarkerLabeller {
   int Validate(Frame3D* frame) const;
   // Takes the group's triangulated markers as the tracks' new measurements.
   void Update(const Frame3D& frame);
+  // The merged blobs of the last Relabel() whose members are all live tracks (merged_blobs.h).
+  const std::vector<MergedBlob>& merged_blobs() const { return merged_blobs_; }
+  // Where every live track is expected in group `sequence` (nullopt: no live track).
+  std::vector<std::optional<Eigen::Vector3d>> Predictions(uint64_t sequence, int marker_count) const;
 
  private:
   struct PairDistance {  // between two markers, over the groups where both were measured
@@ -119,6 +129,10 @@ class MarkerLabeller {
   };
   bool IsLive(const Track& track, uint64_t sequence) const;
   Eigen::Vector3d Predict(const Track& track, uint64_t sequence) const;
+  void RecordMergedBlobs(const View& view, const Camera& camera, const std::vector<bool>& merged,
+                         const std::vector<Eigen::Vector2d>& predicted,
+                         const std::vector<bool>& predicts, const std::vector<int>& nearest_point,
+                         const std::vector<double>& depth_m, ViewLabels* out);
   ViewLabels LabelByLiveTracks(View* view, const Camera& camera, uint64_t sequence,
                                int marker_count);
   static constexpr size_t kMaxCandidatesPerView = 4;
@@ -169,6 +183,7 @@ class MarkerLabeller {
   size_t pair_stride_ = 0;                   // markers the pair table was made for
   std::vector<PairDistance> pair_distances_;  // pair_stride_ x pair_stride_
   std::vector<Bone> bones_;
+  std::vector<MergedBlob> merged_blobs_;  // of the last group
 };
 
 }  // namespace mocap

@@ -1,4 +1,4 @@
-#include "server/marker_labeller.h"
+#include "server/reconstruction/marker_labeller.h"
 
 #include <algorithm>
 #include <cmath>
@@ -19,6 +19,7 @@ struct Candidate {
 void MarkerLabeller::Relabel(Group* group, const std::vector<const Camera*>& cameras_by_slot,
                              int marker_count) {
   if (static_cast<int>(tracks_.size()) < marker_count) tracks_.resize(marker_count);
+  merged_blobs_.clear();
   std::vector<ViewLabels> views;
   for (View& view : group->views) {
     const int slot = view.camera_slot;
@@ -115,7 +116,9 @@ MarkerLabeller::ViewLabels MarkerLabeller::LabelByLiveTracks(View* view, const C
     on_blob[p] += nearest_px[m] <= merge_radius;
   }
   std::vector<bool> merged(points.size(), false);
-  for (size_t p = 0; p < points.size(); ++p) merged[p] = on_blob[p] >= 2;
+  for (size_t p = 0; p < points.size(); ++p)
+    merged[p] = on_blob[p] >= 2 || points[p].marker_index == protocol::kMerged;
+  RecordMergedBlobs(*view, camera, merged, predicted, predicts, nearest_point, depth_m, &out);
   std::sort(candidates.begin(), candidates.end(),
             [](const Candidate& a, const Candidate& b) { return a.distance_px < b.distance_px; });
   const double focal_px = camera.intrinsics.fx;
@@ -129,6 +132,52 @@ MarkerLabeller::ViewLabels MarkerLabeller::LabelByLiveTracks(View* view, const C
     out.label[c.point] = c.marker;
     LearnSize(tracks_[c.marker], size);
   }
+  return out;
+}
+
+void MarkerLabeller::RecordMergedBlobs(const View& view, const Camera& camera,
+                                       const std::vector<bool>& merged,
+                                       const std::vector<Eigen::Vector2d>& predicted,
+                                       const std::vector<bool>& predicts,
+                                       const std::vector<int>& nearest_point,
+                                       const std::vector<double>& depth_m, ViewLabels* out) {
+  const auto& points = view.frame.points;
+  const double focal_px = camera.intrinsics.fx;
+  for (size_t p = 0; p < points.size(); ++p) {
+    if (!merged[p]) continue;
+    out->point_taken[p] = true;  // nobody's alone
+    const double radius_px = std::sqrt(std::max(0.0f, points[p].area_px) / M_PI);
+    MergedBlob blob{view.camera_slot, {points[p].x, points[p].y}, {}, {}};
+    double expected_area_px = 0, largest_area_px = 0;
+    // Its members: the predictions on it (for a blob the client saw merge, whichever point
+    // is nearest to them).
+    const bool client_merged = points[p].marker_index == protocol::kMerged;
+    const Eigen::Vector2d at(points[p].x, points[p].y);
+    for (size_t m = 0; m < nearest_point.size(); ++m) {
+      if (!predicts[m] || (!client_merged && nearest_point[m] != static_cast<int>(p))) continue;
+      if ((predicted[m] - at).norm() > radius_px + options_.merge_margin_px) continue;
+      const float size = tracks_[m].usual_size > 0 ? tracks_[m].usual_size : usual_size_;
+      blob.markers.push_back(static_cast<int>(m));
+      blob.size_m2.push_back(tracks_[m].usual_size);
+      const double area_px = size * std::pow(focal_px / depth_m[m], 2);
+      expected_area_px += area_px;
+      largest_area_px = std::max(largest_area_px, area_px);
+    }
+    // No larger than one of them: the others are hidden (or not there), not merged into it.
+    if (blob.markers.size() < 2) continue;
+    if (points[p].area_px < options_.merged_min_area_ratio * largest_area_px) continue;
+    // Larger than its members together: someone else is in it too.
+    if (expected_area_px > 0 && points[p].area_px > options_.merge_area_ratio * expected_area_px)
+      continue;
+    merged_blobs_.push_back(std::move(blob));
+  }
+}
+
+std::vector<std::optional<Eigen::Vector3d>> MarkerLabeller::Predictions(uint64_t sequence,
+                                                                        int marker_count) const {
+  std::vector<std::optional<Eigen::Vector3d>> out(marker_count);
+  for (int m = 0; m < marker_count && m < static_cast<int>(tracks_.size()); ++m)
+    if (IsLive(tracks_[m], sequence)) out[m] = Predict(tracks_[m], sequence);
   return out;
 }
 

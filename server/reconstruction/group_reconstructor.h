@@ -1,0 +1,42 @@
+// One synchronized group of 2D views to one Frame3D, the same way live (pipeline) and offline
+// (export from the journal): the labeller names every camera's blobs from the 3D tracks
+// (marker_labeller.h), every marker is triangulated from its clean views (group_triangulation.h),
+// merged blobs refine the markers they hide (merged_blobs.h), impossible results are dropped
+// (MarkerLabeller::Validate), and the result updates the tracks.
+//
+// Units: metres, pixels. Threading: one thread at a time (it keeps the tracks). Failure: a
+// marker that cannot be reconstructed is missing in the result.
+#pragma once
+
+#include <vector>
+
+#include "common/camera/camera.h"
+#include "common/markers/marker_set.h"
+#include "server/frame3d.h"
+#include "server/frame_synchronizer.h"
+#include "server/reconstruction/marker_labeller.h"
+
+namespace mocap {
+
+struct GroupReconstructorOptions {
+  MarkerLabellerOptions labeller;
+  MergedBlobOptions merged;
+  bool use_merged_blobs = true;
+};
+
+class GroupReconstructor {
+ public:
+  explicit GroupReconstructor(GroupReconstructorOptions options = {})
+      : options_(options), labeller_(options.labeller) {}
+
+  void SetBones(const std::vector<Bone>& bones) { labeller_.SetBones(bones); }
+  // `cameras_by_slot[slot]`: the calibration of that slot (nullptr: unknown), in metres.
+  Frame3D Reconstruct(const Group& group, const std::vector<const Camera*>& cameras_by_slot,
+                      int marker_count);
+
+ private:
+  GroupReconstructorOptions options_;
+  MarkerLabeller labeller_;
+};
+
+}  // namespace mocap

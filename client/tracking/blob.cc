@@ -402,6 +402,12 @@ inline uint64_t RunsHolding(uint64_t seeds, uint64_t fg) {
   return gen;
 }
 
+// RunsHolding(touch, fg), without the fill when the neighbouring row touches all of fg (moving
+// away from a disc's middle row, runs only shrink: the usual case, a predictable branch).
+inline uint64_t Grow(uint64_t touch, uint64_t fg) {
+  return touch == fg ? fg : RunsHolding(touch, fg);
+}
+
 // Foreground bit masks of rows y0 .. y0 + h - 1, columns x .. x + n - 1 (n <= 64), kBlocks = the
 // 16-byte blocks that cover n, all within the rows.
 template <int kBlocks>
@@ -787,19 +793,19 @@ BlobLabeller::Node BlobLabeller::FillBits(int seed_x, int seed_y) {
   int lo = seed_r, hi = seed_r;
   // Down, then up; again while the up sweep gave a row bits that reach into the row below it
   // (a region that turns back, like a U); the down sweep's gains are all seen by the up sweep.
-  // Branch-free rows (RunsHolding(0, fg) is 0): which rows gain is not predictable.
+  // RunsHolding(0, fg) is 0: no branch on which rows gain (not predictable), only in Grow.
   for (uint64_t again = 1; again != 0;) {
     again = 0;
     uint64_t back = 0;  // a row's bits reach runs of the row above that are not taken yet
     for (int r = lo + 1; r < h; ++r) {
-      bits[r] |= RunsHolding(fg[r] & Dilate(bits[r - 1]) & ~bits[r], fg[r]);
+      bits[r] |= Grow(fg[r] & Dilate(bits[r - 1]) & ~bits[r], fg[r]);
       back |= fg[r - 1] & Dilate(bits[r]) & ~bits[r - 1];
       if (bits[r] == 0) break;
       hi = r;
     }
     // Without `back`, rows lo..hi are complete with respect to both neighbours.
     for (int r = back != 0 ? hi - 1 : lo - 1; r >= 0; --r) {
-      bits[r] |= RunsHolding(fg[r] & Dilate(bits[r + 1]) & ~bits[r], fg[r]);
+      bits[r] |= Grow(fg[r] & Dilate(bits[r + 1]) & ~bits[r], fg[r]);
       again |= fg[r + 1] & Dilate(bits[r]) & ~bits[r + 1];
       if (bits[r] == 0) break;
       lo = std::min(lo, r);

@@ -471,7 +471,7 @@ void BlobLabeller::ScanRow(int y) {
   const int len = window_.width, x0 = window_.x;
   int open = -1;        // start of a run reaching the end of the last word looked at
   int looked_end = -1;  // one past that word
-  auto take_word = [&](uint64_t w, int base) {
+  auto take_word = [&](uint64_t w, int base) __attribute__((always_inline)) {
     if (open >= 0 && base != looked_end) {  // the words between were empty
       AddRun(y, x0 + open, x0 + looked_end - 1);
       open = -1;

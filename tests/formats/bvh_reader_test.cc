@@ -120,6 +120,26 @@ TEST(BvhReader, ReadsAFileAndNamesAMissingOne) {
   EXPECT_EQ(missing.error(), path + ".missing: cannot open");
 }
 
+// A real file from another writer (CMU 131_01, cgspeed conversion: Zrotation Yrotation
+// Xrotation, mixed CRLF/LF line endings, a trailing space after the ROOT's channels).
+TEST(BvhReader, ReadsTheCmuBvhFile) {
+  const auto bvh = ReadBvhFile(MOCAP_SOURCE_DIR "/data/takes/131_01.bvh");
+  ASSERT_TRUE(bvh.ok()) << bvh.error();
+  ASSERT_EQ(bvh->joints.size(), 31u);
+  EXPECT_EQ(bvh->joints[0].name, "Hips");
+  EXPECT_EQ(bvh->joints[0].channels[4], BvhChannel::kYrotation);
+  EXPECT_EQ(bvh->channel_count, 96);
+  EXPECT_EQ(bvh->frame_count(), 994);
+  EXPECT_NEAR(1 / bvh->frame_time_s, 120, 1e-3);
+  const int knee = bvh->IndexOf("LeftKnee");
+  ASSERT_GT(knee, 0);
+  EXPECT_EQ(bvh->joints[bvh->joints[knee].parent].name, "LeftHip");
+  EXPECT_NEAR(bvh->joints[knee].offset.y(), -6.85026, 1e-9);
+  int end_sites = 0;
+  for (const BvhJoint& joint : bvh->joints) end_sites += joint.end_site.has_value();
+  EXPECT_EQ(end_sites, 7);
+}
+
 // Braces on the keyword's line, CRLF, tabs, blank lines, names with spaces, a '+' sign, a joint
 // without channels, channels in another order.
 TEST(BvhReader, ReadsOtherWritersLayouts) {

@@ -42,8 +42,10 @@ if(NOT MOCAP_BUILD_FUZZ)
     ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_hang_document_line.yaml)
   add_test(NAME fuzz/marker_set_yaml_replay COMMAND fuzz_marker_set_yaml
     ${PROJECT_SOURCE_DIR}/data/markersets ${CMAKE_CURRENT_SOURCE_DIR}/regressions)
-  # Our writer's BVH (both skeletons, 3 frames of the CMU walk) and another layout.
-  add_test(NAME fuzz/bvh_replay COMMAND fuzz_bvh ${CMAKE_CURRENT_SOURCE_DIR}/seeds/bvh)
+  # Our writer's BVH (both skeletons, 3 frames of the CMU walk), another layout, 3 frames of
+  # data/takes/131_01.bvh (CMU, cgspeed), and that file whole.
+  add_test(NAME fuzz/bvh_replay COMMAND fuzz_bvh ${CMAKE_CURRENT_SOURCE_DIR}/seeds/bvh
+    ${PROJECT_SOURCE_DIR}/data/takes/131_01.bvh)
   # The YAML pre-checks shared by every YAML reader, and each reader refusing what hangs OpenCV.
   mocap_add_test(fuzz yaml_guard SOURCES yaml_guard_test.cc LIBS mocap_client mocap_common)
 endif()

@@ -29,6 +29,19 @@ void FrameBlobs::Clear() {
   shapes_.clear();
   rows_.clear();
   runs_.clear();
+  std::fill(std::begin(grid_), std::end(grid_), 0);
+  off_grid_ = false;
+}
+
+void FrameBlobs::MarkBox(const Blob& blob) {
+  const int limit = kGridCells << kCellShift;
+  if (blob.min_x < 0 || blob.min_y < 0 || blob.max_x >= limit || blob.max_y >= limit) {
+    off_grid_ = true;
+    return;
+  }
+  const int cx0 = blob.min_x >> kCellShift, cx1 = blob.max_x >> kCellShift;
+  const uint64_t cells = (cx1 - cx0 == 63 ? ~uint64_t{0} : (uint64_t{2} << (cx1 - cx0)) - 1) << cx0;
+  for (int cy = blob.min_y >> kCellShift; cy <= blob.max_y >> kCellShift; ++cy) grid_[cy] |= cells;
 }
 
 int FrameBlobs::Add(const Blob& blob, const std::vector<BlobRun>& runs) {
@@ -38,6 +51,7 @@ int FrameBlobs::Add(const Blob& blob, const std::vector<BlobRun>& runs) {
   shape.end_run = static_cast<int>(runs_.size());
   blobs_.push_back(blob);
   shapes_.push_back(shape);
+  MarkBox(blob);
   return size() - 1;
 }
 
@@ -48,6 +62,7 @@ int FrameBlobs::AddRows(const Blob& blob, const uint64_t* rows) {
   rows_.insert(rows_.end(), rows, rows + blob.BoxHeight());
   blobs_.push_back(blob);
   shapes_.push_back(shape);
+  MarkBox(blob);
   return size() - 1;
 }
 
@@ -67,6 +82,10 @@ bool FrameBlobs::Holds(int b, int x, int y) const {
 }
 
 int FrameBlobs::Find(int x, int y) const {
+  if (!off_grid_ && x >= 0 && y >= 0 && x < (kGridCells << kCellShift) &&
+      y < (kGridCells << kCellShift) && !((grid_[y >> kCellShift] >> (x >> kCellShift)) & 1)) {
+    return -1;  // in no blob's box
+  }
   for (int b = 0; b < size(); ++b) {
     const Blob& blob = blobs_[b];
     // One branch per blob (bitwise &: the box tests are not predictable one by one).

@@ -49,8 +49,9 @@ struct BlobRun {
 
 // The blobs found so far in one frame, by index (in the order added), with their pixels (a bit
 // mask per row for blobs up to 64 px wide, else runs), so that a pixel can be traced to the blob
-// that holds it. Find() checks bounding boxes, then the row: O(blobs) per call, for the tens to
-// hundreds of markers of a frame.
+// that holds it. Find() first looks at a 64x64 grid of 32-pixel cells marking where the blobs'
+// boxes lie (most lookups are of pixels in no box), then checks boxes and rows: O(blobs) per
+// call at worst, for the tens to hundreds of markers of a frame.
 class FrameBlobs {
  public:
   void Clear();
@@ -66,13 +67,17 @@ class FrameBlobs {
 
  private:
   struct Shape {
-    int first_row = -1;            // into rows_, or -1: runs
+    int first_row = -1;              // into rows_, or -1: runs
     int first_run = 0, end_run = 0;  // into runs_
   };
+  static constexpr int kCellShift = 5, kGridCells = 64;  // 32-pixel cells, 2048 x 2048 pixels
+  void MarkBox(const Blob& blob);
   std::vector<Blob> blobs_;
   std::vector<Shape> shapes_;
   std::vector<uint64_t> rows_;
   std::vector<BlobRun> runs_;
+  uint64_t grid_[kGridCells] = {};  // bit cx of grid_[cy]: some box covers the cell
+  bool off_grid_ = false;           // a box reaches past the grid: Find() checks every box
 };
 
 // Labels 8-connected foreground regions and computes their statistics and centroids. A window up

@@ -52,6 +52,33 @@ TEST(BlobLabeller, CountsEightConnectedPixelsAndWeightedCentroid) {
   EXPECT_EQ(blobs.Find(5, 5), -1);
 }
 
+TEST(FrameBlobs, FindsBlobsAcrossGridCellsAndBeyondTheGrid) {
+  FrameBlobs blobs;
+  Blob a;  // a 4x4 square across the 32-pixel cell corner at (32, 64)
+  a.min_x = 30, a.max_x = 33, a.min_y = 62, a.max_y = 65;
+  EXPECT_EQ(blobs.Add(a, {{62, 30, 33}, {63, 30, 33}, {64, 30, 33}, {65, 30, 33}}), 0);
+  Blob b;  // bit rows: an L at (100..101, 200..201) without (101, 200)
+  b.min_x = 100, b.max_x = 101, b.min_y = 200, b.max_y = 201;
+  const uint64_t rows[] = {0b01, 0b11};
+  EXPECT_EQ(blobs.AddRows(b, rows), 1);
+  EXPECT_EQ(blobs.Find(30, 62), 0);
+  EXPECT_EQ(blobs.Find(33, 65), 0);
+  EXPECT_EQ(blobs.Find(34, 65), -1);
+  EXPECT_EQ(blobs.Find(100, 200), 1);
+  EXPECT_EQ(blobs.Find(101, 200), -1);
+  EXPECT_EQ(blobs.Find(101, 201), 1);
+  EXPECT_EQ(blobs.Find(500, 500), -1);
+  Blob far;  // past the grid (2048 px): every box is checked from then on
+  far.min_x = far.max_x = 3000, far.min_y = far.max_y = 10;
+  EXPECT_EQ(blobs.Add(far, {{10, 3000, 3000}}), 2);
+  EXPECT_EQ(blobs.Find(3000, 10), 2);
+  EXPECT_EQ(blobs.Find(33, 65), 0);
+  EXPECT_EQ(blobs.Find(2999, 10), -1);
+  blobs.Clear();
+  EXPECT_EQ(blobs.Find(33, 65), -1);
+  EXPECT_EQ(blobs.size(), 0);
+}
+
 TEST(BlobLabeller, FillsConcaveShapesBeyondItsFirstWindow) {
   cv::Mat grey(30, 30, CV_8UC1, cv::Scalar(0));
   cv::rectangle(grey, cv::Rect(2, 2, 20, 3), cv::Scalar(255), cv::FILLED);    // top bar

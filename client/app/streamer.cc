@@ -26,7 +26,9 @@ protocol::Frame2D MakeFrame2D(uint32_t camera_id, const Frame& frame,
   out.capture_t_ns = frame.capture_t_ns;
   for (size_t i = 0; i < markers.size(); ++i) {
     if (markers[i].state != TrackState::kTracked) continue;
-    const int32_t index = i < server_index.size() ? server_index[i] : protocol::kUnlabeled;
+    // A label only where the tracker is sure of it (the server names blobs from its 3D tracks).
+    const bool sure = markers[i].identity_sure && i < server_index.size();
+    const int32_t index = sure ? server_index[i] : protocol::kUnlabeled;
     out.points.push_back({index, markers[i].position_px.x(), markers[i].position_px.y(),
                           static_cast<float>(markers[i].area_px)});
   }

@@ -24,7 +24,8 @@ namespace mocap {
 std::vector<int32_t> MapNamesToServerIndices(const std::vector<TrackedMarker>& markers,
                                              const MarkerSet* server_set);
 
-// Every kTracked marker (labelled through `server_index`), then, when given, the blobs no marker
+// Every kTracked marker (labelled through `server_index` while its identity is sure, else
+// unlabelled), then, when given, the blobs no marker
 // was fixed on (unlabelled) and the blobs markers merged on (kMerged). Merged and missing
 // markers themselves are not sent.
 protocol::Frame2D MakeFrame2D(uint32_t camera_id, const Frame& frame,

@@ -73,10 +73,12 @@ Eigen::Vector2d MarkerTracker::Predict(int i) const {
 }
 
 // Small markers close together need a small search: 2 px plus twice the marker's radius and
-// twice its speed, within [3, search_radius_px_] (the init search uses the full radius).
+// twice its speed, within [3, search_radius_px_] (the init search uses the full radius). A marker
+// never measured (hidden when initialized) is searched for within the init radius only.
 int MarkerTracker::SearchRadius(int i) const {
   const Motion& m = motion_[i];
-  if (!m.measured || initializing_) return search_radius_px_;
+  if (initializing_) return search_radius_px_;
+  if (!m.measured) return std::min(search_radius_px_, init_radius_px_);
   const double speed = m.has_velocity ? m.velocity_px.norm() : 0;
   const double radius = 2 + 2 * std::sqrt(m.usual_area_px / M_PI) + 2 * speed;
   return std::clamp(static_cast<int>(std::ceil(radius)), 3, search_radius_px_);
@@ -150,6 +152,8 @@ void MarkerTracker::Fix(int i, const Blob& blob) {
   Motion& m = motion_[i];
   TrackedMarker& t = markers_[i];
   const int gap = t.frames_since_fix + 1;
+  if (!m.measured && !initializing_)
+    t.identity_sure = t.identity_sure && (blob.centroid_px - m.given_px).norm() <= init_radius_px_;
   m.has_velocity = (m.measured || m.has_velocity) && gap <= options_.max_coast_frames + 1;
   if (m.has_velocity) m.velocity_px = (blob.centroid_px - m.last_fix_px) / gap;
   m.last_fix_px = blob.centroid_px;
@@ -274,6 +278,7 @@ void MarkerTracker::DetectAndReacquire(const cv::Mat& grey, double radius_px) {
   std::vector<std::tuple<double, int, int>> pairs;  // (squared distance, marker, detected blob)
   for (size_t i = 0; i < markers_.size(); ++i) {
     if (markers_[i].state != TrackState::kMissing || Searchable(static_cast<int>(i))) continue;
+    if (!motion_[i].measured) continue;  // its given position is stale by now
     for (size_t b = 0; b < detected_.size(); ++b) {
       const double d2 = (detected_[b].centroid_px - motion_[i].last_fix_px).squaredNorm();
       if (d2 <= radius_px * radius_px) pairs.emplace_back(d2, static_cast<int>(i), int(b));
@@ -287,6 +292,7 @@ void MarkerTracker::DetectAndReacquire(const cv::Mat& grey, double radius_px) {
     Fix(i, detected_[b]);
     motion_[i].has_velocity = false;
     markers_[i].reacquired = true;
+    markers_[i].identity_sure = false;
   }
   for (size_t b = 0; b < detected_.size(); ++b) {
     if (!taken[b]) unclaimed_.push_back(detected_[b]);
@@ -343,10 +349,12 @@ const std::vector<TrackedMarker>& MarkerTracker::Initialize(
     markers_.push_back(t);
     Motion m;
     m.last_fix_px = named.pixel;
+    m.given_px = named.pixel;
     m.has_fix = true;  // a position to search from, not a measurement (m.measured)
     motion_.push_back(m);
   }
   initializing_ = true;
+  init_radius_px_ = static_cast<int>(std::ceil(radius_px.value_or(options_.init_radius_px)));
   TrackWithin(grey, radius_px.value_or(options_.init_radius_px));
   initializing_ = false;
   for (auto& t : markers_) t.reacquired = false;

@@ -17,6 +17,9 @@
 //   never a stale position. Up to `max_coast_frames` frames after its last measurement it is
 //   searched for from its prediction; after that it is re-acquired through the full-frame
 //   detector: the nearest new blob within `reacquire_radius_px` of its last measured position.
+//   A marker hidden when initialized (never measured) is searched for only around its given
+//   position, within the init radius, for max_coast_frames frames: the position a user gave goes
+//   stale as the actor moves, and another marker's blob that comes near it is not it.
 //
 // Units and frames: pixels as in blob.h; `frame` counts Track() calls.
 // Threading: bound to one thread. Failure: none on image content; a frame whose size differs
@@ -54,6 +57,11 @@ struct TrackedMarker {
   double area_px = 0;        // of this frame's blob (kTracked), else the usual area
   int frames_since_fix = 0;  // 0 when measured this frame
   bool reacquired = false;   // found by the detector this frame after being lost
+  // Tracked from its given position without a break in identity: never re-acquired by the
+  // detector (the nearest new blob to where it was lost is a guess, often a neighbour's), and,
+  // if hidden when initialized, first found within the init radius of where it was given (not
+  // where a merged blob it rode on took it).
+  bool identity_sure = true;
 };
 
 class MarkerTracker {
@@ -96,6 +104,7 @@ class MarkerTracker {
  private:
   struct Motion {
     Eigen::Vector2d last_fix_px{0, 0};  // or the init position before the first fix
+    Eigen::Vector2d given_px{0, 0};     // the init position
     Eigen::Vector2d velocity_px{0, 0};  // per frame
     double usual_area_px = 0;           // running mean of measured areas
     bool has_fix = false;               // last_fix_px is where to search from
@@ -146,6 +155,7 @@ class MarkerTracker {
   bool detector_ran_ = false;
   int search_radius_px_ = 0;  // this frame's ring-search bound
   bool initializing_ = false;
+  int init_radius_px_ = 0;  // of the last Initialize
 };
 
 }  // namespace mocap

@@ -61,6 +61,14 @@ TEST(MakeFrame2D, SendsTrackedMarkersThenUnclaimedBlobs) {
   EXPECT_EQ(with_merged.points[3].marker_index, protocol::kMerged);
   EXPECT_DOUBLE_EQ(with_merged.points[3].y, 8);
   EXPECT_FLOAT_EQ(with_merged.points[3].area_px, 15);
+  // A marker re-acquired by the detector is sent, without its (guessed) label.
+  auto markers = ThreeMarkers();
+  markers[0].identity_sure = false;
+  const auto unsure = MakeFrame2D(4, frame, markers, {1, 0, 2}, nullptr);
+  ASSERT_EQ(unsure.points.size(), 2u);
+  EXPECT_EQ(unsure.points[0].marker_index, protocol::kUnlabeled);
+  EXPECT_DOUBLE_EQ(unsure.points[0].x, 10.5);
+  EXPECT_EQ(unsure.points[1].marker_index, 2);
 }
 
 TEST(StatusLine, CountsMarkersAndShowsTheLink) {

@@ -108,6 +108,8 @@ TEST(MarkerTracker, MarkerLeavingTheFrameIsMissingThenReacquired) {
   EXPECT_GT(reacquired_frame, 40);
   EXPECT_LT(reacquired_frame, 55);
   EXPECT_EQ(tracker.markers()[0].state, TrackState::kTracked);
+  EXPECT_FALSE(tracker.markers()[0].identity_sure);  // re-acquired: its name is a guess
+  EXPECT_TRUE(tracker.markers()[1].identity_sure);
 }
 
 TEST(MarkerTracker, CrossingMarkersKeepIdentityAndMergeIsFlagged) {
@@ -160,6 +162,30 @@ TEST(MarkerTracker, VanishedMarkerDoesNotStealItsNeighboursBlob) {
     EXPECT_EQ(markers[1].state, TrackState::kTracked) << f;
     EXPECT_LT((markers[1].position_px - b(f)).norm(), 0.05) << f;
   }
+}
+
+// A marker hidden when initialized takes no other marker's blob that passes near its given
+// position later; it is taken when it shows up where it was given.
+TEST(MarkerTracker, MarkerHiddenAtInitTakesOnlyItsOwnBlob) {
+  const Eigen::Vector2d given(200.4, 150.2);
+  const Path hidden_then_back = [&](int f) {
+    return f < 9 ? Eigen::Vector2d(kHidden, 0) : given + Eigen::Vector2d(0.5, 0.3);
+  };
+  // A marker nobody tracks (hidden at init too) walking past, 6.5 px away at its closest (frame
+  // 6): its disc (radius 2 px) stays out of the init radius, 3 px.
+  const Path passer = [](int f) { return Eigen::Vector2d(185.4 + 2.5 * f, 156.7); };
+  // (Searched for max_coast_frames = 10 frames after the init.)
+  const std::vector<Path> paths = {hidden_then_back, passer};
+  MarkerTracker tracker({}, 8);
+  tracker.Initialize(RenderFrame(paths, 0, 2, 0), {{"hidden", given}}, 3.0);
+  EXPECT_EQ(tracker.markers()[0].state, TrackState::kMissing);
+  for (int f = 1; f < 9; ++f) {
+    const auto& markers = tracker.Track(RenderFrame(paths, f, 2, 0));
+    EXPECT_NE(markers[0].state, TrackState::kTracked) << "frame " << f;
+  }
+  const auto& markers = tracker.Track(RenderFrame(paths, 9, 2, 0));
+  EXPECT_EQ(markers[0].state, TrackState::kTracked);
+  EXPECT_LT((markers[0].position_px - hidden_then_back(9)).norm(), 0.05);
 }
 
 TEST(MarkerTracker, InitializeTakesTheNearestBlobAndReportsUnmatched) {

@@ -30,7 +30,10 @@ int FrameSynchronizer::ActiveCameras() const {
 }
 
 int FrameSynchronizer::ExpectedCameras() const {
-  const int gone = static_cast<int>(cameras_.size()) - ActiveCameras();  // dropped or ended
+  // Gone: dropped or ended after streaming. A client that left before its first frame (refused,
+  // or closed for not reading) was never one of the N.
+  int gone = 0;
+  for (const auto& [slot, c] : cameras_) gone += !c.active && c.has_last;
   return std::max(0, options_.expect_cameras - gone);
 }
 

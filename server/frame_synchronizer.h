@@ -6,8 +6,9 @@
 // it or already sent a later frame, or when its timeout (from its creation) runs out. Groups are
 // released in order; a view for a group already released is late: counted, never mixed in.
 // With `expect_cameras` N set, groups are not ready early while fewer cameras are active than N
-// minus the cameras that dropped or ended (a camera that comes back is waited for again): N is
-// for clients started a little apart, it does not make the others wait for a lost one.
+// minus the cameras that dropped or ended after sending frames (a camera that comes back is
+// waited for again; one that left before its first frame does not count): N is for clients
+// started a little apart, it does not make the others wait for a lost one.
 //
 // Seq mode, a camera that comes back (AddCamera on a slot it had before: the server gives a
 // camera its slot back by name): a restarted client numbers its frames from 0 again. If its first
@@ -90,7 +91,7 @@ class FrameSynchronizer {
   std::map<int64_t, Group>::iterator FindOrCreate(const View& view, bool* late);
   void UpdateCamera(const View& view, int64_t key);
   int ActiveCameras() const;
-  int ExpectedCameras() const;  // expect_cameras minus the cameras gone (not below 0)
+  int ExpectedCameras() const;  // expect_cameras minus the streaming cameras gone (not below 0)
 
   SyncOptions options_;
   std::map<int, CameraState> cameras_;

@@ -189,6 +189,22 @@ TEST(FrameSynchronizer, ExpectCamerasDoesNotWaitForADroppedCamera) {
   EXPECT_EQ(sync.TakeReady(1 * kMs).size(), 1u);
 }
 
+// A client that calibrated and was closed before sending a frame (one that did not read its
+// replies) is not one of the N: the real cameras still wait for each other.
+TEST(FrameSynchronizer, ExpectCamerasIgnoresACameraGoneBeforeItsFirstFrame) {
+  FrameSynchronizer sync({SyncMode::kSequence, 1000 * kMs, 0, 2});
+  sync.AddCamera(0);
+  sync.AddCamera(5);
+  sync.RemoveCamera(5);  // closed, no frame sent
+  sync.Add(MakeView(0, 0, 0), 0);
+  EXPECT_TRUE(sync.TakeReady(1 * kMs).empty());  // camera 1 has not connected yet
+  sync.AddCamera(1);
+  sync.Add(MakeView(1, 0, 0), 0);
+  const auto ready = sync.TakeReady(2 * kMs);
+  ASSERT_EQ(ready.size(), 1u);
+  EXPECT_EQ(ready[0].views.size(), 2u);
+}
+
 TEST(FrameSynchronizer, ExpectCamerasCountsAnEndedCameraAsGone) {
   FrameSynchronizer sync({SyncMode::kSequence, 1000 * kMs, 0, 2});
   sync.AddCamera(0);

@@ -24,12 +24,8 @@ std::vector<Eigen::Vector3d> LabellerTestMarkers(int g) {
 class LabellerTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const Eigen::Vector3d target(0, 0, 1);
-    for (const Eigen::Vector3d& c : {Eigen::Vector3d(4, 0, 2), Eigen::Vector3d(0, 4, 2),
-                                     Eigen::Vector3d(-4, 0, 2), Eigen::Vector3d(0, -4, 2)}) {
-      cameras_.push_back(std::make_unique<Camera>(testing::LookAtCamera(c, target)));
-      pointers_.push_back(cameras_.back().get());
-    }
+    cameras_ = testing::FourCamerasAroundTheOrigin();
+    for (const auto& camera : cameras_) pointers_.push_back(camera.get());
   }
 
   static std::vector<Eigen::Vector3d> Markers(int g) { return LabellerTestMarkers(g); }

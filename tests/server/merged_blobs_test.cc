@@ -19,12 +19,8 @@ constexpr double kSize_m2 = 4e-4;  // an apparent size: area x (depth / f)^2
 class MergedBlobsTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const Eigen::Vector3d target(0, 0, 1);
-    for (const Eigen::Vector3d& c : {Eigen::Vector3d(4, 0, 2), Eigen::Vector3d(0, 4, 2),
-                                     Eigen::Vector3d(-4, 0, 2), Eigen::Vector3d(0, -4, 2)}) {
-      cameras_.push_back(std::make_unique<Camera>(testing::LookAtCamera(c, target)));
-      pointers_.push_back(cameras_.back().get());
-    }
+    cameras_ = testing::FourCamerasAroundTheOrigin();
+    for (const auto& camera : cameras_) pointers_.push_back(camera.get());
   }
 
   Eigen::Vector2d Pixel(int slot, const Eigen::Vector3d& x) const {

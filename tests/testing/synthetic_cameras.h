@@ -2,6 +2,8 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <memory>
+#include <vector>
 
 #include "common/camera/camera.h"
 
@@ -27,6 +29,18 @@ inline Camera LookAtCamera(const Eigen::Vector3d& center_in_world,
   cam.rotation_cam_from_world.row(2) = z;
   cam.translation_cam_from_world = -cam.rotation_cam_from_world * center_in_world;
   return cam;
+}
+
+// The reconstruction tests' rig: four such cameras 4 m from (0, 0, 1) on the +X, +Y, -X, -Y
+// axes, 2 m high, looking at it (metres, Z up).
+inline std::vector<std::unique_ptr<Camera>> FourCamerasAroundTheOrigin() {
+  const Eigen::Vector3d target(0, 0, 1);
+  std::vector<std::unique_ptr<Camera>> cameras;
+  for (const Eigen::Vector3d& c : {Eigen::Vector3d(4, 0, 2), Eigen::Vector3d(0, 4, 2),
+                                   Eigen::Vector3d(-4, 0, 2), Eigen::Vector3d(0, -4, 2)}) {
+    cameras.push_back(std::make_unique<Camera>(LookAtCamera(c, target)));
+  }
+  return cameras;
 }
 
 }  // namespace mocap::testing

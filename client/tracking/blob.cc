@@ -100,6 +100,17 @@ namespace {
 
 constexpr int kMaxRefinedArea = 400;
 
+#if defined(__GNUC__) && defined(__x86_64__)
+#define MOCAP_HAVE_AVX2 1
+// Whether the processor has AVX2 (then also POPCNT): the 32-byte versions of the box sums, the
+// window masks and the row scan's block masks are chosen at run time, once.
+bool ProcessorHasAvx2() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
+}
+const bool kHaveAvx2 = ProcessorHasAvx2();
+#endif
+
 // Bit k set when a byte of row[128 k, min(n, 128 k + 128)) is above the threshold (n <= 8192);
 // a bit may also be set for a block without one (the last, partial block). Defined below.
 uint64_t NonEmptyBlocks(
@@ -362,10 +373,109 @@ void SumBoxBlocksOf(int blocks, const cv::Mat& grey, int x0, int n, int y0, int 
 }
 #endif
 
+#ifdef MOCAP_HAVE_AVX2
+alignas(32) constexpr uint8_t kKeep32[64] = {
+    0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF,
+    0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF};
+
+__attribute__((target("avx2"), always_inline)) inline __m128i Halves(__m256i v) {
+  return _mm_add_epi64(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+}
+
+// SumBoxBlocks with 32-byte blocks: a box of at most 64 px whose last 32-byte block can be loaded
+// whole. The column moment from unsigned-by-signed byte products (w <= 255, column < 64: a pair
+// sums to at most 2 * 255 * 63 < 2^15, no saturation), widened to 32 bits per row.
+template <int kBlocks, bool kRaw, bool kCountAbove>
+__attribute__((target("avx2"))) void SumBoxBlocksAvx2(const cv::Mat& grey, int x0, int n, int y0,
+                                                      int y1, uint8_t threshold, BoxSums* sums) {
+  const __m256i level = _mm256_set1_epi8(static_cast<char>(threshold));
+  const __m256i base = _mm256_set1_epi8(static_cast<char>(sums->level));
+  const __m256i zero = _mm256_setzero_si256(), ones = _mm256_set1_epi8(-1);
+  const __m256i keep =
+      _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kKeep32 + 32 - (n - 32 * (kBlocks - 1))));
+  const __m256i fill = _mm256_andnot_si256(keep, ones);
+  __m256i columns[kBlocks];
+  for (int b = 0; b < kBlocks; ++b) {
+    columns[b] = _mm256_add_epi8(
+        _mm256_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20,
+                         21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31),
+        _mm256_set1_epi8(static_cast<char>(32 * b)));
+  }
+  const __m256i one8 = _mm256_set1_epi8(1), one16 = _mm256_set1_epi16(1);
+  const __m256i y_step = _mm256_set1_epi64x(1);
+  __m256i g = zero, gy = zero, own = zero, moment = zero, darkest = ones, above = zero;
+  __m256i y64 = _mm256_set1_epi64x(y0);
+  for (int y = y0; y <= y1; ++y) {
+    const uint8_t* row = grey.ptr<uint8_t>(y) + x0;
+    __m256i row_g = zero;
+    for (int b = 0; b < kBlocks; ++b) {
+      __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + 32 * b));
+      if (b == kBlocks - 1) {
+        darkest = _mm256_min_epu8(darkest, _mm256_or_si256(v, fill));
+        v = _mm256_and_si256(v, keep);
+      } else {
+        darkest = _mm256_min_epu8(darkest, v);
+      }
+      const __m256i w = kRaw ? v : _mm256_subs_epu8(v, base);
+      const __m256i over = _mm256_subs_epu8(v, level);
+      row_g = _mm256_add_epi64(row_g, _mm256_sad_epu8(w, zero));
+      own = _mm256_add_epi64(own, _mm256_sad_epu8(over, zero));
+      if (kCountAbove) {
+        above = _mm256_add_epi64(
+            above, _mm256_sad_epu8(_mm256_andnot_si256(_mm256_cmpeq_epi8(over, zero), one8), zero));
+      }
+      moment =
+          _mm256_add_epi32(moment, _mm256_madd_epi16(_mm256_maddubs_epi16(w, columns[b]), one16));
+    }
+    g = _mm256_add_epi64(g, row_g);
+    gy = _mm256_add_epi64(gy, _mm256_mul_epu32(row_g, y64));
+    y64 = _mm256_add_epi64(y64, y_step);
+  }
+  __m128i least =
+      _mm_min_epu8(_mm256_castsi256_si128(darkest), _mm256_extracti128_si256(darkest, 1));
+  least = _mm_min_epu8(least, _mm_srli_si128(least, 8));
+  least = _mm_min_epu8(least, _mm_srli_si128(least, 4));
+  least = _mm_min_epu8(least, _mm_srli_si128(least, 2));
+  least = _mm_min_epu8(least, _mm_srli_si128(least, 1));
+  const __m128i moment128 =
+      _mm_add_epi32(_mm256_castsi256_si128(moment), _mm256_extracti128_si256(moment, 1));
+  const int64_t rows = y1 - y0 + 1, g_total = HorizontalSum64(Halves(g));
+  sums->darkest = std::min(sums->darkest, _mm_cvtsi128_si32(least) & 0xFF);
+  sums->g += g_total;
+  sums->gx += HorizontalSum32(moment128) + g_total * x0;
+  sums->gy += HorizontalSum64(Halves(gy));
+  sums->own += HorizontalSum64(Halves(own));
+  sums->above += HorizontalSum64(Halves(above));
+  sums->count += n * rows;
+  sums->sum_x += rows * (static_cast<int64_t>(n) * x0 + static_cast<int64_t>(n) * (n - 1) / 2);
+  sums->sum_y += n * (y0 + y1) * rows / 2;
+}
+
+template <bool kRaw, bool kCountAbove>
+void SumBoxBlocksAvx2Of(int blocks, const cv::Mat& grey, int x0, int n, int y0, int y1,
+                        uint8_t threshold, BoxSums* sums) {
+  if (blocks == 1)
+    return SumBoxBlocksAvx2<1, kRaw, kCountAbove>(grey, x0, n, y0, y1, threshold, sums);
+  return SumBoxBlocksAvx2<2, kRaw, kCountAbove>(grey, x0, n, y0, y1, threshold, sums);
+}
+#endif
+
 // The box [x0, x1] x [y0, y1] into `sums`; sums->above only when `count_above` (else left 0).
 void SumBox(const cv::Mat& grey, int x0, int x1, int y0, int y1, uint8_t threshold,
             bool count_above, BoxSums* sums) {
   const int n = x1 - x0 + 1, cols = grey.cols;
+#ifdef MOCAP_HAVE_AVX2
+  const int blocks32 = (n + 31) >> 5;
+  if (kHaveAvx2 && n <= 64 && x0 + 32 * blocks32 <= cols) {
+    const bool raw = sums->level == 0;
+    if (raw && count_above)
+      return SumBoxBlocksAvx2Of<true, true>(blocks32, grey, x0, n, y0, y1, threshold, sums);
+    if (raw) return SumBoxBlocksAvx2Of<true, false>(blocks32, grey, x0, n, y0, y1, threshold, sums);
+    if (count_above)
+      return SumBoxBlocksAvx2Of<false, true>(blocks32, grey, x0, n, y0, y1, threshold, sums);
+    return SumBoxBlocksAvx2Of<false, false>(blocks32, grey, x0, n, y0, y1, threshold, sums);
+  }
+#endif
 #ifdef __SSE2__
   const int blocks = (n + 15) >> 4;
   if (n <= 64 && x0 + 16 * blocks <= cols) {
@@ -449,7 +559,38 @@ void RowMasks(const cv::Mat& grey, int x, int n, int y0, int h, uint8_t threshol
 #endif
 }
 
+#ifdef MOCAP_HAVE_AVX2
+// RowMasks with 32-byte compares: kBlocks = the 32-byte blocks that cover n, all within the rows.
+template <int kBlocks>
+__attribute__((target("avx2"))) void RowMasksAvx2(const cv::Mat& grey, int x, int n, int y0, int h,
+                                                  uint8_t threshold, uint64_t* masks) {
+  const uint64_t keep = n < 64 ? (uint64_t{1} << n) - 1 : ~uint64_t{0};
+  const __m256i level = _mm256_set1_epi8(static_cast<char>(threshold));
+  for (int r = 0; r < h; ++r) {
+    const uint8_t* row = grey.ptr<uint8_t>(y0 + r) + x;
+    uint64_t mask = 0;
+    for (int b = 0; b < kBlocks; ++b) {
+      const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + 32 * b));
+      const uint32_t at_most = static_cast<uint32_t>(
+          _mm256_movemask_epi8(_mm256_cmpeq_epi8(_mm256_max_epu8(v, level), level)));
+      mask |= static_cast<uint64_t>(~at_most) << (32 * b);
+    }
+    masks[r] = mask & keep;
+  }
+}
+#endif
+
 void WindowMasks(const cv::Mat& grey, cv::Rect window, uint8_t threshold, uint64_t* masks) {
+#ifdef MOCAP_HAVE_AVX2
+  const int blocks32 = (window.width + 31) >> 5;
+  if (kHaveAvx2 && window.x + 32 * blocks32 <= grey.cols) {
+    if (blocks32 == 1) {
+      return RowMasksAvx2<1>(grey, window.x, window.width, window.y, window.height, threshold,
+                             masks);
+    }
+    return RowMasksAvx2<2>(grey, window.x, window.width, window.y, window.height, threshold, masks);
+  }
+#endif
   const int blocks = (window.width + 15) >> 4;
   if (window.x + 16 * blocks <= grey.cols) {
     switch (blocks) {
@@ -467,6 +608,42 @@ void WindowMasks(const cv::Mat& grey, cv::Rect window, uint8_t threshold, uint64
     masks[r] =
         AboveMask64(grey.ptr<uint8_t>(window.y + r), window.x, window.width, grey.cols, threshold);
   }
+}
+
+// The region rows[lo..hi] of a bit window: its area, its columns, and whether foreground of rows
+// lo - 1 .. hi + 1 (those within the window's h rows) lies outside it (other regions' pixels).
+struct RegionRows {
+  int area = 0;
+  uint64_t columns = 0;
+  bool others = false;
+};
+
+template <bool kPopcnt>
+inline RegionRows SummarizeRows(const uint64_t* fg, const uint64_t* bits, int lo, int hi, int h) {
+  RegionRows rows;
+  uint64_t others = (lo > 0 ? fg[lo - 1] : 0) | (hi + 1 < h ? fg[hi + 1] : 0);
+  for (int r = lo; r <= hi; ++r) {
+    rows.columns |= bits[r];
+    others |= fg[r] & ~bits[r];
+    rows.area += kPopcnt ? __builtin_popcountll(bits[r]) : BitCount(bits[r]);
+  }
+  rows.others = others != 0;
+  return rows;
+}
+
+#ifdef MOCAP_HAVE_AVX2
+__attribute__((target("popcnt"))) RegionRows SummarizeRowsPopcnt(const uint64_t* fg,
+                                                                 const uint64_t* bits, int lo,
+                                                                 int hi, int h) {
+  return SummarizeRows<true>(fg, bits, lo, hi, h);
+}
+#endif
+
+RegionRows Summarize(const uint64_t* fg, const uint64_t* bits, int lo, int hi, int h) {
+#ifdef MOCAP_HAVE_AVX2
+  if (kHaveAvx2) return SummarizeRowsPopcnt(fg, bits, lo, hi, h);
+#endif
+  return SummarizeRows<false>(fg, bits, lo, hi, h);
 }
 
 }  // namespace
@@ -830,14 +1007,12 @@ BlobLabeller::Node BlobLabeller::FillBits(int seed_x, int seed_y) {
       lo = std::min(lo, r);
     }
   }
+  const RegionRows rows = Summarize(fg, bits, lo, hi, h);
+  window_has_others_ = rows.others;
   Node region;
-  uint64_t columns = 0;
-  for (int r = lo; r <= hi; ++r) {
-    columns |= bits[r];
-    region.area += BitCount(bits[r]);
-  }
-  region.min_x = window_.x + __builtin_ctzll(columns);
-  region.max_x = window_.x + 63 - __builtin_clzll(columns);
+  region.area = rows.area;
+  region.min_x = window_.x + __builtin_ctzll(rows.columns);
+  region.max_x = window_.x + 63 - __builtin_clzll(rows.columns);
   region.min_y = window_.y + lo;
   region.max_y = window_.y + hi;
   return region;
@@ -855,7 +1030,7 @@ Blob BlobLabeller::BlobFromBits(const Node& region) {
   BoxSums sums;
   sums.level = small ? 0 : threshold_;
   SumBox(*grey_, x0, x1, y0, y1, threshold_, /*count_above=*/false, &sums);
-  for (int y = y0; y <= y1; ++y) {  // other regions' pixels
+  for (int y = y0; y <= y1 && window_has_others_; ++y) {  // other regions' pixels
     const uint8_t* row = grey_->ptr<uint8_t>(y);
     const int r = y - window_.y;
     uint64_t others = fg_bits_[r] & ~blob_bits_[r];
@@ -954,7 +1129,6 @@ int FindFirstAboveSse2(const uint8_t* row, int n, uint8_t threshold) {
 }
 
 #if defined(__GNUC__) && defined(__x86_64__)
-#define MOCAP_HAVE_AVX2_SCAN 1
 // The same with 32-byte AVX2 compares (half the instructions), for processors that have them.
 // Bit k set when byte k of v is above the level.
 __attribute__((target("avx2"), always_inline)) inline uint64_t Above32(__m256i v, __m256i level) {
@@ -1025,7 +1199,7 @@ uint64_t NonEmptyBlocksSse2(const uint8_t* row, int n, uint8_t threshold) {
   return blocks;
 }
 
-#ifdef MOCAP_HAVE_AVX2_SCAN
+#ifdef MOCAP_HAVE_AVX2
 __attribute__((target("avx2"))) uint64_t NonEmptyBlocksAvx2(const uint8_t* row, int n,
                                                             uint8_t threshold) {
   if (n < 128) return NonEmptyBlocksSse2(row, n, threshold);
@@ -1053,7 +1227,7 @@ __attribute__((target("avx2"))) uint64_t NonEmptyBlocksAvx2(const uint8_t* row, 
 using NonEmptyBlocksFn = uint64_t (*)(const uint8_t*, int, uint8_t);
 
 NonEmptyBlocksFn ChooseNonEmptyBlocks() {
-#ifdef MOCAP_HAVE_AVX2_SCAN
+#ifdef MOCAP_HAVE_AVX2
   __builtin_cpu_init();
   if (__builtin_cpu_supports("avx2")) return NonEmptyBlocksAvx2;
 #endif
@@ -1069,7 +1243,7 @@ uint64_t NonEmptyBlocks(const uint8_t* row, int n, uint8_t threshold) {
 using FindFirstAboveFn = int (*)(const uint8_t*, int, uint8_t);
 
 FindFirstAboveFn ChooseFindFirstAbove() {
-#ifdef MOCAP_HAVE_AVX2_SCAN
+#ifdef MOCAP_HAVE_AVX2
   __builtin_cpu_init();
   if (__builtin_cpu_supports("avx2")) return FindFirstAboveAvx2;
 #endif

@@ -145,6 +145,7 @@ class BlobLabeller {
   bool last_from_bits_ = false;
   std::vector<BlobRun> blob_runs_;
   std::vector<uint64_t> fg_bits_, blob_bits_;  // per window row, bit i = column window_.x + i
+  bool window_has_others_ = false;  // FillBits: foreground of other regions next to the blob's rows
   mutable std::vector<uint64_t> shifted_rows_;
   // LabelFrame's state.
   const FrameBlobs* known_ = nullptr;

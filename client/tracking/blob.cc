@@ -109,6 +109,12 @@ bool ProcessorHasAvx2() {
   return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
 }
 const bool kHaveAvx2 = ProcessorHasAvx2();
+
+// Bit k set when byte k of v is above the level.
+__attribute__((target("avx2"), always_inline)) inline uint64_t Above32(__m256i v, __m256i level) {
+  return static_cast<uint32_t>(
+      ~_mm256_movemask_epi8(_mm256_cmpeq_epi8(_mm256_max_epu8(v, level), level)));
+}
 #endif
 
 // Bit k set when a byte of row[128 k, min(n, 128 k + 128)) is above the threshold (n <= 8192);
@@ -659,6 +665,21 @@ void BlobLabeller::Begin(const cv::Mat& grey, uint8_t threshold, cv::Rect window
   finished_.clear();
 }
 
+#ifdef MOCAP_HAVE_AVX2
+struct BlockWords {
+  uint64_t lo, hi;  // bit i: byte i, byte 64 + i of the block above the threshold
+};
+
+// Foreground masks of the 128 bytes at p, from four 32-byte compares.
+__attribute__((target("avx2"))) BlockWords BlockMasksAvx2(const uint8_t* p, uint8_t threshold) {
+  const __m256i level = _mm256_set1_epi8(static_cast<char>(threshold));
+  const auto* v = reinterpret_cast<const __m256i*>(p);
+  return {Above32(_mm256_loadu_si256(v), level) | Above32(_mm256_loadu_si256(v + 1), level) << 32,
+          Above32(_mm256_loadu_si256(v + 2), level) | Above32(_mm256_loadu_si256(v + 3), level)
+                                                          << 32};
+}
+#endif
+
 // Runs of row y within the window: which 128-byte blocks hold foreground (NonEmptyBlocks, no
 // branch per block), then the runs of those blocks from 64-bit masks, joined across words. Few
 // data-dependent branches: a mispredicted one costs as much as a 128-byte block's test.
@@ -703,6 +724,14 @@ void BlobLabeller::ScanRow(int y) {
     for (uint64_t blocks = NonEmptyBlocks(row + chunk, chunk_len, threshold_); blocks != 0;
          blocks &= blocks - 1) {
       const int base = chunk + 128 * __builtin_ctzll(blocks);
+#ifdef MOCAP_HAVE_AVX2
+      if (kHaveAvx2 && base + 128 <= len) {
+        const BlockWords words = BlockMasksAvx2(row + base, threshold_);
+        take_word(words.lo, base);
+        take_word(words.hi, base + 64);
+        continue;
+      }
+#endif
       take_word(AboveMask64(row, base, std::min(64, len - base), len, threshold_), base);
       if (len - base > 64) {
         take_word(AboveMask64(row, base + 64, std::min(64, len - base - 64), len, threshold_),
@@ -1130,11 +1159,6 @@ int FindFirstAboveSse2(const uint8_t* row, int n, uint8_t threshold) {
 
 #if defined(__GNUC__) && defined(__x86_64__)
 // The same with 32-byte AVX2 compares (half the instructions), for processors that have them.
-// Bit k set when byte k of v is above the level.
-__attribute__((target("avx2"), always_inline)) inline uint64_t Above32(__m256i v, __m256i level) {
-  return static_cast<uint32_t>(
-      ~_mm256_movemask_epi8(_mm256_cmpeq_epi8(_mm256_max_epu8(v, level), level)));
-}
 
 __attribute__((target("avx2"))) int FindFirstAboveAvx2(const uint8_t* row, int n,
                                                        uint8_t threshold) {

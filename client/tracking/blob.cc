@@ -1224,25 +1224,38 @@ uint64_t NonEmptyBlocksSse2(const uint8_t* row, int n, uint8_t threshold) {
 }
 
 #ifdef MOCAP_HAVE_AVX2
+// The largest byte of the 128 at p, minus the threshold (saturated): all zero for an empty block.
+__attribute__((target("avx2"), always_inline)) inline __m256i Over128(const uint8_t* p,
+                                                                      __m256i level) {
+  const auto* v = reinterpret_cast<const __m256i*>(p);
+  const __m256i m =
+      _mm256_max_epu8(_mm256_max_epu8(_mm256_loadu_si256(v), _mm256_loadu_si256(v + 1)),
+                      _mm256_max_epu8(_mm256_loadu_si256(v + 2), _mm256_loadu_si256(v + 3)));
+  return _mm256_subs_epu8(m, level);
+}
+
+// Two blocks a step, each tested with one VPTEST.
 __attribute__((target("avx2"))) uint64_t NonEmptyBlocksAvx2(const uint8_t* row, int n,
                                                             uint8_t threshold) {
   if (n < 128) return NonEmptyBlocksSse2(row, n, threshold);
   const __m256i level = _mm256_set1_epi8(static_cast<char>(threshold));
   uint64_t blocks = 0;
   int i = 0, k = 0;
-  for (; i + 128 <= n; i += 128, ++k) {
-    const auto* p = reinterpret_cast<const __m256i*>(row + i);
-    const __m256i m =
-        _mm256_max_epu8(_mm256_max_epu8(_mm256_loadu_si256(p), _mm256_loadu_si256(p + 1)),
-                        _mm256_max_epu8(_mm256_loadu_si256(p + 2), _mm256_loadu_si256(p + 3)));
-    blocks |= static_cast<uint64_t>(Above32(m, level) != 0) << k;
+  for (; i + 256 <= n; i += 256, k += 2) {
+    const __m256i a = Over128(row + i, level), b = Over128(row + i + 128, level);
+    const uint64_t pair = static_cast<uint64_t>(!_mm256_testz_si256(a, a)) |
+                          static_cast<uint64_t>(!_mm256_testz_si256(b, b)) << 1;
+    blocks |= pair << k;
+  }
+  if (i + 128 <= n) {
+    const __m256i a = Over128(row + i, level);
+    blocks |= static_cast<uint64_t>(!_mm256_testz_si256(a, a)) << k;
+    i += 128;
+    ++k;
   }
   if (i < n) {  // the last 128 bytes, overlapping the block before
-    const auto* p = reinterpret_cast<const __m256i*>(row + n - 128);
-    const __m256i m =
-        _mm256_max_epu8(_mm256_max_epu8(_mm256_loadu_si256(p), _mm256_loadu_si256(p + 1)),
-                        _mm256_max_epu8(_mm256_loadu_si256(p + 2), _mm256_loadu_si256(p + 3)));
-    blocks |= static_cast<uint64_t>(Above32(m, level) != 0) << k;
+    const __m256i a = Over128(row + n - 128, level);
+    blocks |= static_cast<uint64_t>(!_mm256_testz_si256(a, a)) << k;
   }
   return blocks;
 }

@@ -2,7 +2,9 @@
 // (export from the journal): the labeller names every camera's blobs from the 3D tracks
 // (marker_labeller.h), every marker is triangulated from its clean views (group_triangulation.h),
 // merged blobs refine the markers they hide (merged_blobs.h), impossible results are dropped
-// (MarkerLabeller::Validate), and the result updates the tracks.
+// (MarkerLabeller::Validate), and the result updates the tracks. When Validate dropped a marker,
+// the group is labelled once more with that marker's track treated as lost, so that the blobs it
+// had wrongly claimed can go to their own markers.
 //
 // Units: metres, pixels. Threading: one thread at a time (it keeps the tracks). Failure: a
 // marker that cannot be reconstructed is missing in the result.
@@ -22,6 +24,7 @@ struct GroupReconstructorOptions {
   MarkerLabellerOptions labeller;
   MergedBlobOptions merged;
   bool use_merged_blobs = true;
+  bool relabel_after_rejection = true;
 };
 
 class GroupReconstructor {
@@ -35,6 +38,9 @@ class GroupReconstructor {
                       int marker_count);
 
  private:
+  Frame3D Pass(const Group& group, const std::vector<const Camera*>& cameras_by_slot,
+               int marker_count, const std::vector<bool>& distrusted);
+
   GroupReconstructorOptions options_;
   MarkerLabeller labeller_;
 };

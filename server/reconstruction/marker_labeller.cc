@@ -17,8 +17,10 @@ struct Candidate {
 }  // namespace
 
 void MarkerLabeller::Relabel(Group* group, const std::vector<const Camera*>& cameras_by_slot,
-                             int marker_count) {
+                             int marker_count, const std::vector<bool>& distrusted) {
   if (static_cast<int>(tracks_.size()) < marker_count) tracks_.resize(marker_count);
+  distrusted_ = distrusted;
+  distrusted_.resize(tracks_.size(), false);
   merged_blobs_.clear();
   std::vector<ViewLabels> views;
   for (View& view : group->views) {
@@ -65,6 +67,8 @@ void MarkerLabeller::LearnSize(Track& track, float size) {
 }
 
 bool MarkerLabeller::IsLive(const Track& track, uint64_t sequence) const {
+  const size_t m = static_cast<size_t>(&track - tracks_.data());
+  if (m < distrusted_.size() && distrusted_[m]) return false;
   const int64_t ahead = static_cast<int64_t>(sequence) - static_cast<int64_t>(track.sequence);
   return track.live && ahead >= 0 && ahead <= options_.max_coast_groups;
 }

@@ -89,7 +89,11 @@ class MarkerLabeller {
 
   // Rewrites the marker_index of every point of `group` (see the header comment).
   // Learns each marker's usual blob area per camera from the points it is given.
-  void Relabel(Group* group, const std::vector<const Camera*>& cameras_by_slot, int marker_count);
+  // `distrusted[m]`: marker m's track is treated as lost for this group (its triangulation from
+  // a first Relabel was rejected by Validate): it claims no point by prediction, and is searched
+  // for like a lost marker.
+  void Relabel(Group* group, const std::vector<const Camera*>& cameras_by_slot, int marker_count,
+               const std::vector<bool>& distrusted = {});
   // The marker set's bones (marker index pairs): rigid-ish pairs known before any group.
   void SetBones(const std::vector<Bone>& bones);
   // Drops (makes missing) the triangulated markers that cannot be right: a live track's marker
@@ -184,6 +188,7 @@ class MarkerLabeller {
   std::vector<PairDistance> pair_distances_;  // pair_stride_ x pair_stride_
   std::vector<Bone> bones_;
   std::vector<MergedBlob> merged_blobs_;  // of the last group
+  std::vector<bool> distrusted_;          // of the last Relabel
 };
 
 }  // namespace mocap

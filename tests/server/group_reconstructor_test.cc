@@ -1,0 +1,75 @@
+// GroupReconstructor: when Validate drops a track's measurement (it took another marker's blobs),
+// the group is labelled again without that track, so the blobs go to their own marker.
+// Four cameras 4 m around three markers walking along +X (metres, Z up).
+#include "server/reconstruction/group_reconstructor.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "tests/testing/synthetic_cameras.h"
+
+namespace mocap {
+namespace {
+
+// A; B 15 cm above it (a rigid pair); C 1.8 cm above A: 2.25 px from A in every camera, inside
+// A's 2.5 px gate.
+std::vector<Eigen::Vector3d> Markers(int g) {
+  const Eigen::Vector3d a(-0.5 + 0.01 * g, 0, 1);
+  return {a, a + Eigen::Vector3d(0, 0, 0.15), a + Eigen::Vector3d(0, 0, 0.018)};
+}
+
+class GroupReconstructorTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    cameras_ = testing::FourCamerasAroundTheOrigin();
+    for (const auto& camera : cameras_) pointers_.push_back(camera.get());
+  }
+  // Every camera sees the markers in `visible`, labelled as their clients would.
+  Group MakeGroup(int g, const std::vector<int>& visible) const {
+    const auto markers = Markers(g);
+    Group group;
+    group.sequence = static_cast<uint64_t>(g);
+    for (int slot = 0; slot < 4; ++slot) {
+      View view;
+      view.camera_slot = slot;
+      for (int m : visible) {
+        const auto pixel = pointers_[slot]->ProjectToPixel(markers[m]);
+        view.frame.points.push_back({m, pixel->x(), pixel->y(), 6.0f});
+      }
+      group.views.push_back(view);
+    }
+    return group;
+  }
+  // C is lost (hidden for 8 groups), then A is hidden while C is back: A's prediction takes C's
+  // blobs; A at C's place breaks the A-B distance and is dropped.
+  Frame3D RunUntilTheWrongClaim(GroupReconstructor* reconstructor) const {
+    for (int g = 0; g < 40; ++g) reconstructor->Reconstruct(MakeGroup(g, {0, 1, 2}), pointers_, 3);
+    for (int g = 40; g < 47; ++g) reconstructor->Reconstruct(MakeGroup(g, {0, 1}), pointers_, 3);
+    return reconstructor->Reconstruct(MakeGroup(47, {1, 2}), pointers_, 3);
+  }
+
+  std::vector<std::unique_ptr<Camera>> cameras_;
+  std::vector<const Camera*> pointers_;
+};
+
+TEST_F(GroupReconstructorTest, BlobsOfADroppedTrackGoToTheirOwnMarker) {
+  GroupReconstructor reconstructor;
+  const Frame3D frame = RunUntilTheWrongClaim(&reconstructor);
+  EXPECT_FALSE(frame.markers[0].position_m);  // hidden
+  ASSERT_TRUE(frame.markers[1].position_m);
+  ASSERT_TRUE(frame.markers[2].position_m);  // re-acquired from the blobs A had taken
+  EXPECT_LT((*frame.markers[2].position_m - Markers(47)[2]).norm(), 1e-6);
+}
+
+TEST_F(GroupReconstructorTest, WithoutTheSecondPassTheBlobsAreLost) {
+  GroupReconstructorOptions options;
+  options.relabel_after_rejection = false;
+  GroupReconstructor reconstructor(options);
+  const Frame3D frame = RunUntilTheWrongClaim(&reconstructor);
+  EXPECT_FALSE(frame.markers[0].position_m);  // dropped by Validate
+  EXPECT_FALSE(frame.markers[2].position_m);  // its blobs were A's this group
+}
+
+}  // namespace
+}  // namespace mocap

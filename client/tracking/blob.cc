@@ -779,13 +779,36 @@ void BlobLabeller::Union(int a, int b) {
   k.last_y = std::max(k.last_y, g.last_y);
 }
 
+// Union(prev, cur) for a run `cur` of the row being joined that is joined to nothing yet (a root
+// of its own, after every run of the rows above: the root kept is prev's, and cur's row is the
+// region's lowest so far).
+inline void BlobLabeller::Attach(int prev, int cur) {
+  const int keep = Find(prev);
+  Node& k = nodes_[keep];
+  Node& c = nodes_[cur];
+  c.parent = keep;
+  k.area += c.area;
+  k.min_x = std::min(k.min_x, c.min_x);
+  k.max_x = std::max(k.max_x, c.max_x);
+  k.max_y = c.max_y;
+  k.last_y = c.last_y;
+}
+
 // 8-connected: runs of adjacent rows touch when their column ranges, grown by one, overlap.
 void BlobLabeller::ConnectRows(int prev_begin, int prev_end, int cur_begin, int cur_end) {
   int i = prev_begin, j = cur_begin;
+  int attached = -1;  // the last run of this row joined to the rows above
   while (i < prev_end && j < cur_end) {
     const BlobRun& p = runs_[i];
     const BlobRun& c = runs_[j];
-    if (p.x0 <= c.x1 + 1 && c.x0 <= p.x1 + 1) Union(i, j);
+    if (p.x0 <= c.x1 + 1 && c.x0 <= p.x1 + 1) {
+      if (j != attached) {
+        Attach(i, j);
+        attached = j;
+      } else {
+        Union(i, j);
+      }
+    }
     if (p.x1 < c.x1) {
       ++i;
     } else {

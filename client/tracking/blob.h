@@ -125,6 +125,7 @@ class BlobLabeller {
   void ConnectRows(int prev_begin, int prev_end, int cur_begin, int cur_end);
   int Find(int run);
   void Union(int a, int b);
+  void Attach(int prev, int cur);
   int RunAt(int x, int y) const;
   Blob MakeBlob(const Node& region) const;
   void MeasureSmall(int root, Blob* blob);

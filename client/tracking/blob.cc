@@ -115,16 +115,6 @@ __attribute__((target("avx2"), always_inline)) inline uint64_t Above32(__m256i v
   return static_cast<uint32_t>(
       ~_mm256_movemask_epi8(_mm256_cmpeq_epi8(_mm256_max_epu8(v, level), level)));
 }
-
-// The largest byte of the 128 at p, minus the threshold (saturated): all zero for an empty block.
-__attribute__((target("avx2"), always_inline)) inline __m256i Over128(const uint8_t* p,
-                                                                      __m256i level) {
-  const auto* v = reinterpret_cast<const __m256i*>(p);
-  const __m256i m =
-      _mm256_max_epu8(_mm256_max_epu8(_mm256_loadu_si256(v), _mm256_loadu_si256(v + 1)),
-                      _mm256_max_epu8(_mm256_loadu_si256(v + 2), _mm256_loadu_si256(v + 3)));
-  return _mm256_subs_epu8(m, level);
-}
 #endif
 
 // Bit k set when a byte of row[128 k, min(n, 128 k + 128)) is above the threshold (n <= 8192);
@@ -676,40 +666,6 @@ void BlobLabeller::Begin(const cv::Mat& grey, uint8_t threshold, cv::Rect window
 }
 
 #ifdef MOCAP_HAVE_AVX2
-// Bit 2k set when a byte of row[128 k, min(n, 128 k + 128)) is above the threshold (n <= 4096; odd
-// bits 0); a bit may also be set for a block without one (the last, partial block). Eight blocks
-// a step: their saturated excesses over the threshold are packed (signed saturation keeps a
-// non-zero word non-zero) until each block is 2 bytes of each 16-byte lane, then one compare.
-__attribute__((target("avx2"))) uint64_t NonEmptyBlocksSpreadAvx2(const uint8_t* row, int n,
-                                                                  uint8_t threshold) {
-  if (n < 128) return NonEmptyBlocks(row, n, threshold);
-  const __m256i level = _mm256_set1_epi8(static_cast<char>(threshold));
-  const __m256i zero = _mm256_setzero_si256();
-  uint64_t blocks = 0;
-  int i = 0, k = 0;
-  for (; i + 1024 <= n; i += 1024, k += 16) {
-    const uint8_t* p = row + i;
-    const __m256i ab = _mm256_packs_epi16(Over128(p, level), Over128(p + 128, level));
-    const __m256i cd = _mm256_packs_epi16(Over128(p + 256, level), Over128(p + 384, level));
-    const __m256i ef = _mm256_packs_epi16(Over128(p + 512, level), Over128(p + 640, level));
-    const __m256i gh = _mm256_packs_epi16(Over128(p + 768, level), Over128(p + 896, level));
-    const __m256i all = _mm256_packs_epi16(_mm256_packs_epi16(ab, cd), _mm256_packs_epi16(ef, gh));
-    uint32_t any = ~static_cast<uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(all, zero)));
-    any |= any >> 16;  // both lanes
-    any |= any >> 1;   // both bytes of a block
-    blocks |= static_cast<uint64_t>(any & 0x5555u) << k;
-  }
-  for (; i + 128 <= n; i += 128, k += 2) {
-    const __m256i a = Over128(row + i, level);
-    blocks |= static_cast<uint64_t>(!_mm256_testz_si256(a, a)) << k;
-  }
-  if (i < n) {  // the last 128 bytes, overlapping the block before
-    const __m256i a = Over128(row + n - 128, level);
-    blocks |= static_cast<uint64_t>(!_mm256_testz_si256(a, a)) << k;
-  }
-  return blocks;
-}
-
 struct BlockWords {
   uint64_t lo, hi;  // bit i: byte i, byte 64 + i of the block above the threshold
 };
@@ -763,40 +719,24 @@ void BlobLabeller::ScanRow(int y) {
     }
     looked_end = base + 64;
   };
-  // The 128 bytes from base (fewer at the row's end).
-  auto take_block = [&](int base) __attribute__((always_inline)) {
-#ifdef MOCAP_HAVE_AVX2
-    if (kHaveAvx2 && base + 128 <= len) {
-      const BlockWords words = BlockMasksAvx2(row + base, threshold_);
-      take_word(words.lo, base);
-      take_word(words.hi, base + 64);
-      return;
-    }
-#endif
-    take_word(AboveMask64(row, base, std::min(64, len - base), len, threshold_), base);
-    if (len - base > 64) {
-      take_word(AboveMask64(row, base + 64, std::min(64, len - base - 64), len, threshold_),
-                base + 64);
-    }
-  };
-#ifdef MOCAP_HAVE_AVX2
-  if (kHaveAvx2) {  // bit 2k: block k
-    for (int chunk = 0; chunk < len; chunk += 4096) {
-      const int chunk_len = std::min(4096, len - chunk);
-      for (uint64_t blocks = NonEmptyBlocksSpreadAvx2(row + chunk, chunk_len, threshold_);
-           blocks != 0; blocks &= blocks - 1) {
-        take_block(chunk + 64 * __builtin_ctzll(blocks));
-      }
-    }
-    if (open >= 0) AddRun(y, x0 + open, x0 + std::min(looked_end, len) - 1);
-    return;
-  }
-#endif
   for (int chunk = 0; chunk < len; chunk += 8192) {
     const int chunk_len = std::min(8192, len - chunk);
     for (uint64_t blocks = NonEmptyBlocks(row + chunk, chunk_len, threshold_); blocks != 0;
          blocks &= blocks - 1) {
-      take_block(chunk + 128 * __builtin_ctzll(blocks));
+      const int base = chunk + 128 * __builtin_ctzll(blocks);
+#ifdef MOCAP_HAVE_AVX2
+      if (kHaveAvx2 && base + 128 <= len) {
+        const BlockWords words = BlockMasksAvx2(row + base, threshold_);
+        take_word(words.lo, base);
+        take_word(words.hi, base + 64);
+        continue;
+      }
+#endif
+      take_word(AboveMask64(row, base, std::min(64, len - base), len, threshold_), base);
+      if (len - base > 64) {
+        take_word(AboveMask64(row, base + 64, std::min(64, len - base - 64), len, threshold_),
+                  base + 64);
+      }
     }
   }
   if (open >= 0) AddRun(y, x0 + open, x0 + std::min(looked_end, len) - 1);
@@ -1306,8 +1246,45 @@ uint64_t NonEmptyBlocksSse2(const uint8_t* row, int n, uint8_t threshold) {
   return blocks;
 }
 
+#ifdef MOCAP_HAVE_AVX2
+__attribute__((target("avx2"))) uint64_t NonEmptyBlocksAvx2(const uint8_t* row, int n,
+                                                            uint8_t threshold) {
+  if (n < 128) return NonEmptyBlocksSse2(row, n, threshold);
+  const __m256i level = _mm256_set1_epi8(static_cast<char>(threshold));
+  uint64_t blocks = 0;
+  int i = 0, k = 0;
+  for (; i + 128 <= n; i += 128, ++k) {
+    const auto* p = reinterpret_cast<const __m256i*>(row + i);
+    const __m256i m =
+        _mm256_max_epu8(_mm256_max_epu8(_mm256_loadu_si256(p), _mm256_loadu_si256(p + 1)),
+                        _mm256_max_epu8(_mm256_loadu_si256(p + 2), _mm256_loadu_si256(p + 3)));
+    blocks |= static_cast<uint64_t>(Above32(m, level) != 0) << k;
+  }
+  if (i < n) {  // the last 128 bytes, overlapping the block before
+    const auto* p = reinterpret_cast<const __m256i*>(row + n - 128);
+    const __m256i m =
+        _mm256_max_epu8(_mm256_max_epu8(_mm256_loadu_si256(p), _mm256_loadu_si256(p + 1)),
+                        _mm256_max_epu8(_mm256_loadu_si256(p + 2), _mm256_loadu_si256(p + 3)));
+    blocks |= static_cast<uint64_t>(Above32(m, level) != 0) << k;
+  }
+  return blocks;
+}
+#endif
+
+using NonEmptyBlocksFn = uint64_t (*)(const uint8_t*, int, uint8_t);
+
+NonEmptyBlocksFn ChooseNonEmptyBlocks() {
+#ifdef MOCAP_HAVE_AVX2
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2")) return NonEmptyBlocksAvx2;
+#endif
+  return NonEmptyBlocksSse2;
+}
+
+const NonEmptyBlocksFn kNonEmptyBlocks = ChooseNonEmptyBlocks();
+
 uint64_t NonEmptyBlocks(const uint8_t* row, int n, uint8_t threshold) {
-  return NonEmptyBlocksSse2(row, n, threshold);
+  return kNonEmptyBlocks(row, n, threshold);
 }
 
 using FindFirstAboveFn = int (*)(const uint8_t*, int, uint8_t);

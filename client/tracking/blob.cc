@@ -1045,18 +1045,30 @@ BlobLabeller::Node BlobLabeller::FillBits(int seed_x, int seed_y) {
   for (uint64_t again = 1; again != 0;) {
     again = 0;
     uint64_t back = 0;  // a row's bits reach runs of the row above that are not taken yet
+    // The neighbouring row swept last: its bits, foreground and dilated bits, kept in registers.
+    uint64_t near = bits[lo], near_fg = fg[lo], near_wide = Dilate(near);
     for (int r = lo + 1; r < h; ++r) {
-      bits[r] |= Grow(fg[r] & Dilate(bits[r - 1]) & ~bits[r], fg[r]);
-      back |= fg[r - 1] & Dilate(bits[r]) & ~bits[r - 1];
-      if (bits[r] == 0) break;
+      const uint64_t f = fg[r];
+      const uint64_t cur = bits[r] | Grow(f & near_wide & ~bits[r], f);
+      const uint64_t cur_wide = Dilate(cur);
+      bits[r] = cur;
+      back |= near_fg & cur_wide & ~near;
+      if (cur == 0) break;
       hi = r;
+      near = cur, near_fg = f, near_wide = cur_wide;
     }
     // Without `back`, rows lo..hi are complete with respect to both neighbours.
-    for (int r = back != 0 ? hi - 1 : lo - 1; r >= 0; --r) {
-      bits[r] |= Grow(fg[r] & Dilate(bits[r + 1]) & ~bits[r], fg[r]);
-      again |= fg[r + 1] & Dilate(bits[r]) & ~bits[r + 1];
-      if (bits[r] == 0) break;
+    const int up_from = back != 0 ? hi - 1 : lo - 1;
+    near = bits[up_from + 1], near_fg = fg[up_from + 1], near_wide = Dilate(near);
+    for (int r = up_from; r >= 0; --r) {
+      const uint64_t f = fg[r];
+      const uint64_t cur = bits[r] | Grow(f & near_wide & ~bits[r], f);
+      const uint64_t cur_wide = Dilate(cur);
+      bits[r] = cur;
+      again |= near_fg & cur_wide & ~near;
+      if (cur == 0) break;
       lo = std::min(lo, r);
+      near = cur, near_fg = f, near_wide = cur_wide;
     }
   }
   const RegionRows rows = Summarize(fg, bits, lo, hi, h);

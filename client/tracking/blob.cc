@@ -683,7 +683,17 @@ __attribute__((target("avx2"))) BlockWords BlockMasksAvx2(const uint8_t* p, uint
 // Runs of row y within the window: which 128-byte blocks hold foreground (NonEmptyBlocks, no
 // branch per block), then the runs of those blocks from 64-bit masks, joined across words. Few
 // data-dependent branches: a mispredicted one costs as much as a 128-byte block's test.
-void BlobLabeller::ScanRow(int y) {
+// An empty row (the usual case) costs its block test only: the run extraction, with its
+// registers to save, is called for the others.
+inline void BlobLabeller::ScanRow(int y) {
+  const uint8_t* row = grey_->ptr<uint8_t>(y) + window_.x;
+  const int len = window_.width;
+  const uint64_t first_blocks = NonEmptyBlocks(row, std::min(8192, len), threshold_);
+  if (first_blocks != 0 || len > 8192) ScanRowRuns(y, first_blocks);
+}
+
+// `first_blocks`: NonEmptyBlocks of the row's first 8192 bytes.
+void BlobLabeller::ScanRowRuns(int y, uint64_t first_blocks) {
   const uint8_t* row = grey_->ptr<uint8_t>(y) + window_.x;
   const int len = window_.width, x0 = window_.x;
   int open = -1;        // start of a run reaching the end of the last word looked at
@@ -721,8 +731,9 @@ void BlobLabeller::ScanRow(int y) {
   };
   for (int chunk = 0; chunk < len; chunk += 8192) {
     const int chunk_len = std::min(8192, len - chunk);
-    for (uint64_t blocks = NonEmptyBlocks(row + chunk, chunk_len, threshold_); blocks != 0;
-         blocks &= blocks - 1) {
+    for (uint64_t blocks = chunk == 0 ? first_blocks
+                                      : NonEmptyBlocks(row + chunk, chunk_len, threshold_);
+         blocks != 0; blocks &= blocks - 1) {
       const int base = chunk + 128 * __builtin_ctzll(blocks);
 #ifdef MOCAP_HAVE_AVX2
       if (kHaveAvx2 && base + 128 <= len) {

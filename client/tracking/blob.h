@@ -121,6 +121,7 @@ class BlobLabeller {
   void FinishRowsAbove(int y);
   void Finish(int root);
   void ScanRow(int y);
+  void ScanRowRuns(int y, uint64_t first_blocks);
   void AddRun(int y, int x0, int x1);
   void ConnectRows(int prev_begin, int prev_end, int cur_begin, int cur_end);
   int Find(int run);

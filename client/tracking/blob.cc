@@ -99,6 +99,10 @@ int FrameBlobs::Find(int x, int y) const {
 namespace {
 
 constexpr int kMaxRefinedArea = 400;
+// ScanRow asks for the row this far below its own: the scan's work between rows kept the hardware
+// prefetcher from running far enough ahead (720p/41 detector, 32-frame pool: 35-43 -> 30-31 us in
+// an A/B run; 4 and 16 rows did no better).
+constexpr int kPrefetchRows = 8;
 
 #if defined(__GNUC__) && defined(__x86_64__)
 #define MOCAP_HAVE_AVX2 1
@@ -688,6 +692,17 @@ __attribute__((target("avx2"))) BlockWords BlockMasksAvx2(const uint8_t* p, uint
 inline void BlobLabeller::ScanRow(int y) {
   const uint8_t* row = grey_->ptr<uint8_t>(y) + window_.x;
   const int len = window_.width;
+  if (y + kPrefetchRows < window_.y + window_.height) {  // a line of the row 8 below per 64 bytes
+    const uint8_t* ahead = grey_->ptr<uint8_t>(y + kPrefetchRows) + window_.x;
+    int i = 0;
+    for (; i + 256 <= len; i += 256) {
+      __builtin_prefetch(ahead + i);
+      __builtin_prefetch(ahead + i + 64);
+      __builtin_prefetch(ahead + i + 128);
+      __builtin_prefetch(ahead + i + 192);
+    }
+    for (; i < len; i += 64) __builtin_prefetch(ahead + i);
+  }
   const uint64_t first_blocks = NonEmptyBlocks(row, std::min(8192, len), threshold_);
   if (first_blocks != 0 || len > 8192) ScanRowRuns(y, first_blocks);
 }

@@ -43,23 +43,29 @@ std::vector<std::string> NonEmpty(const std::vector<std::string>& cells) {
   return out;
 }
 
-// Reads lines of bounded length, counting them (1-based) for error messages.
+// Reads lines of bounded length, counting them (1-based) for error messages. A line grows as it
+// is read: no buffer of the largest allowed line per file (with a 1 MiB one the fuzz target ran
+// about 100 inputs a second).
 class LineReader {
  public:
-  LineReader(std::istream& in, const std::string& source)
-      : in_(in), source_(source), buffer_(kMaxTrcLineBytes + 2) {}
+  LineReader(std::istream& in, const std::string& source) : in_(in), source_(source) {}
   // False at the end of the stream; sets `error` when a line is too long.
   bool Next(std::string* line, std::string* error) {
-    if (!in_.getline(buffer_.data(), static_cast<std::streamsize>(buffer_.size()))) {
-      if (in_.gcount() > 0 && !in_.eof()) {
+    line->clear();
+    std::streambuf* buffer = in_.rdbuf();
+    if (buffer == nullptr) return false;
+    bool any = false;
+    for (int c = buffer->sbumpc(); c != std::char_traits<char>::eof(); c = buffer->sbumpc()) {
+      any = true;
+      if (c == '\n') break;
+      if (line->size() >= kMaxTrcLineBytes) {
         *error = Where() + "line longer than " + std::to_string(kMaxTrcLineBytes) + " bytes";
         return false;
       }
-      if (in_.gcount() == 0) return false;
+      line->push_back(static_cast<char>(c));
     }
+    if (!any) return false;
     ++line_number_;
-    const std::streamsize count = in_.gcount() - (in_.eof() ? 0 : 1);  // without the '\n'
-    line->assign(buffer_.data(), static_cast<std::size_t>(count));
     if (!line->empty() && line->back() == '\r') line->pop_back();
     return true;
   }
@@ -73,7 +79,6 @@ class LineReader {
  private:
   std::istream& in_;
   const std::string& source_;
-  std::vector<char> buffer_;
   int line_number_ = 0;
 };
 

@@ -415,8 +415,9 @@ __attribute__((target("avx2"))) void SumBoxBlocksAvx2(const cv::Mat& grey, int x
   const __m256i y_step = _mm256_set1_epi64x(1);
   __m256i g = zero, gy = zero, own = zero, moment = zero, darkest = ones, above = zero;
   __m256i y64 = _mm256_set1_epi64x(y0);
-  for (int y = y0; y <= y1; ++y) {
-    const uint8_t* row = grey.ptr<uint8_t>(y) + x0;
+  const size_t step = grey.step;
+  const uint8_t* row = grey.ptr<uint8_t>(y0) + x0;
+  for (int y = y0; y <= y1; ++y, row += step) {
     __m256i row_g = zero;
     for (int b = 0; b < kBlocks; ++b) {
       __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + 32 * b));
@@ -576,8 +577,9 @@ __attribute__((target("avx2"))) void RowMasksAvx2(const cv::Mat& grey, int x, in
                                                   uint8_t threshold, uint64_t* masks) {
   const uint64_t keep = n < 64 ? (uint64_t{1} << n) - 1 : ~uint64_t{0};
   const __m256i level = _mm256_set1_epi8(static_cast<char>(threshold));
-  for (int r = 0; r < h; ++r) {
-    const uint8_t* row = grey.ptr<uint8_t>(y0 + r) + x;
+  const size_t step = grey.step;
+  const uint8_t* row = grey.ptr<uint8_t>(y0) + x;
+  for (int r = 0; r < h; ++r, row += step) {
     uint64_t mask = 0;
     for (int b = 0; b < kBlocks; ++b) {
       const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + 32 * b));

@@ -196,7 +196,7 @@ class MocapServer::Impl : public SessionHost {
   void Log(const std::string& line) override {
     if (options_.quiet) return;
     std::lock_guard<std::mutex> lock(log_mu_);
-    std::cerr << "mocap-server: " << line << std::endl;
+    std::cerr << ("mocap-server: " + line + "\n") << std::flush;  // one write: other threads log too
   }
 
  private:

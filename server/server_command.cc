@@ -194,8 +194,10 @@ int RunServerCommand(int argc, char** argv) {
   }
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  std::cerr << kProgram << ": listening on " << options.bind_address << ":" << server.port()
-            << " (sync " << vm["sync"].as<std::string>() << ")" << std::endl;
+  // One write: the recorder may be logging its recovery from its own thread.
+  std::cerr << (std::string(kProgram) + ": listening on " + options.bind_address + ":" +
+                std::to_string(server.port()) + " (sync " + vm["sync"].as<std::string>() + ")\n")
+            << std::flush;
   if (options.live_filter) {
     std::cerr << kProgram << ": live output is filtered: " << DescribeOneEuro(*options.live_filter)
               << "; the journal and the exports stay raw" << std::endl;

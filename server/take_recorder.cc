@@ -101,7 +101,8 @@ std::vector<FinishedTake> TakeRecorder::finished_takes() const {
 
 void TakeRecorder::Log(const std::string& line) const {
   if (options_.log) return options_.log(line);
-  std::cerr << "mocap-server: " << line << std::endl;
+  // One write per line: the pipeline and the recorder log from their own threads.
+  std::cerr << ("mocap-server: " + line + "\n") << std::flush;
 }
 
 void TakeRecorder::Run() {

@@ -5,8 +5,8 @@
 namespace mocap {
 
 Frame3D GroupReconstructor::Pass(const Group& group,
-                                  const std::vector<const Camera*>& cameras_by_slot,
-                                  int marker_count, const std::vector<bool>& distrusted) {
+                                 const std::vector<const Camera*>& cameras_by_slot,
+                                 int marker_count, const std::vector<bool>& distrusted) {
   Group labelled = group;
   labeller_.Relabel(&labelled, cameras_by_slot, marker_count, distrusted);
   Frame3D frame = TriangulateGroup(labelled, cameras_by_slot, marker_count);
@@ -22,14 +22,15 @@ Frame3D GroupReconstructor::Reconstruct(const Group& group,
                                         const std::vector<const Camera*>& cameras_by_slot,
                                         int marker_count) {
   Frame3D frame = Pass(group, cameras_by_slot, marker_count, {});
-  std::vector<bool> rejected(frame.markers.size(), false);
-  for (size_t m = 0; m < frame.markers.size(); ++m) rejected[m] = frame.markers[m].position_m.has_value();
-  const int dropped = labeller_.Validate(&frame);
+  std::vector<bool> measured(frame.markers.size());
+  for (size_t m = 0; m < frame.markers.size(); ++m)
+    measured[m] = frame.markers[m].position_m.has_value();
   // A track whose measurement cannot be right took another marker's blobs: give them back (the
   // track is searched for like a lost marker) and label the group again.
-  if (dropped > 0 && options_.relabel_after_rejection) {
+  if (labeller_.Validate(&frame) > 0 && options_.relabel_after_rejection) {
+    std::vector<bool> rejected(frame.markers.size());
     for (size_t m = 0; m < frame.markers.size(); ++m)
-      rejected[m] = rejected[m] && !frame.markers[m].position_m.has_value();
+      rejected[m] = measured[m] && !frame.markers[m].position_m.has_value();
     frame = Pass(group, cameras_by_slot, marker_count, rejected);
     labeller_.Validate(&frame);
   }

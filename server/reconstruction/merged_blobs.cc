@@ -72,8 +72,12 @@ class ClusterProblem {
   ClusterProblem(std::vector<int> markers, std::vector<std::vector<CleanView>> clean,
                  std::vector<const MergedBlob*> blobs, const std::vector<const Camera*>& cameras,
                  double noise_px, double model_px)
-      : markers_(std::move(markers)), clean_(std::move(clean)), blobs_(std::move(blobs)),
-        cameras_(cameras), noise_px_(noise_px), model_px_(model_px) {}
+      : markers_(std::move(markers)),
+        clean_(std::move(clean)),
+        blobs_(std::move(blobs)),
+        cameras_(cameras),
+        noise_px_(noise_px),
+        model_px_(model_px) {}
 
   int Unknowns() const { return 3 * static_cast<int>(markers_.size()); }
   int Residuals() const {
@@ -118,7 +122,8 @@ class ClusterProblem {
   std::optional<std::pair<Eigen::Vector2d, double>> PredictedCentroid(
       const MergedBlob& b, const Eigen::VectorXd& x) const {
     const Camera& camera = *cameras_[b.camera_slot];
-    const bool sized = std::all_of(b.size_m2.begin(), b.size_m2.end(), [](double s) { return s > 0; });
+    const bool sized =
+        std::all_of(b.size_m2.begin(), b.size_m2.end(), [](double s) { return s > 0; });
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
     double weights = 0, squares = 0;
     for (size_t i = 0; i < b.markers.size(); ++i) {
@@ -207,7 +212,8 @@ bool Determined(const Eigen::MatrixXd& normal, size_t members, double max_std_m_
   if (!covariance.allFinite()) return false;
   for (size_t k = 0; k < members; ++k) {
     const Eigen::Matrix3d block = covariance.block<3, 3>(3 * k, 3 * k);
-    const double largest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(block).eigenvalues().maxCoeff();
+    const double largest =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(block).eigenvalues().maxCoeff();
     if (!(largest >= 0) || std::sqrt(largest) > max_std_m_per_px) return false;
   }
   return true;
@@ -220,7 +226,8 @@ double CentroidNoisePx(const Frame3D& frame, const MergedBlobOptions& options) {
   std::vector<double> noise;
   for (const Marker3D& m : frame.markers) {
     const double n = static_cast<double>(m.camera_slots.size());
-    if (m.position_m && n >= 2) noise.push_back(m.rms_reprojection_px / std::sqrt((2 * n - 3) / (2 * n)));
+    if (m.position_m && n >= 2)
+      noise.push_back(m.rms_reprojection_px / std::sqrt((2 * n - 3) / (2 * n)));
   }
   if (noise.empty()) return options.min_noise_px;
   std::nth_element(noise.begin(), noise.begin() + noise.size() / 2, noise.end());
@@ -264,7 +271,8 @@ std::optional<Eigen::VectorXd> SolveCluster(
       cluster->blobs.erase(cluster->blobs.begin() + worst);
       continue;
     }
-    if (*std::max_element(errors.begin(), errors.end()) > options.max_residual_px) return std::nullopt;
+    if (*std::max_element(errors.begin(), errors.end()) > options.max_residual_px)
+      return std::nullopt;
     if (!Determined(normal, cluster->markers.size(), options.max_position_std_m_per_px))
       return std::nullopt;
     for (size_t k = 0; k < cluster->markers.size(); ++k) {
@@ -288,9 +296,8 @@ int RefineWithMergedBlobs(const Group& labelled, const std::vector<const Camera*
                               b.camera_slot < static_cast<int>(cameras_by_slot.size()) &&
                               cameras_by_slot[b.camera_slot] != nullptr;
     const bool known_markers = b.markers.size() >= 2 && b.size_m2.size() == b.markers.size() &&
-                               std::all_of(b.markers.begin(), b.markers.end(), [&](int m) {
-                                 return m >= 0 && m < marker_count;
-                               });
+                               std::all_of(b.markers.begin(), b.markers.end(),
+                                           [&](int m) { return m >= 0 && m < marker_count; });
     if (known_camera && known_markers) usable.push_back(b);
   }
   std::vector<std::vector<CleanView>> clean(marker_count);

@@ -31,7 +31,7 @@ namespace mocap {
 struct MergedBlob {
   int camera_slot = -1;
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // its centroid, distorted
-  std::vector<int> markers;                          // its members (2 or more)
+  std::vector<int> markers;                         // its members (2 or more)
   // Per member: its apparent size (blob area x (depth / focal length)^2, m^2), 0 if unknown
   // (then every member weighs the same).
   std::vector<double> size_m2;
@@ -39,7 +39,7 @@ struct MergedBlob {
 
 struct MergedBlobOptions {
   double max_residual_px = 1.0;  // the triangulation's inlier bound
-  double min_noise_px = 0.05;  // floor of the group's clean-centroid noise estimate
+  double min_noise_px = 0.05;    // floor of the group's clean-centroid noise estimate
   // A merged centroid's error without noise: at 2 px discs 3 px apart the threshold and the
   // anti-aliased fringe give each disc a weight a few percent off its area (measured: median
   // 0.04 px, 90% under 0.15 px on the noise-free CMU walk).

@@ -48,7 +48,8 @@ class MergedBlobsTest : public ::testing::Test {
       view.camera_slot = slot;
       for (int m = 0; m < 2; ++m) {
         if (std::find(clean[m].begin(), clean[m].end(), slot) == clean[m].end()) continue;
-        const Eigen::Vector2d p = Pixel(slot, truth_[m]) + Eigen::Vector2d(noise(*rng), noise(*rng));
+        const Eigen::Vector2d p =
+            Pixel(slot, truth_[m]) + Eigen::Vector2d(noise(*rng), noise(*rng));
         view.frame.points.push_back({m, p.x(), p.y(), 6.0f});
       }
       group.views.push_back(view);
@@ -110,9 +111,11 @@ TEST_F(MergedBlobsTest, NoisyBlobsImproveOnTheCleanViewsAlone) {
     }
     Frame3D frame = TriangulateGroup(noisy, pointers_, 2);
     ASSERT_TRUE(frame.markers[0].position_m && frame.markers[1].position_m);
-    for (int m = 0; m < 2; ++m) plain_sq += (*frame.markers[m].position_m - truth_[m]).squaredNorm();
+    for (int m = 0; m < 2; ++m)
+      plain_sq += (*frame.markers[m].position_m - truth_[m]).squaredNorm();
     RefineWithMergedBlobs(noisy, pointers_, blobs_, {std::nullopt, std::nullopt}, &frame);
-    for (int m = 0; m < 2; ++m) refined_sq += (*frame.markers[m].position_m - truth_[m]).squaredNorm();
+    for (int m = 0; m < 2; ++m)
+      refined_sq += (*frame.markers[m].position_m - truth_[m]).squaredNorm();
   }
   EXPECT_LT(refined_sq, 0.8 * plain_sq);
 }

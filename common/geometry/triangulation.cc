@@ -5,18 +5,46 @@
 
 namespace mocap {
 
+namespace {
+
+// Unit rays from each camera centre to the point, each normalised once.
+std::vector<Eigen::Vector3d> RaysToPoint(const std::vector<const Camera*>& cameras,
+                                         const Eigen::Vector3d& point_in_world) {
+  std::vector<Eigen::Vector3d> rays;
+  rays.reserve(cameras.size());
+  for (const Camera* camera : cameras) {
+    rays.push_back((point_in_world - camera->CenterInWorld()).normalized());
+  }
+  return rays;
+}
+
+}  // namespace
+
 double MaxRayAngleDeg(const std::vector<const Camera*>& cameras,
                       const Eigen::Vector3d& point_in_world) {
+  const std::vector<Eigen::Vector3d> rays = RaysToPoint(cameras, point_in_world);
   double max_angle = 0;
-  for (size_t i = 0; i < cameras.size(); ++i) {
-    const Eigen::Vector3d ray_i = (point_in_world - cameras[i]->CenterInWorld()).normalized();
-    for (size_t j = i + 1; j < cameras.size(); ++j) {
-      const Eigen::Vector3d ray_j = (point_in_world - cameras[j]->CenterInWorld()).normalized();
-      const double angle = std::atan2(ray_i.cross(ray_j).norm(), ray_i.dot(ray_j));
-      max_angle = std::max(max_angle, angle);
+  for (size_t i = 0; i < rays.size(); ++i) {
+    for (size_t j = i + 1; j < rays.size(); ++j) {
+      max_angle =
+          std::max(max_angle, std::atan2(rays[i].cross(rays[j]).norm(), rays[i].dot(rays[j])));
     }
   }
   return max_angle * 180.0 / M_PI;
+}
+
+bool RaysSpanAtLeastDeg(const std::vector<const Camera*>& cameras,
+                        const Eigen::Vector3d& point_in_world, double min_angle_deg) {
+  if (min_angle_deg <= 0) return true;
+  const std::vector<Eigen::Vector3d> rays = RaysToPoint(cameras, point_in_world);
+  // Two unit rays are at least min_angle apart when their dot product is at most its cosine.
+  const double max_cos = std::cos(min_angle_deg * M_PI / 180.0);
+  for (size_t i = 0; i < rays.size(); ++i) {
+    for (size_t j = i + 1; j < rays.size(); ++j) {
+      if (rays[i].dot(rays[j]) <= max_cos) return true;
+    }
+  }
+  return false;
 }
 
 std::optional<TriangulatedPoint> TriangulateDlt(const std::vector<Observation>& observations,
@@ -47,7 +75,7 @@ std::optional<TriangulatedPoint> TriangulateDlt(const std::vector<Observation>& 
   if (!x.allFinite() || std::abs(x[3]) < 1e-12 * x.head<3>().norm()) return std::nullopt;
   const Eigen::Vector3d point = x.head<3>() / x[3];
 
-  if (MaxRayAngleDeg(cameras, point) < options.min_angle_deg) return std::nullopt;
+  if (!RaysSpanAtLeastDeg(cameras, point, options.min_angle_deg)) return std::nullopt;
 
   TriangulatedPoint out;
   out.point_in_world = point;

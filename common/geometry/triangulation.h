@@ -45,4 +45,9 @@ std::optional<TriangulatedPoint> TriangulateDlt(const std::vector<Observation>& 
 double MaxRayAngleDeg(const std::vector<const Camera*>& cameras,
                       const Eigen::Vector3d& point_in_world);
 
+// Whether some two of those rays are at least `min_angle_deg` apart (the test TriangulateDlt
+// makes): stops at the first such pair, no trigonometry per pair.
+bool RaysSpanAtLeastDeg(const std::vector<const Camera*>& cameras,
+                        const Eigen::Vector3d& point_in_world, double min_angle_deg);
+
 }  // namespace mocap

@@ -59,6 +59,22 @@ TEST(TriangulateDlt, ReportsPerViewReprojectionError) {
   EXPECT_GT(result->rms_reprojection_error_px, 0.2);
 }
 
+TEST(RayAngles, SpanTestAgreesWithTheLargestAngle) {
+  // Camera pairs 0.5-3 degrees apart as seen from the point, around the 1 degree threshold.
+  const Eigen::Vector3d p(0, 0, 1);
+  for (double deg : {0.5, 0.9, 0.99, 1.01, 1.1, 3.0}) {
+    const double a = deg * M_PI / 180.0;
+    const Camera c0 = LookAtCamera({6, 0, 1}, p);
+    const Camera c1 = LookAtCamera({6 * std::cos(a), 6 * std::sin(a), 1}, p);
+    const Camera c2 = LookAtCamera({6 * std::cos(a / 2), 6 * std::sin(a / 2), 1}, p);
+    const std::vector<const Camera*> cams = {&c0, &c2, &c1};
+    EXPECT_NEAR(MaxRayAngleDeg(cams, p), deg, 1e-9);
+    EXPECT_EQ(RaysSpanAtLeastDeg(cams, p, 1.0), deg >= 1.0) << deg;
+    EXPECT_EQ(RaysSpanAtLeastDeg({&c0, &c2}, p, 1.0), deg / 2 >= 1.0) << deg;
+    EXPECT_TRUE(RaysSpanAtLeastDeg(cams, p, 0.0));
+  }
+}
+
 TEST(TriangulateDltDegenerate, FewerThanTwoViews) {
   const std::vector<Camera> cams = Ring(3, 6.0);
   const auto obs = Observe(cams, {0, 0, 1});

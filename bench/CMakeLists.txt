@@ -11,3 +11,8 @@ target_link_libraries(mocap-bench-protocol PRIVATE mocap_server mocap_client ben
 add_executable(mocap-bench-load load_clients.cc)
 target_include_directories(mocap-bench-load PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(mocap-bench-load PRIVATE mocap_common nlohmann_json::nlohmann_json)
+# mocap-bench-reconstruction: the server's work per group (DLT, robust triangulation, a whole
+# GroupReconstructor pass), without the network.
+add_executable(mocap-bench-reconstruction reconstruction_bench.cc)
+target_include_directories(mocap-bench-reconstruction PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(mocap-bench-reconstruction PRIVATE mocap_server benchmark::benchmark)

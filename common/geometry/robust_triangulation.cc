@@ -44,11 +44,13 @@ bool Residuals(const std::vector<Observation>& observations, const Eigen::Vector
   return true;
 }
 
-std::optional<RobustTriangulatedPoint> Finish(const std::vector<Observation>& observations,
-                                              std::vector<int> inliers,
-                                              const RobustTriangulationOptions& options) {
+// `dlt_of_inliers`: the DLT of exactly these inliers when already computed.
+std::optional<RobustTriangulatedPoint> Finish(
+    const std::vector<Observation>& observations, std::vector<int> inliers,
+    const RobustTriangulationOptions& options,
+    std::optional<TriangulatedPoint> dlt_of_inliers = {}) {
   const std::vector<Observation> subset = Subset(observations, inliers);
-  auto point = TriangulateDlt(subset, options.dlt);
+  auto point = dlt_of_inliers ? std::move(dlt_of_inliers) : TriangulateDlt(subset, options.dlt);
   if (!point) return std::nullopt;
   if (options.refine) {
     point->point_in_world = RefineReprojection(subset, point->point_in_world);
@@ -81,7 +83,8 @@ Eigen::Vector3d RefineReprojection(const std::vector<Observation>& observations,
         return p;
       jacobian.col(c) = (r_plus - r_minus) / (2 * step);
     }
-    const Eigen::Vector3d delta = (jacobian.transpose() * jacobian).ldlt().solve(-jacobian.transpose() * r);
+    const Eigen::Vector3d delta =
+        (jacobian.transpose() * jacobian).ldlt().solve(-jacobian.transpose() * r);
     if (!delta.allFinite()) return p;
     Eigen::VectorXd r_new;
     if (!Residuals(observations, p + delta, &r_new) || r_new.squaredNorm() > cost) return p;
@@ -100,10 +103,10 @@ std::optional<RobustTriangulatedPoint> TriangulateRobust(
   if (n < 2) return std::nullopt;
   std::vector<int> all(n);
   for (int i = 0; i < n; ++i) all[i] = i;
-  if (const auto everything = TriangulateDlt(observations, options.dlt)) {
+  if (auto everything = TriangulateDlt(observations, options.dlt)) {
     const std::vector<double>& e = everything->reprojection_error_px;
     if (InliersOf(e, options.inlier_threshold_px).size() == static_cast<size_t>(n))
-      return Finish(observations, all, options);
+      return Finish(observations, all, options, std::move(everything));
   }
   if (n == 2) return std::nullopt;  // two views that disagree: nothing to vote with
 

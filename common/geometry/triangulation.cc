@@ -1,5 +1,6 @@
 #include "common/geometry/triangulation.h"
 
+#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <cmath>
 
@@ -51,7 +52,7 @@ std::optional<TriangulatedPoint> TriangulateDlt(const std::vector<Observation>& 
                                                 const TriangulationOptions& options) {
   const int n = static_cast<int>(observations.size());
   if (n < 2) return std::nullopt;
-  Eigen::MatrixXd a(2 * n, 4);
+  Eigen::Matrix<double, Eigen::Dynamic, 4> a(2 * n, 4);
   std::vector<const Camera*> cameras;
   cameras.reserve(n);
   for (int i = 0; i < n; ++i) {
@@ -69,7 +70,16 @@ std::optional<TriangulatedPoint> TriangulateDlt(const std::vector<Observation>& 
     if (!(norm > 0)) return std::nullopt;
     a.row(r) /= norm;
   }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeFullV);
+  // A = QR: A's null vector is R's (4x4), whose SVD is fixed-size and cheap (what a QR
+  // preconditioner inside JacobiSVD would do, without the dynamic-size work).
+  Eigen::Matrix4d r = Eigen::Matrix4d::Zero();
+  if (n == 2) {
+    r = a;
+  } else {
+    const Eigen::HouseholderQR<Eigen::Matrix<double, Eigen::Dynamic, 4>> qr(a);
+    r = qr.matrixQR().topRows<4>().triangularView<Eigen::Upper>();
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix4d> svd(r, Eigen::ComputeFullV);
   const Eigen::Vector4d x = svd.matrixV().col(3);
   // A point at (or numerically near) infinity: w negligible against the scene's scale.
   if (!x.allFinite() || std::abs(x[3]) < 1e-12 * x.head<3>().norm()) return std::nullopt;

@@ -4,7 +4,7 @@
 // that camera saw the point (distorted, as measured). Each pixel is undistorted to normalized
 // coordinates first, so the linear system is built from [R | t] and is well conditioned
 // (equivalent to Hartley's normalization for calibrated cameras); rows are scaled to unit norm
-// and the system is solved by SVD (Eigen::JacobiSVD).
+// and the system is solved by SVD (Eigen::JacobiSVD of the 4x4 R of its Householder QR).
 //
 // Output: the point in world coordinates (the cameras' units) and, per observation, the
 // reprojection error in pixels against the measured (distorted) pixel.

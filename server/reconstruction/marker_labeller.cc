@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "common/geometry/triangulation.h"
 
@@ -27,7 +28,8 @@ void MarkerLabeller::Relabel(Group* group, const std::vector<const Camera*>& cam
     const int slot = view.camera_slot;
     if (slot < 0 || slot >= static_cast<int>(cameras_by_slot.size())) continue;
     if (cameras_by_slot[slot] == nullptr) continue;
-    views.push_back(LabelByLiveTracks(&view, *cameras_by_slot[slot], group->sequence, marker_count));
+    views.push_back(
+        LabelByLiveTracks(&view, *cameras_by_slot[slot], group->sequence, marker_count));
   }
   Reacquire(&views, group->sequence, marker_count);
   LabelNewMarkers(&views, group->sequence, marker_count);
@@ -56,8 +58,8 @@ void MarkerLabeller::LearnSize(Track& track, float size) {
   if (track.usual_size == 0) {
     track.size_samples.push_back(size);
     if (track.size_samples.size() < kSamplesForMedian) return;
-    std::nth_element(track.size_samples.begin(),
-                     track.size_samples.begin() + kSamplesForMedian / 2, track.size_samples.end());
+    std::nth_element(track.size_samples.begin(), track.size_samples.begin() + kSamplesForMedian / 2,
+                     track.size_samples.end());
     track.usual_size = track.size_samples[kSamplesForMedian / 2];
     track.size_samples.clear();
     track.size_samples.shrink_to_fit();
@@ -81,7 +83,10 @@ Eigen::Vector3d MarkerLabeller::Predict(const Track& track, uint64_t sequence) c
 MarkerLabeller::ViewLabels MarkerLabeller::LabelByLiveTracks(View* view, const Camera& camera,
                                                              uint64_t sequence, int marker_count) {
   const std::vector<protocol::Point2D>& points = view->frame.points;
-  ViewLabels out{view, &camera, {}, std::vector<bool>(points.size(), false),
+  ViewLabels out{view,
+                 &camera,
+                 {},
+                 std::vector<bool>(points.size(), false),
                  std::vector<bool>(marker_count, false)};
   out.label.assign(points.size(), protocol::kUnlabeled);
   // Predicted pixel (and depth) of every live track in this camera.
@@ -98,17 +103,31 @@ MarkerLabeller::ViewLabels MarkerLabeller::LabelByLiveTracks(View* view, const C
     predicts[m] = true;
   }
   // Candidates within the gate. A merged blob: the nearest point of two predictions, within the
-  // blob's radius (+ margin) of both.
+  // blob's radius (+ margin) of both. Nothing farther than `reach_px` matters to either test, so
+  // each prediction looks only at the points within it (points sorted by x).
+  double reach_px = options_.gate_px;
+  for (const protocol::Point2D& point : points) {
+    reach_px = std::max(reach_px,
+                        std::sqrt(std::max(0.0f, point.area_px) / M_PI) + options_.merge_margin_px);
+  }
+  std::vector<int> by_x(points.size());
+  for (size_t p = 0; p < points.size(); ++p) by_x[p] = static_cast<int>(p);
+  std::sort(by_x.begin(), by_x.end(), [&](int a, int b) { return points[a].x < points[b].x; });
   std::vector<Candidate> candidates;
   std::vector<int> nearest_point(marker_count, -1);
   std::vector<double> nearest_px(marker_count, INFINITY);
-  for (size_t p = 0; p < points.size(); ++p) {
-    const Eigen::Vector2d at(points[p].x, points[p].y);
-    for (int m = 0; m < marker_count; ++m) {
-      if (!predicts[m]) continue;
-      const double d = (predicted[m] - at).norm();
-      if (d < nearest_px[m]) nearest_px[m] = d, nearest_point[m] = static_cast<int>(p);
-      if (d <= options_.gate_px) candidates.push_back({d, m, static_cast<int>(p)});
+  for (int m = 0; m < marker_count; ++m) {
+    if (!predicts[m]) continue;
+    const double x_min = predicted[m].x() - reach_px;
+    auto it = std::lower_bound(by_x.begin(), by_x.end(), x_min,
+                               [&](int p, double x) { return points[p].x < x; });
+    for (; it != by_x.end() && points[*it].x <= predicted[m].x() + reach_px; ++it) {
+      const int p = *it;
+      const double d = (predicted[m] - Eigen::Vector2d(points[p].x, points[p].y)).norm();
+      if (d > reach_px) continue;
+      if (d < nearest_px[m] || (d == nearest_px[m] && p < nearest_point[m]))
+        nearest_px[m] = d, nearest_point[m] = p;
+      if (d <= options_.gate_px) candidates.push_back({d, m, p});
     }
   }
   std::vector<int> on_blob(points.size(), 0);
@@ -123,8 +142,9 @@ MarkerLabeller::ViewLabels MarkerLabeller::LabelByLiveTracks(View* view, const C
   for (size_t p = 0; p < points.size(); ++p)
     merged[p] = on_blob[p] >= 2 || points[p].marker_index == protocol::kMerged;
   RecordMergedBlobs(*view, camera, merged, predicted, predicts, nearest_point, depth_m, &out);
-  std::sort(candidates.begin(), candidates.end(),
-            [](const Candidate& a, const Candidate& b) { return a.distance_px < b.distance_px; });
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return std::tie(a.distance_px, a.point, a.marker) < std::tie(b.distance_px, b.point, b.marker);
+  });
   const double focal_px = camera.intrinsics.fx;
   for (const Candidate& c : candidates) {
     if (out.marker_taken[c.marker] || out.point_taken[c.point]) continue;
@@ -190,8 +210,10 @@ void MarkerLabeller::Reacquire(std::vector<ViewLabels>* views, uint64_t sequence
   std::vector<int> lost;
   std::vector<std::optional<Eigen::Vector3d>> live_positions(marker_count);
   for (int m = 0; m < marker_count; ++m) {
-    if (IsLive(tracks_[m], sequence)) live_positions[m] = Predict(tracks_[m], sequence);
-    else if (tracks_[m].ever_measured) lost.push_back(m);
+    if (IsLive(tracks_[m], sequence))
+      live_positions[m] = Predict(tracks_[m], sequence);
+    else if (tracks_[m].ever_measured)
+      lost.push_back(m);
   }
   // Every lost marker's best hypothesis on the unclaimed points; the most confirmed and then
   // the best fitting (distance relative to how far it may have gone) is accepted first, its
@@ -290,7 +312,8 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
                              track.velocity_m_per_group;
   auto distance_to_path = [&](const Eigen::Vector3d& x) {
     const Eigen::Vector3d d = to_m - from_m;
-    const double s = d.squaredNorm() > 0 ? std::clamp((x - from_m).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+    const double s =
+        d.squaredNorm() > 0 ? std::clamp((x - from_m).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
     return (x - (from_m + s * d)).norm();
   };
   // Unclaimed points of each camera that could be this marker.
@@ -310,7 +333,8 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
     for (size_t p = 0; p < points.size(); ++p) {
       if (view.point_taken[p]) continue;
       const Eigen::Vector2d at(points[p].x, points[p].y);
-      const double s = ab.squaredNorm() > 0 ? std::clamp((at - *a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+      const double s =
+          ab.squaredNorm() > 0 ? std::clamp((at - *a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
       const double d = (at - (*a + s * ab)).norm();
       if (d <= radius_px) by_distance.push_back({d, static_cast<int>(p)});
     }
@@ -341,8 +365,8 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
       const size_t a = pair_views[i], b = pair_views[j];
       for (int pa : near[a]) {
         for (int pb : near[b]) {
-          const auto pair = TriangulateDlt({{views[a].camera, pixel_of(a, pa)},
-                                            {views[b].camera, pixel_of(b, pb)}});
+          const auto pair = TriangulateDlt(
+              {{views[a].camera, pixel_of(a, pa)}, {views[b].camera, pixel_of(b, pb)}});
           if (!pair || pair->rms_reprojection_error_px > options_.reacquire_inlier_px) continue;
           const Eigen::Vector3d& x = pair->point_in_world;
           const double distance = distance_to_path(x);
@@ -562,7 +586,8 @@ void MarkerLabeller::Update(const Frame3D& frame) {
       continue;
     const int64_t gap = static_cast<int64_t>(frame.sequence) - static_cast<int64_t>(t.sequence);
     if (t.live && gap > 0 && gap <= options_.max_coast_groups) {
-      const Eigen::Vector3d measured = (*marker.position_m - t.position_m) / static_cast<double>(gap);
+      const Eigen::Vector3d measured =
+          (*marker.position_m - t.position_m) / static_cast<double>(gap);
       t.velocity_m_per_group = options_.velocity_smoothing * measured +
                                (1 - options_.velocity_smoothing) * t.velocity_m_per_group;
     } else
@@ -575,9 +600,7 @@ void MarkerLabeller::Update(const Frame3D& frame) {
   UpdatePairDistances(frame);
 }
 
-size_t MarkerLabeller::PairIndex(size_t a, size_t b) const {
-  return a * pair_stride_ + b;
-}
+size_t MarkerLabeller::PairIndex(size_t a, size_t b) const { return a * pair_stride_ + b; }
 
 void MarkerLabeller::SetBones(const std::vector<Bone>& bones) {
   bones_ = bones;
@@ -608,9 +631,10 @@ void MarkerLabeller::UpdatePairDistances(const Frame3D& frame) {
   for (size_t i = 0; i < measured.size(); ++i) {
     for (size_t j = i + 1; j < measured.size(); ++j) {
       const size_t a = measured[i], b = measured[j];
-      const float d = static_cast<float>(
-          (*frame.markers[a].position_m - *frame.markers[b].position_m).norm());
-      for (PairDistance* p : {&pair_distances_[PairIndex(a, b)], &pair_distances_[PairIndex(b, a)]}) {
+      const float d =
+          static_cast<float>((*frame.markers[a].position_m - *frame.markers[b].position_m).norm());
+      for (PairDistance* p :
+           {&pair_distances_[PairIndex(a, b)], &pair_distances_[PairIndex(b, a)]}) {
         ++p->frames;
         // Running mean and mean absolute deviation: a plain average at first, then exponential
         // (a few wrong measurements fade instead of widening it for good).

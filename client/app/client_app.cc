@@ -145,9 +145,12 @@ void Streaming::Send(const Frame& frame) {
   RefreshMap();
   const MarkerTracker& tracker = context_->tracker;
   const bool unlabeled = context_->options.send_unlabeled || context_->options.auto_init;
-  link_->SendFrame(MakeFrame2D(context_->options.camera_id, frame, tracker.markers(), server_index_,
-                               unlabeled ? &tracker.unclaimed_blobs() : nullptr,
-                               unlabeled ? &tracker.merged_blobs() : nullptr));
+  protocol::Frame2D frame_2d =
+      MakeFrame2D(context_->options.camera_id, frame, tracker.markers(), server_index_,
+                  unlabeled ? &tracker.unclaimed_blobs() : nullptr,
+                  unlabeled ? &tracker.merged_blobs() : nullptr);
+  context_->source->InjectFaults(&frame_2d);  // a test path: synth:...&wrong=P only
+  link_->SendFrame(std::move(frame_2d));
   ++frames_queued_;
 }
 
@@ -171,6 +174,10 @@ bool Streaming::Finish() {
   }
   std::cerr << "mocap-client " << context_->name << ": " << stats.frames_sent << " frames sent, "
             << stats.frames_dropped << " dropped" << std::endl;
+  const std::string faults = context_->source->FaultSummary();
+  if (!faults.empty()) {
+    std::cerr << "mocap-client " << context_->name << ": fault injection " << faults << std::endl;
+  }
   return done;
 }
 

@@ -64,13 +64,15 @@ class Streaming {
   // server's marker set (printing why it waits).
   void Start(const std::optional<MarkerSet>& offered, bool wait);
   bool started() const { return link_ != nullptr; }
-  // The tracker's current result as one Frame2D, queued for sending.
+  // The tracker's current result as one Frame2D, through the source's fault injection (a test
+  // path: synth:...&wrong=P), queued for sending.
   void Send(const Frame& frame);
   // The markers were re-initialized (names changed): rebuild the index map.
   void MarkersChanged() { map_valid_ = false; }
   // Counts a processed frame and prints the status line once a second.
   void Tick(std::chrono::steady_clock::time_point now);
   // EndOfStream after every queued frame; false (with a message) when it could not be delivered.
+  // Logs the frames sent and what the fault injection did (when on).
   bool Finish();
   uint64_t frames_queued() const { return frames_queued_; }
 

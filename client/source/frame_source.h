@@ -5,7 +5,7 @@
 //   v4l2:/dev/videoN[?width=W&height=H&fps=F]
 //   video:FILE
 //   images:PATTERN            (printf-style, e.g. dir/%04d.png)
-//   synth:TAKE.c3d|TAKE.trc[?marker_mm=25&noise=0.2&dropout=0.1&seed=1&blur=0]
+//   synth:TAKE.c3d|TAKE.trc[?marker_mm=25&noise=0.2&dropout=0.1&seed=1&blur=0&wrong=0]
 //
 // Frames are 8-bit single-channel (grey) images; capture_t_ns is on the client's steady clock
 // (CLOCK_MONOTONIC; for V4L2 the driver buffer's timestamp).
@@ -18,18 +18,19 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
-#include <optional>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "common/camera/camera.h"
+#include "common/protocol/messages.h"
 #include "common/util/status.h"
 
 namespace mocap {
 
 struct Frame {
-  cv::Mat image;  // CV_8UC1
+  cv::Mat image;          // CV_8UC1
   uint64_t sequence = 0;  // frame number at the source, from 0
   int64_t capture_t_ns = 0;
 };
@@ -60,6 +61,11 @@ class FrameSource {
   virtual std::optional<std::vector<NamedPixel>> TrueInitialMarkers() const { return std::nullopt; }
   // Synthetic sources: every marker name of the take, in take order. Others: empty.
   virtual std::vector<std::string> MarkerNames() const { return {}; }
+  // Fault injection, a test path: called with each Frame2D just before it is sent. The synthetic
+  // camera's wrong=P replaces some labelled points by wrong ones. Others: nothing.
+  virtual void InjectFaults(protocol::Frame2D* /*frame*/) {}
+  // What InjectFaults did so far, one line; empty when it injects nothing.
+  virtual std::string FaultSummary() const { return ""; }
 };
 
 StatusOr<std::unique_ptr<FrameSource>> OpenFrameSource(const std::string& uri,

@@ -1,6 +1,9 @@
 #include "client/source/synthetic_source.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 
 #include "client/source/disc_renderer.h"
@@ -10,6 +13,10 @@ namespace mocap {
 namespace {
 
 constexpr uint64_t kPixelNoiseStream = 101;
+// The wrong-point draws, keyed by (seed, frame sequence, label): apart from the view's streams.
+constexpr uint64_t kWrongPickStream = 201;
+constexpr uint64_t kWrongAngleStream = 202;
+constexpr uint64_t kWrongDistanceStream = 203;
 
 int64_t SteadyNowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -19,7 +26,7 @@ int64_t SteadyNowNs() {
 
 StatusOr<SyntheticSourceOptions> ParseOptions(const SourceUri& uri) {
   const Status keys = CheckQueryKeys(
-      uri, {"marker_mm", "noise", "dropout", "seed", "blur", "pixel_noise", "frames"});
+      uri, {"marker_mm", "noise", "dropout", "seed", "blur", "pixel_noise", "frames", "wrong"});
   if (!keys.ok()) return Error{keys.error()};
   SyntheticSourceOptions options;
   const auto marker_mm = QueryNumber(uri, "marker_mm", 25, 0.1, 1000);
@@ -29,7 +36,9 @@ StatusOr<SyntheticSourceOptions> ParseOptions(const SourceUri& uri) {
   const auto blur = QueryNumber(uri, "blur", 0, 0, 50);
   const auto pixel_noise = QueryNumber(uri, "pixel_noise", 0, 0, 255);
   const auto frames = QueryNumber(uri, "frames", 0, 0, 1e9);
-  for (const auto* value : {&marker_mm, &noise, &dropout, &seed, &blur, &pixel_noise, &frames}) {
+  const auto wrong = QueryNumber(uri, "wrong", 0, 0, 1);
+  for (const auto* value :
+       {&marker_mm, &noise, &dropout, &seed, &blur, &pixel_noise, &frames, &wrong}) {
     if (!value->ok()) return Error{value->error()};
   }
   options.view.marker_diameter_m = *marker_mm / 1000.0;
@@ -39,10 +48,49 @@ StatusOr<SyntheticSourceOptions> ParseOptions(const SourceUri& uri) {
   options.blur_sigma_px = *blur;
   options.pixel_noise = *pixel_noise;
   options.max_frames = static_cast<int>(*frames);
+  options.wrong.probability = *wrong;
+  options.wrong.seed = options.view.seed;
   return options;
 }
 
+// `p` + `offset`, or `p` - `offset` when the first leaves the image, clamped when both do.
+Eigen::Vector2d MoveInsideImage(const Eigen::Vector2d& p, const Eigen::Vector2d& offset, int width,
+                                int height) {
+  const auto inside = [&](const Eigen::Vector2d& q) {
+    return q.x() >= 0 && q.y() >= 0 && q.x() <= width - 1 && q.y() <= height - 1;
+  };
+  if (inside(p + offset)) return p + offset;
+  if (inside(p - offset)) return p - offset;
+  const Eigen::Vector2d q = p + offset;
+  return {std::clamp(q.x(), 0.0, std::max(0, width - 1) * 1.0),
+          std::clamp(q.y(), 0.0, std::max(0, height - 1) * 1.0)};
+}
+
 }  // namespace
+
+int InjectWrongPoints(const WrongPointOptions& options, uint64_t sequence, int width, int height,
+                      std::vector<protocol::Point2D>* points) {
+  if (options.probability <= 0) return 0;
+  int injected = 0;
+  for (protocol::Point2D& point : *points) {
+    if (point.marker_index < 0) continue;
+    const auto label = static_cast<uint64_t>(point.marker_index);
+    if (HashUniform(options.seed, sequence, label, kWrongPickStream) >= options.probability) {
+      continue;
+    }
+    const double angle = 2 * M_PI * HashUniform(options.seed, sequence, label, kWrongAngleStream);
+    const double distance_px =
+        options.min_px + (options.max_px - options.min_px) *
+                             HashUniform(options.seed, sequence, label, kWrongDistanceStream);
+    const Eigen::Vector2d moved = MoveInsideImage(
+        {point.x, point.y}, distance_px * Eigen::Vector2d(std::cos(angle), std::sin(angle)), width,
+        height);
+    point.x = moved.x();
+    point.y = moved.y();
+    ++injected;
+  }
+  return injected;
+}
 
 StatusOr<std::unique_ptr<SyntheticSource>> SyntheticSource::Open(const SourceUri& uri,
                                                                  const Camera& calibration) {
@@ -114,6 +162,25 @@ ReadResult SyntheticSource::Read(Frame* frame, std::string* /*error*/) {
   frame->capture_t_ns = SteadyNowNs();
   ++next_frame_;
   return ReadResult::kFrame;
+}
+
+void SyntheticSource::InjectFaults(protocol::Frame2D* frame) {
+  if (options_.wrong.probability <= 0) return;
+  for (const protocol::Point2D& point : frame->points)
+    labelled_points_seen_ += point.marker_index >= 0;
+  wrong_points_injected_ +=
+      InjectWrongPoints(options_.wrong, frame->sequence, width(), height(), &frame->points);
+}
+
+std::string SyntheticSource::FaultSummary() const {
+  if (options_.wrong.probability <= 0) return "";
+  char text[160];
+  std::snprintf(text, sizeof(text),
+                "wrong=%g: %llu of %llu labelled points replaced (%g-%g px off)",
+                options_.wrong.probability, static_cast<unsigned long long>(wrong_points_injected_),
+                static_cast<unsigned long long>(labelled_points_seen_), options_.wrong.min_px,
+                options_.wrong.max_px);
+  return text;
 }
 
 std::optional<std::vector<NamedPixel>> SyntheticSource::TrueInitialMarkers() const {

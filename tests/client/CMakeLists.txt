@@ -7,6 +7,7 @@ mocap_add_test(client source_synthetic SOURCES source_synthetic_test.cc LIBS moc
 mocap_add_test(client source_opencv SOURCES source_opencv_test.cc LIBS mocap_client)
 mocap_add_test(client source_v4l2 SOURCES source_v4l2_test.cc LIBS mocap_client)
 mocap_add_test(client source_uri SOURCES source_uri_test.cc LIBS mocap_client)
+mocap_add_test(client source_wrong_points SOURCES source_wrong_points_test.cc LIBS mocap_client)
 mocap_add_test(client client_streamer SOURCES client_streamer_test.cc LIBS mocap_client)
 mocap_add_test(client client_command SOURCES client_command_test.cc LIBS mocap_client)
 add_dependencies(test_client_client_command mocap-client)

@@ -48,6 +48,19 @@ Eigen::Vector2d Distort(const Distortion& d, const Eigen::Vector2d& n) {
           y * radial + d.p1 * (r2 + 2 * y * y) + 2 * d.p2 * x * y};
 }
 
+Eigen::Matrix2d DistortJacobian(const Distortion& d, const Eigen::Vector2d& n) {
+  const double x = n.x(), y = n.y();
+  const double r2 = x * x + y * y;
+  const double radial = 1 + r2 * (d.k1 + r2 * (d.k2 + r2 * d.k3));
+  const double radial_d_r2 = d.k1 + r2 * (2 * d.k2 + 3 * r2 * d.k3);
+  Eigen::Matrix2d j;
+  j(0, 0) = radial + 2 * x * x * radial_d_r2 + 2 * d.p1 * y + 6 * d.p2 * x;
+  j(0, 1) = 2 * x * y * radial_d_r2 + 2 * d.p1 * x + 2 * d.p2 * y;
+  j(1, 0) = 2 * x * y * radial_d_r2 + 2 * d.p1 * x + 2 * d.p2 * y;
+  j(1, 1) = radial + 2 * y * y * radial_d_r2 + 6 * d.p1 * y + 2 * d.p2 * x;
+  return j;
+}
+
 Eigen::Vector2d Camera::PixelFromNormalized(const Eigen::Vector2d& normalized) const {
   const Eigen::Vector2d d = Distort(distortion, normalized);
   return {intrinsics.fx * d.x() + intrinsics.skew * d.y() + intrinsics.cx,
@@ -58,6 +71,20 @@ std::optional<Eigen::Vector2d> Camera::ProjectToPixel(const Eigen::Vector3d& poi
   const Eigen::Vector3d p = PointInCam(point_in_world);
   if (!(p.z() > 0)) return std::nullopt;
   return PixelFromNormalized(p.head<2>() / p.z());
+}
+
+std::optional<Eigen::Vector2d> Camera::ProjectToPixel(const Eigen::Vector3d& point_in_world,
+                                                      Eigen::Matrix<double, 2, 3>* jacobian) const {
+  const Eigen::Vector3d p = PointInCam(point_in_world);
+  if (!(p.z() > 0)) return std::nullopt;
+  const Eigen::Vector2d normalized = p.head<2>() / p.z();
+  Eigen::Matrix<double, 2, 3> normalized_d_cam;
+  normalized_d_cam << 1 / p.z(), 0, -normalized.x() / p.z(), 0, 1 / p.z(), -normalized.y() / p.z();
+  Eigen::Matrix2d pixel_d_distorted;
+  pixel_d_distorted << intrinsics.fx, intrinsics.skew, 0, intrinsics.fy;
+  *jacobian = pixel_d_distorted * DistortJacobian(distortion, normalized) * normalized_d_cam *
+              rotation_cam_from_world;
+  return PixelFromNormalized(normalized);
 }
 
 std::optional<Eigen::Vector2d> Camera::NormalizedFromPixel(const Eigen::Vector2d& pixel) const {
@@ -76,7 +103,8 @@ std::optional<Eigen::Vector2d> Camera::NormalizedFromPixel(const Eigen::Vector2d
     for (int c = 0; c < 2; ++c) {
       Eigen::Vector2d step = Eigen::Vector2d::Zero();
       step[c] = kStep;
-      jacobian.col(c) = (Distort(distortion, n + step) - Distort(distortion, n - step)) / (2 * kStep);
+      jacobian.col(c) =
+          (Distort(distortion, n + step) - Distort(distortion, n - step)) / (2 * kStep);
     }
     if (std::abs(jacobian.determinant()) < 1e-12) return std::nullopt;
     n -= jacobian.inverse() * residual;

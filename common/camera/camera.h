@@ -62,6 +62,9 @@ struct Camera {
 
   // World point to distorted pixel; nullopt if the point is not in front of the camera.
   std::optional<Eigen::Vector2d> ProjectToPixel(const Eigen::Vector3d& point_in_world) const;
+  // The same, with d(pixel)/d(point_in_world) (pixels per world unit) in `jacobian`.
+  std::optional<Eigen::Vector2d> ProjectToPixel(const Eigen::Vector3d& point_in_world,
+                                                Eigen::Matrix<double, 2, 3>* jacobian) const;
   // Normalized coordinates to distorted pixel (applies the lens model, then K).
   Eigen::Vector2d PixelFromNormalized(const Eigen::Vector2d& normalized) const;
   // Distorted pixel to normalized coordinates (inverts the lens model iteratively).
@@ -76,5 +79,7 @@ struct Camera {
 
 // Applies the distortion model to normalized coordinates.
 Eigen::Vector2d Distort(const Distortion& d, const Eigen::Vector2d& normalized);
+// d Distort / d normalized at `normalized`.
+Eigen::Matrix2d DistortJacobian(const Distortion& d, const Eigen::Vector2d& normalized);
 
 }  // namespace mocap

@@ -68,23 +68,21 @@ std::optional<RobustTriangulatedPoint> Finish(
 
 Eigen::Vector3d RefineReprojection(const std::vector<Observation>& observations,
                                    const Eigen::Vector3d& point_in_world) {
+  // Gauss-Newton on the 3x3 normal equations, accumulated view by view (analytic Jacobian).
   Eigen::Vector3d p = point_in_world;
   Eigen::VectorXd r;
   if (!Residuals(observations, p, &r)) return point_in_world;
   double cost = r.squaredNorm();
-  const double step = 1e-6 * std::max(1.0, p.norm());
   for (int iter = 0; iter < 5; ++iter) {
-    Eigen::MatrixXd jacobian(r.size(), 3);
-    for (int c = 0; c < 3; ++c) {
-      Eigen::Vector3d dp = Eigen::Vector3d::Zero();
-      dp[c] = step;
-      Eigen::VectorXd r_plus, r_minus;
-      if (!Residuals(observations, p + dp, &r_plus) || !Residuals(observations, p - dp, &r_minus))
-        return p;
-      jacobian.col(c) = (r_plus - r_minus) / (2 * step);
+    Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+    for (size_t i = 0; i < observations.size(); ++i) {
+      Eigen::Matrix<double, 2, 3> jacobian;
+      if (!observations[i].camera->ProjectToPixel(p, &jacobian)) return p;
+      normal += jacobian.transpose() * jacobian;
+      gradient += jacobian.transpose() * r.segment<2>(2 * i);
     }
-    const Eigen::Vector3d delta =
-        (jacobian.transpose() * jacobian).ldlt().solve(-jacobian.transpose() * r);
+    const Eigen::Vector3d delta = normal.ldlt().solve(-gradient);
     if (!delta.allFinite()) return p;
     Eigen::VectorXd r_new;
     if (!Residuals(observations, p + delta, &r_new) || r_new.squaredNorm() > cost) return p;

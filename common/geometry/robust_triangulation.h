@@ -36,7 +36,7 @@ std::optional<RobustTriangulatedPoint> TriangulateRobust(
     const std::vector<Observation>& observations, const RobustTriangulationOptions& options = {});
 
 // Gauss-Newton refinement of `point_in_world` on the pixel reprojection error of `observations`
-// (a few iterations, numeric Jacobian). Returns the refined point, or the input when a step
+// (a few iterations, analytic Jacobian). Returns the refined point, or the input when a step
 // fails (point behind a camera).
 Eigen::Vector3d RefineReprojection(const std::vector<Observation>& observations,
                                    const Eigen::Vector3d& point_in_world);

@@ -55,6 +55,27 @@ TEST(Camera, ProjectMatchesOpenCV) {
   }
 }
 
+TEST(Camera, ProjectionJacobianMatchesCentralDifferences) {
+  Camera cam = DistortedCamera();
+  cam.intrinsics.skew = 1.5;
+  for (const Eigen::Vector3d& point : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0.5, 0.8, 0.2),
+                                       Eigen::Vector3d(-0.7, -1.2, 1.9)}) {
+    Eigen::Matrix<double, 2, 3> jacobian;
+    const auto pixel = cam.ProjectToPixel(point, &jacobian);
+    ASSERT_TRUE(pixel);
+    EXPECT_NEAR((*pixel - *cam.ProjectToPixel(point)).norm(), 0, 1e-12);
+    constexpr double kStep = 1e-6;
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Vector3d step = kStep * Eigen::Vector3d::Unit(c);
+      const Eigen::Vector2d numeric =
+          (*cam.ProjectToPixel(point + step) - *cam.ProjectToPixel(point - step)) / (2 * kStep);
+      EXPECT_NEAR((jacobian.col(c) - numeric).norm(), 0, 1e-5 * numeric.norm()) << c;
+    }
+  }
+  Eigen::Matrix<double, 2, 3> unused;
+  EXPECT_FALSE(cam.ProjectToPixel({4, 1, 2} /* its centre */, &unused));
+}
+
 TEST(Camera, UndistortInvertsDistort) {
   const Camera cam = DistortedCamera();
   for (double x = -0.5; x <= 0.5; x += 0.1) {

@@ -450,7 +450,7 @@ void MarkerLabeller::LabelNewMarkers(std::vector<ViewLabels>* views, uint64_t se
       }
     }
     if (named.size() == 1) {  // one camera named it: find it in the others
-      const auto found = MatchAcrossCameras(*views, named[0], live_positions);
+      const auto found = MatchAcrossCameras(*views, named[0], m, live_positions);
       if (!found) continue;
       named = found->first;
       live_positions[m] = found->second;  // no other new marker on the same spot
@@ -466,7 +466,7 @@ void MarkerLabeller::LabelNewMarkers(std::vector<ViewLabels>* views, uint64_t se
 
 std::optional<std::pair<std::vector<std::pair<size_t, int>>, Eigen::Vector3d>>
 MarkerLabeller::MatchAcrossCameras(
-    const std::vector<ViewLabels>& views, std::pair<size_t, int> named,
+    const std::vector<ViewLabels>& views, std::pair<size_t, int> named, int m,
     const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const {
   auto pixel_of = [&](size_t v, int p) {
     const auto& point = views[v].view->frame.points[p];
@@ -477,8 +477,17 @@ MarkerLabeller::MatchAcrossCameras(
            views[v].view->frame.points[p].marker_index == protocol::kUnlabeled;
   };
   const auto [v0, p0] = named;
-  std::vector<std::pair<size_t, int>> best, second;
-  Eigen::Vector3d best_m = Eigen::Vector3d::Zero(), second_m = Eigen::Vector3d::Zero();
+  // Where the marker would be in each camera's merged blobs (MergedSupport).
+  std::vector<std::vector<Eigen::Vector2d>> in_merged(views.size());
+  if (options_.merged_support)
+    for (size_t v = 0; v < views.size(); ++v)
+      if (v != v0) in_merged[v] = CentresInMergedBlobs(views[v], m, live_positions);
+  struct Hypothesis {
+    std::vector<std::pair<size_t, int>> points;  // its clean points
+    int cameras = 0;                             // with the merged blobs that confirm it
+    Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  };
+  Hypothesis best, second;
   for (size_t v = 0; v < views.size(); ++v) {
     if (v == v0) continue;
     const auto& points = views[v].view->frame.points;
@@ -492,7 +501,7 @@ MarkerLabeller::MatchAcrossCameras(
       for (const auto& live : live_positions)
         on_live = on_live || (live && (x - *live).norm() < options_.min_marker_separation_m);
       if (on_live) continue;
-      std::vector<std::pair<size_t, int>> support{named, {v, static_cast<int>(p)}};
+      Hypothesis h{{named, {v, static_cast<int>(p)}}, 0, x};
       for (size_t w = 0; w < views.size(); ++w) {
         if (w == v0 || w == v) continue;
         const auto projected = views[w].camera->ProjectToPixel(x);
@@ -504,25 +513,35 @@ MarkerLabeller::MatchAcrossCameras(
           const double d = (pixel_of(w, static_cast<int>(q)) - *projected).norm();
           if (d <= nearest_px) nearest_px = d, nearest = static_cast<int>(q);
         }
-        if (nearest >= 0) support.push_back({w, nearest});
+        if (nearest >= 0) h.points.push_back({w, nearest});
       }
-      if (!DropMergedLooking(Track{}, views, x, &support)) continue;
+      if (!DropMergedLooking(Track{}, views, x, &h.points)) continue;
+      h.cameras = static_cast<int>(h.points.size());
+      for (size_t w = 0; w < views.size(); ++w) {
+        const auto in_h = [&](const std::pair<size_t, int>& vp) { return vp.first == w; };
+        if (in_merged[w].empty() || std::any_of(h.points.begin(), h.points.end(), in_h)) continue;
+        const auto projected = views[w].camera->ProjectToPixel(x);
+        if (!projected) continue;
+        h.cameras += std::any_of(in_merged[w].begin(), in_merged[w].end(), [&](const auto& c) {
+          return (c - *projected).norm() <= options_.merged_support_inlier_px;
+        });
+      }
       // The same 3D point found again from another of its views is not a rival.
-      if (!best.empty() && (x - best_m).norm() < options_.min_marker_separation_m) continue;
-      if (support.size() > best.size()) {
-        second = std::move(best), second_m = best_m;
-        best = std::move(support), best_m = x;
-      } else if (support.size() > second.size() &&
-                 (x - best_m).norm() >= options_.min_marker_separation_m) {
-        second = std::move(support), second_m = x;
+      if (best.cameras > 0 && (x - best.position_m).norm() < options_.min_marker_separation_m)
+        continue;
+      if (h.cameras > best.cameras) {
+        second = std::move(best);
+        best = std::move(h);
+      } else if (h.cameras > second.cameras) {
+        second = std::move(h);
       }
     }
   }
   // Along the named point's epipolar lines, the match the most cameras confirm; at least three
   // cameras in all, and no rival as well confirmed elsewhere.
-  if (static_cast<int>(best.size()) < options_.min_views_to_name) return std::nullopt;
-  if (second.size() == best.size()) return std::nullopt;
-  return std::make_pair(best, best_m);
+  if (best.cameras < options_.min_views_to_name) return std::nullopt;
+  if (second.cameras == best.cameras) return std::nullopt;
+  return std::make_pair(best.points, best.position_m);
 }
 
 int MarkerLabeller::RigidViolations(const Frame3D& frame, size_t m, int* checked) const {
@@ -574,6 +593,7 @@ int MarkerLabeller::Validate(Frame3D* frame) const {
 
 void MarkerLabeller::Update(const Frame3D& frame) {
   if (tracks_.size() < frame.markers.size()) tracks_.resize(frame.markers.size());
+  std::vector<size_t> started;
   for (size_t m = 0; m < frame.markers.size(); ++m) {
     const Marker3D& marker = frame.markers[m];
     Track& t = tracks_[m];
@@ -590,12 +610,28 @@ void MarkerLabeller::Update(const Frame3D& frame) {
           (*marker.position_m - t.position_m) / static_cast<double>(gap);
       t.velocity_m_per_group = options_.velocity_smoothing * measured +
                                (1 - options_.velocity_smoothing) * t.velocity_m_per_group;
-    } else
-      t.velocity_m_per_group.setZero();
+    } else {
+      started.push_back(m);
+    }
     t.position_m = *marker.position_m;
     t.sequence = frame.sequence;
     t.live = true;
     t.ever_measured = true;
+  }
+  // A track (re)started moves as its nearest neighbour measured before does (the same limb):
+  // a head marker at walking speed is 11 mm further on at the next group, a foot 40 mm.
+  for (size_t m : started) {
+    Track& t = tracks_[m];
+    t.velocity_m_per_group.setZero();
+    double nearest_m = options_.start_velocity_radius_m;
+    for (size_t n = 0; n < frame.markers.size(); ++n) {
+      const Track& other = tracks_[n];
+      if (n == m || other.sequence != frame.sequence ||
+          std::find(started.begin(), started.end(), n) != started.end())
+        continue;
+      const double d = (other.position_m - t.position_m).norm();
+      if (d < nearest_m) nearest_m = d, t.velocity_m_per_group = other.velocity_m_per_group;
+    }
   }
   UpdatePairDistances(frame);
 }

@@ -8,15 +8,15 @@
 // `gate_px`, one point per marker and one marker per point. A merged blob (two markers whose
 // images touch) has a centroid between them, off by up to a marker radius: it is given to
 // neither marker alone when the camera's tracker reported it merged (protocol::kMerged), when two
-// predictions fall within the blob's radius (+ `merge_margin_px`) of it, or when its area exceeds `merge_area_ratio` times the area the marker should have at
-// its predicted depth in that camera. That expected area comes from the marker's physical size,
-// learnt from the blobs it was given (area x (depth / focal length)^2 is the same in every
-// camera for a sphere: the median of its first samples, then a slow average of the clean ones).
-// A blob that two or more predictions fell on (and not larger than they are together) is kept
-// as a MergedBlob of them (merged_blobs.h: it still measures where they are together). Markers
-// without a live track keep the client's labels (as initialized by the user or the synthetic
-// truth) on the points no track claimed. After triangulation, Update() feeds the results back
-// into the tracks.
+// predictions fall within the blob's radius (+ `merge_margin_px`) of it, or when its area exceeds
+// `merge_area_ratio` times the area the marker should have at its predicted depth in that camera.
+// That expected area comes from the marker's physical size, learnt from the blobs it was given
+// (area x (depth / focal length)^2 is the same in every camera for a sphere: the median of its
+// first samples, then a slow average of the clean ones). A blob that two or more predictions fell
+// on (and not larger than they are together) is kept as a MergedBlob of them (merged_blobs.h: it
+// still measures where they are together). Markers without a live track keep the client's labels
+// (as initialized by the user or the synthetic truth) on the points no track claimed. After
+// triangulation, Update() feeds the results back into the tracks.
 //
 // Units: pixels (distorted image), metres; groups are counted by sequence number.
 // Threading: bound to one thread (the pipeline). Failure: none; a marker no camera confirms
@@ -48,9 +48,9 @@ struct MarkerLabellerOptions {
   // A merged blob is kept (MergedBlob) only when larger than this times its largest member's
   // expected area: smaller, one member is hidden in that camera, not merged into it.
   double merged_min_area_ratio = 1.15;
-  int max_coast_groups = 5;      // a track predicts this many groups past its last measurement
-  int min_views_to_start = 2;    // inlier views needed to start a track
-  int min_views_to_name = 3;     // a marker named by one camera: cameras that must agree
+  int max_coast_groups = 5;    // a track predicts this many groups past its last measurement
+  int min_views_to_start = 2;  // inlier views needed to start a track
+  int min_views_to_name = 3;   // a marker named by one camera: cameras that must agree
   // Re-acquisition of a lost marker: unclaimed points of two cameras that triangulate within
   // reacquire_inlier_px, within a radius of its last position growing with the time lost, not on
   // a live marker; the pair that the most other cameras confirm (then the nearest) wins.
@@ -80,7 +80,14 @@ struct MarkerLabellerOptions {
   // Measured vs predicted, one group on (Validate). Real takes jitter: the CMU walk has markers
   // accelerating 10-30 mm per frame squared for a frame or two (and a 84 mm glitch of LTOE).
   double max_jump_m = 0.05;
-  double velocity_smoothing = 0.7;   // weight of the newest velocity measurement
+  double velocity_smoothing = 0.7;        // weight of the newest velocity measurement
+  double start_velocity_radius_m = 0.25;  // a new track takes its nearest neighbour's velocity
+  // A marker never measured that one camera names may be confirmed by the other cameras'
+  // merged blobs (CentresInMergedBlobs): where it is in a blob it merged into with live markers
+  // is known to about twice a centroid's noise. Such a camera counts towards
+  // min_views_to_name; only clean points are ever triangulated.
+  bool merged_support = true;
+  double merged_support_inlier_px = 1.5;
 };
 
 class MarkerLabeller {
@@ -105,7 +112,8 @@ class MarkerLabeller {
   // The merged blobs of the last Relabel() whose members are all live tracks (merged_blobs.h).
   const std::vector<MergedBlob>& merged_blobs() const { return merged_blobs_; }
   // Where every live track is expected in group `sequence` (nullopt: no live track).
-  std::vector<std::optional<Eigen::Vector3d>> Predictions(uint64_t sequence, int marker_count) const;
+  std::vector<std::optional<Eigen::Vector3d>> Predictions(uint64_t sequence,
+                                                          int marker_count) const;
 
  private:
   struct PairDistance {  // between two markers, over the groups where both were measured
@@ -146,7 +154,7 @@ class MarkerLabeller {
   struct Reacquisition {
     std::vector<std::pair<size_t, int>> points;  // (index into the views, point)
     Eigen::Vector3d position_m;
-    double fit = 0;  // distance from where the marker could be / the search radius
+    double fit = 0;         // distance from where the marker could be / the search radius
     int rigid_support = 0;  // live rigid partners at the right distance
     bool Better(const Reacquisition& other) const;
   };
@@ -158,8 +166,9 @@ class MarkerLabeller {
   std::optional<bool> PairFits(size_t m, size_t n, double distance_m) const;
   // nullopt: x is on a live marker or breaks a rigid distance; else how many rigid partners
   // confirm it.
-  std::optional<int> RigidSupport(const Track& track, const Eigen::Vector3d& x,
-                                  const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
+  std::optional<int> RigidSupport(
+      const Track& track, const Eigen::Vector3d& x,
+      const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
   size_t PairIndex(size_t a, size_t b) const;
   void UpdatePairDistances(const Frame3D& frame);
   void MarkBones();
@@ -168,9 +177,17 @@ class MarkerLabeller {
   // initialization). Named by one camera only (auto-labelling: the others send unlabelled
   // blobs), the marker is found in the others by MatchAcrossCameras.
   void LabelNewMarkers(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
-  // The views' points that are the named marker, and where it is.
+  // The views' points that are the named marker m, and where it is.
   std::optional<std::pair<std::vector<std::pair<size_t, int>>, Eigen::Vector3d>> MatchAcrossCameras(
-      const std::vector<ViewLabels>& views, std::pair<size_t, int> named,
+      const std::vector<ViewLabels>& views, std::pair<size_t, int> named, int m,
+      const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
+  // Where marker m's centre is in each of the view's merged blobs (taken, given to no marker)
+  // that live markers fell on, if m is in it too: a merged blob's centroid c is the area-weighted
+  // mean of its members' centres (merged_blobs.h), so with the live members' predicted centres
+  // p_s (weights w_s) m's is (c (sum w_s + w_m) - sum w_s p_s) / w_m. A blob no larger than its
+  // largest live member is not merged with m. marker_labeller_merged_support.cc.
+  std::vector<Eigen::Vector2d> CentresInMergedBlobs(
+      const ViewLabels& view, int m,
       const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
   bool LooksMerged(const Track& track, float size) const;
   // The point's blob area scaled to 1 m depth (see Track::usual_size) if it is the marker at x.
@@ -178,13 +195,14 @@ class MarkerLabeller {
   // Removes the points whose blob looks merged; false when one of the first two (the pair the
   // hypothesis was triangulated from) went.
   bool DropMergedLooking(const Track& track, const std::vector<ViewLabels>& views,
-                         const Eigen::Vector3d& x_m, std::vector<std::pair<size_t, int>>* points) const;
+                         const Eigen::Vector3d& x_m,
+                         std::vector<std::pair<size_t, int>>* points) const;
   void LearnSize(Track& track, float size);
 
   MarkerLabellerOptions options_;
   std::vector<Track> tracks_;
-  float usual_size_ = 0;  // every marker's blobs together (see Track::usual_size); 0: none yet
-  size_t pair_stride_ = 0;                   // markers the pair table was made for
+  float usual_size_ = 0;    // every marker's blobs together (see Track::usual_size); 0: none yet
+  size_t pair_stride_ = 0;  // markers the pair table was made for
   std::vector<PairDistance> pair_distances_;  // pair_stride_ x pair_stride_
   std::vector<Bone> bones_;
   std::vector<MergedBlob> merged_blobs_;  // of the last group

@@ -71,5 +71,52 @@ TEST_F(GroupReconstructorTest, WithoutTheSecondPassTheBlobsAreLost) {
   EXPECT_FALSE(frame.markers[2].position_m);  // its blobs were A's this group
 }
 
+// D, a marker never measured, appears 3 cm from A at group 20: clean in cameras 0 (named D by
+// its client) and 1 (sent unlabelled), merged with A in cameras 2 and 3 (one blob at their
+// midpoint, twice a marker's area, sent as merged, as a 2D tracker that saw them touch sends it).
+// Two clean cameras alone are too few to name it (min_views_to_name 3); the merged blobs, where
+// D is where the blob's centroid and A's prediction put it, confirm it.
+class MergedSupportTest : public GroupReconstructorTest {
+ protected:
+  static Eigen::Vector3d D(int g) { return Markers(g)[0] + Eigen::Vector3d(0, 0.03, 0.01); }
+  Group MakeMergedGroup(int g) const {
+    Group group = MakeGroup(g, {0, 1});
+    for (int slot = 0; slot < 2; ++slot) {
+      const auto d_pixel = pointers_[slot]->ProjectToPixel(D(g));
+      group.views[slot].frame.points.push_back(
+          {slot == 0 ? 2 : protocol::kUnlabeled, d_pixel->x(), d_pixel->y(), 6.0f});
+    }
+    for (int slot = 2; slot < 4; ++slot) {
+      protocol::Point2D& a = group.views[slot].frame.points.front();
+      const Eigen::Vector2d mid =
+          0.5 * (Eigen::Vector2d(a.x, a.y) + *pointers_[slot]->ProjectToPixel(D(g)));
+      a = {protocol::kMerged, mid.x(), mid.y(), 12.0f};
+    }
+    return group;
+  }
+  // How many of groups 20-29 have D within 0.1 mm of where it is.
+  int GroupsWithD(GroupReconstructor* reconstructor) const {
+    for (int g = 0; g < 20; ++g) reconstructor->Reconstruct(MakeGroup(g, {0, 1}), pointers_, 3);
+    int found = 0;
+    for (int g = 20; g < 30; ++g) {
+      const Frame3D frame = reconstructor->Reconstruct(MakeMergedGroup(g), pointers_, 3);
+      found += frame.markers[2].position_m && (*frame.markers[2].position_m - D(g)).norm() < 1e-4;
+    }
+    return found;
+  }
+};
+
+TEST_F(MergedSupportTest, MergedBlobsConfirmAMarkerNamedByOneCamera) {
+  GroupReconstructor reconstructor;
+  EXPECT_EQ(GroupsWithD(&reconstructor), 10);
+}
+
+TEST_F(MergedSupportTest, WithoutThemTwoCleanCamerasAreTooFew) {
+  GroupReconstructorOptions options;
+  options.labeller.merged_support = false;
+  GroupReconstructor reconstructor(options);
+  EXPECT_EQ(GroupsWithD(&reconstructor), 0);
+}
+
 }  // namespace
 }  // namespace mocap

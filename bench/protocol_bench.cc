@@ -49,7 +49,8 @@ void BM_DecodeFrame2D(benchmark::State& state) {
 BENCHMARK(BM_DecodeFrame2D)->Arg(41)->Arg(4096);
 
 void BM_LoopbackLatency(benchmark::State& state) {
-  constexpr int kClients = 4, kMarkers = 41, kFrames = 240;  // 2 s at 120 Hz
+  constexpr int kClients = 4, kMarkers = 41,
+                kFrames = 1200;  // 10 s at 120 Hz: 12 samples above p99
   std::vector<Camera> cams;
   for (int i = 0; i < kClients; ++i) {
     const double a = 2 * M_PI * i / kClients;

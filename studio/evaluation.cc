@@ -63,14 +63,18 @@ Evaluation EvaluateTake(const MarkerTake& truth_in, const MarkerTake& result_in,
   for (int m = 0; m < truth.marker_count(); ++m) {
     for (int r = 0; r < result.marker_count(); ++r)
       if (result.marker_names[r] == truth.marker_names[m]) result_index[m] = r;
-    if (result_index[m] < 0) ev.missing_names.push_back(truth.marker_names[m]);
-    else ++ev.markers;
+    if (result_index[m] < 0)
+      ev.missing_names.push_back(truth.marker_names[m]);
+    else
+      ++ev.markers;
   }
 
   RunningError ours, ideal;
   std::vector<RunningError> per_marker(truth.marker_count());
   std::vector<int> lost_per_marker(truth.marker_count(), 0);
   std::vector<bool> was_mislabelled(truth.marker_count(), false);
+  std::vector<bool> was_nearer_another(truth.marker_count(), false);
+  const double marker_radius_m = options.view.marker_diameter_m / 2;
   for (int f = 0; f < truth.frame_count(); ++f) {
     const int row = f + 1 - result.first_frame;  // the result numbers take frame index i as i + 1
     const bool has_row = row >= 0 && row < result.frame_count();
@@ -95,7 +99,10 @@ Evaluation EvaluateTake(const MarkerTake& truth_in, const MarkerTake& result_in,
       const double e = (p - truth.positions[f][m]).norm();
       ours.Add(e);
       per_marker[m].Add(e);
-      const bool mislabelled = NearestTruthMarker(truth, f, p) != m;
+      const bool nearer_another = NearestTruthMarker(truth, f, p) != m;
+      if (nearer_another && !was_nearer_another[m]) ++ev.nearest_truth_swaps;
+      was_nearer_another[m] = nearer_another;
+      const bool mislabelled = nearer_another && e > marker_radius_m;
       ev.mislabelled_samples += mislabelled;
       if (mislabelled && !was_mislabelled[m]) ++ev.identity_swaps;
       was_mislabelled[m] = mislabelled;
@@ -107,8 +114,8 @@ Evaluation EvaluateTake(const MarkerTake& truth_in, const MarkerTake& result_in,
   ev.ideal_rms_mm = 1000 * ideal.Rms();
   ev.ideal_max_mm = 1000 * ideal.max;
   for (int m = 0; m < truth.marker_count(); ++m)
-    ev.per_marker.push_back({truth.marker_names[m], 1000 * per_marker[m].Rms(),
-                             per_marker[m].count, lost_per_marker[m]});
+    ev.per_marker.push_back({truth.marker_names[m], 1000 * per_marker[m].Rms(), per_marker[m].count,
+                             lost_per_marker[m]});
   return ev;
 }
 

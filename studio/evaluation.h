@@ -8,7 +8,11 @@
 // what a perfect 2D tracker would give on this rig with this noise and dropout.
 //
 // Identity swaps: a result sample is mislabelled when another true marker is closer to it than
-// its own; a swap is the onset of a run of mislabelled samples of one marker.
+// its own and it is farther than one marker radius from its own (a sample on its own marker is
+// that marker, even where the recorded truth has another marker within a radius of it, as
+// CMU 07_01's LTOE glitching to 10 mm of LMT5: physically impossible for solid markers); a
+// swap is the onset of a run of mislabelled samples of one marker. The strict count (nearest
+// truth only, whatever the distance) is reported beside it.
 #pragma once
 
 #include <string>
@@ -39,12 +43,13 @@ struct Evaluation {
   int samples = 0;                // (frame, marker) pairs compared
   double rms_mm = 0;
   double max_mm = 0;
-  int observable = 0;             // (frame, marker) pairs drawn by >= 2 cameras
-  int lost = 0;                   // observable but absent from the result
-  int invented = 0;               // present in the result but drawn by < 2 cameras
+  int observable = 0;  // (frame, marker) pairs drawn by >= 2 cameras
+  int lost = 0;        // observable but absent from the result
+  int invented = 0;    // present in the result but drawn by < 2 cameras
   int identity_swaps = 0;
   int mislabelled_samples = 0;
-  double ideal_rms_mm = 0;        // ideal DLT of the drawn centres
+  int nearest_truth_swaps = 0;  // the strict count: onsets of runs nearer another true marker
+  double ideal_rms_mm = 0;      // ideal DLT of the drawn centres
   double ideal_max_mm = 0;
   std::vector<std::string> missing_names;  // truth markers absent from the result
   std::vector<MarkerError> per_marker;

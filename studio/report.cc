@@ -48,6 +48,7 @@ nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options
   j["invented_samples"] = ev.invented;
   j["identity_swaps"] = ev.identity_swaps;
   j["mislabelled_samples"] = ev.mislabelled_samples;
+  j["nearest_truth_swaps"] = ev.nearest_truth_swaps;
   j["latency_p50_ms"] = NumberOr(run.server_stats, "latency_p50_ms", -1);
   j["latency_p99_ms"] = NumberOr(run.server_stats, "latency_p99_ms", -1);
   j["wall_time_s"] = run.wall_time_s;
@@ -69,7 +70,9 @@ nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options
   j["targets_met"] = all_met;
   nlohmann::json per_marker = nlohmann::json::array();
   for (const MarkerError& m : ev.per_marker)
-    per_marker.push_back({{"name", m.name}, {"rms_error_mm", m.rms_mm}, {"samples", m.samples},
+    per_marker.push_back({{"name", m.name},
+                          {"rms_error_mm", m.rms_mm},
+                          {"samples", m.samples},
                           {"lost_samples", m.lost}});
   j["per_marker"] = per_marker;
   if (!run.server_stats.is_null()) j["server"] = run.server_stats;
@@ -89,8 +92,11 @@ std::string ReportTable(const nlohmann::json& r) {
   out << Row("3D max error (mm)", Fixed(r["max_error_mm"].get<double>(), 3));
   out << Row("ideal DLT RMS, same noise (mm)", Fixed(r["ideal_dlt_rms_error_mm"].get<double>(), 3));
   out << Row("markers lost (samples)", std::to_string(r["markers_lost_samples"].get<int>()) +
-                                           " of " + std::to_string(r["observable_samples"].get<int>()));
-  out << Row("identity swaps", std::to_string(r["identity_swaps"].get<int>()));
+                                           " of " +
+                                           std::to_string(r["observable_samples"].get<int>()));
+  out << Row("identity swaps (strict: nearer another)",
+             std::to_string(r["identity_swaps"].get<int>()) + " (" +
+                 std::to_string(r.value("nearest_truth_swaps", 0)) + ")");
   out << Row("latency p50 / p99 (ms)", Fixed(r["latency_p50_ms"].get<double>(), 3) + " / " +
                                            Fixed(r["latency_p99_ms"].get<double>(), 3));
   out << Row("wall time (s)", Fixed(r["wall_time_s"].get<double>(), 1));

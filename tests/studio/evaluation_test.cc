@@ -41,20 +41,36 @@ TEST(EvaluateTake, PerfectResult) {
   EXPECT_LT(ev.ideal_rms_mm, 1e-6);
   EXPECT_EQ(ev.lost, 0);
   EXPECT_EQ(ev.identity_swaps, 0);
+  EXPECT_EQ(ev.nearest_truth_swaps, 0);
 }
 
 TEST(EvaluateTake, CountsErrorLostAndSwaps) {
   const MarkerTake truth = Truth();
   MarkerTake result = truth;
   result.first_frame = 1;
-  result.positions[3][0].x() += 2.0;                       // 2 mm error
-  result.positions[5][1] = MarkerTake::Missing();          // lost
+  result.positions[3][0].x() += 2.0;               // 2 mm error
+  result.positions[5][1] = MarkerTake::Missing();  // lost
   for (int f = 10; f < 13; ++f) std::swap(result.positions[f][0], result.positions[f][1]);
   const Evaluation ev = EvaluateTake(truth, result, Rig(), {});
   EXPECT_EQ(ev.lost, 1);
   EXPECT_EQ(ev.identity_swaps, 2);  // each marker's run of mislabelled frames starts once
   EXPECT_EQ(ev.mislabelled_samples, 6);
   EXPECT_GT(ev.max_mm, 2.0);
+}
+
+// The truth's B within 10 mm of A (a recording glitch: impossible for 25 mm markers); our A 7 mm
+// from its truth, 3 mm from B's: nearer B's, but on its own marker: not a swap (strictly, one).
+TEST(EvaluateTake, ASampleOnItsOwnMarkerIsNotASwap) {
+  MarkerTake truth = Truth();
+  for (auto& frame : truth.positions) frame[1] = frame[0] + Eigen::Vector3d(10, 0, 0);
+  MarkerTake result = truth;
+  result.first_frame = 1;
+  result.positions[4][0].x() += 7.0;
+  result.positions[8][0].x() += 20.0;  // 20 mm off, past B: a swap
+  const Evaluation ev = EvaluateTake(truth, result, Rig(), {});
+  EXPECT_EQ(ev.identity_swaps, 1);
+  EXPECT_EQ(ev.mislabelled_samples, 1);
+  EXPECT_EQ(ev.nearest_truth_swaps, 2);
 }
 
 TEST(EvaluateTake, ResultInMetresWithOffsetFrameNumbers) {

@@ -94,7 +94,7 @@ std::string ReportTable(const nlohmann::json& r) {
   out << Row("markers lost (samples)", std::to_string(r["markers_lost_samples"].get<int>()) +
                                            " of " +
                                            std::to_string(r["observable_samples"].get<int>()));
-  out << Row("identity swaps (strict: nearer another)",
+  out << Row("identity swaps (strict)",
              std::to_string(r["identity_swaps"].get<int>()) + " (" +
                  std::to_string(r.value("nearest_truth_swaps", 0)) + ")");
   out << Row("latency p50 / p99 (ms)", Fixed(r["latency_p50_ms"].get<double>(), 3) + " / " +

@@ -4,3 +4,9 @@ foreach(unit client_kill slow_clients server_restart)
   mocap_add_test(reliability ${unit} SOURCES ${unit}_test.cc LIBS mocap_server LABELS fault)
   add_dependencies(test_reliability_${unit} mocap-server mocap-client)
 endforeach()
+# Too slow under ThreadSanitizer (scripts/test-sanitizers tsan leaves label slow_under_tsan out):
+# there the processes deliver frames up to 1 s late (p99 1009 ms, 139-369 frames late of 600,
+# measured 2026-12-16 on the 2-core CI machine), so the frames-late / latency / views
+# assertions fail with no TSan report. server_restart passed under TSan and stays in.
+set_tests_properties(reliability/client_kill reliability/slow_clients PROPERTIES
+  LABELS "fault;slow_under_tsan")

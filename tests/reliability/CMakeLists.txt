@@ -7,6 +7,8 @@ endforeach()
 # Too slow under ThreadSanitizer (scripts/test-sanitizers tsan leaves label slow_under_tsan out):
 # there the processes deliver frames up to 1 s late (p99 1009 ms, 139-369 frames late of 600,
 # measured 2026-12-16 on the 2-core CI machine), so the frames-late / latency / views
-# assertions fail with no TSan report. server_restart passed under TSan and stays in.
-set_tests_properties(reliability/client_kill reliability/slow_clients PROPERTIES
+# assertions fail with no TSan report; server_restart failed the same way in 1 of 3 runs
+# (37 frames late). They all still run under ASan and in scripts/test.
+set_tests_properties(reliability/client_kill reliability/slow_clients reliability/server_restart
+  PROPERTIES
   LABELS "fault;slow_under_tsan")

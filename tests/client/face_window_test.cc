@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -101,12 +102,19 @@ TEST(FaceWindow, KeysStartAndStopATakeThenEscapeQuits) {
       " --markers " + (dir / "markers.yaml").string() + " --out " + (dir / "out").string() + " > " +
       (dir / "log.txt").string() + " 2>&1";
   int face_status = -1;
-  std::thread run([&] { face_status = std::system(face.c_str()); });
-  const std::string key = env + "xdotool search --sync --name '^Original$' key --window %1 ";
+  std::atomic<bool> face_exited{false};
+  std::thread run([&] {
+    face_status = std::system(face.c_str());
+    face_exited = true;
+  });
+  // `search --sync` waits for the window forever: bounded, so that a mocap-face that died (a
+  // sanitizer report) fails the test in seconds instead of at ctest's timeout.
+  const std::string key =
+      env + "timeout 20 xdotool search --sync --name '^Original$' key --window %1 ";
   // A key sent while a loaded machine is still mapping the window can be lost: press again
   // until the log says it was taken (at most 20 s each).
   auto press_until = [&](const std::string& k, const std::string& logged) {
-    for (int i = 0; i < 40; ++i) {
+    for (int i = 0; i < 40 && !face_exited; ++i) {
       (void)std::system((key + k + " 2>/dev/null").c_str());
       for (int j = 0; j < 10; ++j) {
         if (ReadText(dir / "log.txt").find(logged) != std::string::npos) return true;

@@ -180,7 +180,7 @@ void MarkerLabeller::RecordMergedBlobs(const View& view, const Camera& camera,
     for (size_t m = 0; m < nearest_point.size(); ++m) {
       if (!predicts[m] || (!client_merged && nearest_point[m] != static_cast<int>(p))) continue;
       if ((predicted[m] - at).norm() > radius_px + options_.merge_margin_px) continue;
-      const float size = tracks_[m].usual_size > 0 ? tracks_[m].usual_size : usual_size_;
+      const float size = ExpectedSize(m);
       blob.markers.push_back(static_cast<int>(m));
       blob.size_m2.push_back(tracks_[m].usual_size);
       const double area_px = size * std::pow(focal_px / depth_m[m], 2);
@@ -477,11 +477,12 @@ MarkerLabeller::MatchAcrossCameras(
            views[v].view->frame.points[p].marker_index == protocol::kUnlabeled;
   };
   const auto [v0, p0] = named;
-  // Where the marker would be in each camera's merged blobs (MergedSupport).
-  std::vector<std::vector<Eigen::Vector2d>> in_merged(views.size());
-  if (options_.merged_support)
-    for (size_t v = 0; v < views.size(); ++v)
-      if (v != v0) in_merged[v] = CentresInMergedBlobs(views[v], m, live_positions);
+  // Where the marker would be in each camera's merged blobs, worked out when first asked.
+  std::vector<std::optional<std::vector<Eigen::Vector2d>>> in_merged(views.size());
+  auto centres_in_merged = [&](size_t w) -> const std::vector<Eigen::Vector2d>& {
+    if (!in_merged[w]) in_merged[w] = CentresInMergedBlobs(views[w], m, live_positions);
+    return *in_merged[w];
+  };
   struct Hypothesis {
     std::vector<std::pair<size_t, int>> points;  // its clean points
     int cameras = 0;                             // with the merged blobs that confirm it
@@ -517,12 +518,13 @@ MarkerLabeller::MatchAcrossCameras(
       }
       if (!DropMergedLooking(Track{}, views, x, &h.points)) continue;
       h.cameras = static_cast<int>(h.points.size());
-      for (size_t w = 0; w < views.size(); ++w) {
+      for (size_t w = 0; w < views.size() && options_.merged_support; ++w) {
         const auto in_h = [&](const std::pair<size_t, int>& vp) { return vp.first == w; };
-        if (in_merged[w].empty() || std::any_of(h.points.begin(), h.points.end(), in_h)) continue;
+        if (w == v0 || std::any_of(h.points.begin(), h.points.end(), in_h)) continue;
         const auto projected = views[w].camera->ProjectToPixel(x);
         if (!projected) continue;
-        h.cameras += std::any_of(in_merged[w].begin(), in_merged[w].end(), [&](const auto& c) {
+        const auto& centres = centres_in_merged(w);
+        h.cameras += std::any_of(centres.begin(), centres.end(), [&](const auto& c) {
           return (c - *projected).norm() <= options_.merged_support_inlier_px;
         });
       }

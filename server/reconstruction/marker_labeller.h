@@ -189,6 +189,10 @@ class MarkerLabeller {
   std::vector<Eigen::Vector2d> CentresInMergedBlobs(
       const ViewLabels& view, int m,
       const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
+  // Marker m's apparent size (Track::usual_size), every marker's until its own is known.
+  float ExpectedSize(size_t m) const {
+    return m < tracks_.size() && tracks_[m].usual_size > 0 ? tracks_[m].usual_size : usual_size_;
+  }
   bool LooksMerged(const Track& track, float size) const;
   // The point's blob area scaled to 1 m depth (see Track::usual_size) if it is the marker at x.
   float SizeAt(const ViewLabels& view, int point, const Eigen::Vector3d& x_m) const;

@@ -23,9 +23,7 @@ std::vector<Eigen::Vector2d> MarkerLabeller::CentresInMergedBlobs(
     const auto pixel = camera.ProjectToPixel(*live_positions[n]);
     const double depth_m = camera.PointInCam(*live_positions[n]).z();
     if (!pixel || !(depth_m > 0)) continue;
-    const double size =
-        n < tracks_.size() && tracks_[n].usual_size > 0 ? tracks_[n].usual_size : usual_size_;
-    live.push_back({*pixel, size * std::pow(focal_px / depth_m, 2), depth_m});
+    live.push_back({*pixel, ExpectedSize(n) * std::pow(focal_px / depth_m, 2), depth_m});
   }
   std::vector<Eigen::Vector2d> out;
   const auto& points = view.view->frame.points;

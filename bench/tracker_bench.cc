@@ -24,7 +24,7 @@
 #include <tuple>
 #include <vector>
 
-#include "client/source/disc_renderer.h"
+#include "common/synth/disc_renderer.h"
 #include "client/tracking/blob_detector.h"
 #include "client/tracking/marker_tracker.h"
 #include "client/tracking/threshold.h"

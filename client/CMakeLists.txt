@@ -6,7 +6,6 @@ add_library(mocap_client
 target_link_libraries(mocap_client PUBLIC mocap_common)
 # Frame sources (engineer B1's unit: client/source/).
 target_sources(mocap_client PRIVATE
-  source/disc_renderer.cc
   source/frame_source.cc
   source/opencv_source.cc
   source/source_uri.cc

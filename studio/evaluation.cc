@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <map>
+#include <opencv2/imgproc.hpp>
 
 #include "common/geometry/triangulation.h"
+#include "common/synth/disc_renderer.h"
 
 namespace mocap::studio {
 namespace {
@@ -20,18 +22,53 @@ struct RunningError {
   double Rms() const { return count > 0 ? std::sqrt(sum_sq / count) : 0.0; }
 };
 
-// Per truth frame and marker: the cameras' drawn centres.
-std::vector<std::vector<Observation>> DrawnObservations(const std::vector<Camera>& cameras,
-                                                        const std::vector<Eigen::Vector3d>& frame,
-                                                        uint64_t frame_index,
-                                                        const EvaluationOptions& options) {
-  std::vector<std::vector<Observation>> drawn(frame.size());
+struct DrawnMarker {
+  std::vector<Observation> observations;  // the cameras' drawn centres
+  int cameras_apart = 0;                  // cameras where its disc is a blob of its own
+};
+
+// For each marker of `views`: drawn, and its disc a connected foreground blob (8-connected,
+// grey > foreground_level) that holds no other marker's centre. Renders the discs as the
+// synthetic camera does into `image` (reused between calls).
+std::vector<bool> DrawnApart(const std::vector<SyntheticMarkerView>& views, const Camera& camera,
+                             int foreground_level, cv::Mat* image) {
+  image->create(camera.image_height, camera.image_width, CV_8UC1);
+  image->setTo(0);
+  for (const SyntheticMarkerView& view : views)
+    if (view.drawn) RenderDisc(image, view.drawn_pixel, view.radius_px);
+  cv::Mat foreground = *image > foreground_level, blob_of_pixel;
+  cv::connectedComponents(foreground, blob_of_pixel, 8, CV_32S);
+  std::vector<int> blob(views.size(), 0);
+  std::map<int, int> centres_in_blob;
+  for (size_t m = 0; m < views.size(); ++m) {
+    if (!views[m].drawn) continue;
+    const int col = static_cast<int>(std::lround(views[m].drawn_pixel.x()));
+    const int row = static_cast<int>(std::lround(views[m].drawn_pixel.y()));
+    if (col < 0 || row < 0 || col >= blob_of_pixel.cols || row >= blob_of_pixel.rows) continue;
+    blob[m] = blob_of_pixel.at<int>(row, col);
+    if (blob[m] > 0) ++centres_in_blob[blob[m]];
+  }
+  std::vector<bool> apart(views.size(), false);
+  for (size_t m = 0; m < views.size(); ++m) apart[m] = blob[m] > 0 && centres_in_blob[blob[m]] == 1;
+  return apart;
+}
+
+// Per truth frame and marker: what the cameras drew.
+std::vector<DrawnMarker> DrawnObservations(const std::vector<Camera>& cameras,
+                                           const std::vector<Eigen::Vector3d>& frame,
+                                           uint64_t frame_index, const EvaluationOptions& options,
+                                           cv::Mat* image) {
+  std::vector<DrawnMarker> drawn(frame.size());
   for (size_t c = 0; c < cameras.size(); ++c) {
     SyntheticViewOptions view = options.view;
     view.seed = options.seed_base + c;
     const auto views = ObserveSyntheticFrame(cameras[c], frame, frame_index, view);
-    for (size_t m = 0; m < views.size(); ++m)
-      if (views[m].drawn) drawn[m].push_back({&cameras[c], views[m].drawn_pixel});
+    const auto apart = DrawnApart(views, cameras[c], options.foreground_level, image);
+    for (size_t m = 0; m < views.size(); ++m) {
+      if (!views[m].drawn) continue;
+      drawn[m].observations.push_back({&cameras[c], views[m].drawn_pixel});
+      drawn[m].cameras_apart += apart[m];
+    }
   }
   return drawn;
 }
@@ -72,6 +109,8 @@ Evaluation EvaluateTake(const MarkerTake& truth_in, const MarkerTake& result_in,
   RunningError ours, ideal;
   std::vector<RunningError> per_marker(truth.marker_count());
   std::vector<int> lost_per_marker(truth.marker_count(), 0);
+  std::vector<int> lost_apart_per_marker(truth.marker_count(), 0);
+  cv::Mat image;
   std::vector<bool> was_mislabelled(truth.marker_count(), false);
   std::vector<bool> was_nearer_another(truth.marker_count(), false);
   const double marker_radius_m = options.view.marker_diameter_m / 2;
@@ -79,18 +118,21 @@ Evaluation EvaluateTake(const MarkerTake& truth_in, const MarkerTake& result_in,
     const int row = f + 1 - result.first_frame;  // the result numbers take frame index i as i + 1
     const bool has_row = row >= 0 && row < result.frame_count();
     ev.result_frames_matched += has_row;
-    const auto drawn = DrawnObservations(cameras, truth.positions[f], f, options);
+    const auto drawn = DrawnObservations(cameras, truth.positions[f], f, options, &image);
     for (int m = 0; m < truth.marker_count(); ++m) {
-      const bool observable = drawn[m].size() >= 2;
+      const bool observable = drawn[m].observations.size() >= 2;
+      const bool observable_apart = drawn[m].cameras_apart >= 2;
+      ev.observable_apart += observable_apart;
       if (observable) {
         ++ev.observable;
-        const auto p = TriangulateDlt(drawn[m]);
+        const auto p = TriangulateDlt(drawn[m].observations);
         if (p) ideal.Add((p->point_in_world - truth.positions[f][m]).norm());
       }
       const int r = result_index[m];
       const bool present = has_row && r >= 0 && result.IsVisible(row, r);
       if (!present) {
         if (observable) ++ev.lost, ++lost_per_marker[m];
+        if (observable_apart) ++ev.lost_apart, ++lost_apart_per_marker[m];
         continue;
       }
       if (!observable) ++ev.invented;
@@ -115,7 +157,7 @@ Evaluation EvaluateTake(const MarkerTake& truth_in, const MarkerTake& result_in,
   ev.ideal_max_mm = 1000 * ideal.max;
   for (int m = 0; m < truth.marker_count(); ++m)
     ev.per_marker.push_back({truth.marker_names[m], 1000 * per_marker[m].Rms(), per_marker[m].count,
-                             lost_per_marker[m]});
+                             lost_per_marker[m], lost_apart_per_marker[m]});
   return ev;
 }
 

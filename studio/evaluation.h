@@ -4,6 +4,11 @@
 // Lost markers are counted exactly: the evaluation replays the synthetic cameras' observation
 // model (common/synth/synthetic_view.h) with the same seeds, so it knows which markers each
 // camera drew in each frame; a marker drawn by >= 2 cameras but absent from the result is lost.
+// Lost samples are also counted among those where >= 2 cameras drew the marker apart: the
+// evaluation renders each camera's discs as the synthetic camera does and the marker's disc is a
+// connected blob (grey > foreground_level, 8-connected) holding no other marker's centre. Where
+// all cameras but one merge it with a neighbour into one blob, no 2D tracker can see it on its
+// own; such a sample is lost in the first count only.
 // The ideal baseline triangulates those same drawn (noisy) centres directly with the N-view DLT:
 // what a perfect 2D tracker would give on this rig with this noise and dropout.
 //
@@ -27,6 +32,9 @@ namespace mocap::studio {
 struct EvaluationOptions {
   SyntheticViewOptions view;  // marker size, noise, dropout as rendered (seed unused)
   uint64_t seed_base = 1;     // camera k of the rig (sorted by name) rendered with seed_base + k
+  // Foreground above this grey level: the client's automatic threshold on a noise-free render
+  // (client/tracking/threshold.h: background 0 + the minimum margin 8).
+  int foreground_level = 8;
 };
 
 struct MarkerError {
@@ -34,6 +42,7 @@ struct MarkerError {
   double rms_mm = 0;
   int samples = 0;
   int lost = 0;
+  int lost_apart = 0;  // lost where >= 2 cameras drew it apart from every other marker
 };
 
 struct Evaluation {
@@ -43,9 +52,11 @@ struct Evaluation {
   int samples = 0;                // (frame, marker) pairs compared
   double rms_mm = 0;
   double max_mm = 0;
-  int observable = 0;  // (frame, marker) pairs drawn by >= 2 cameras
-  int lost = 0;        // observable but absent from the result
-  int invented = 0;    // present in the result but drawn by < 2 cameras
+  int observable = 0;        // (frame, marker) pairs drawn by >= 2 cameras
+  int lost = 0;              // observable but absent from the result
+  int observable_apart = 0;  // (frame, marker) pairs drawn apart from the others by >= 2 cameras
+  int lost_apart = 0;        // of those, absent from the result
+  int invented = 0;          // present in the result but drawn by < 2 cameras
   int identity_swaps = 0;
   int mislabelled_samples = 0;
   int nearest_truth_swaps = 0;  // the strict count: onsets of runs nearer another true marker

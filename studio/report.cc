@@ -45,6 +45,8 @@ nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options
   j["rms_over_ideal_ratio"] = ev.ideal_rms_mm > 0 ? ev.rms_mm / ev.ideal_rms_mm : 0.0;
   j["observable_samples"] = ev.observable;
   j["markers_lost_samples"] = ev.lost;
+  j["observable_apart_samples"] = ev.observable_apart;
+  j["markers_lost_apart_samples"] = ev.lost_apart;
   j["invented_samples"] = ev.invented;
   j["identity_swaps"] = ev.identity_swaps;
   j["mislabelled_samples"] = ev.mislabelled_samples;
@@ -53,7 +55,9 @@ nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options
   j["latency_p99_ms"] = NumberOr(run.server_stats, "latency_p99_ms", -1);
   j["wall_time_s"] = run.wall_time_s;
   // The synthetic studio's accuracy targets: noise-free, RMS <= 0.5 mm; with noise, RMS within
-  // 20% of the ideal DLT of the same drawn centres. Always 0 swaps and no marker lost.
+  // 20% of the ideal DLT of the same drawn centres. Always 0 swaps and no marker lost: the issue's
+  // "every marker seen by >= 2 cameras", where seen means a blob of its own (lost_apart); the
+  // stricter count of every marker drawn, even inside a neighbour's blob, is a target too.
   const bool noise_free = options.view.noise_px == 0;
   const double rms_bound = noise_free ? 0.5 : 1.2 * ev.ideal_rms_mm;
   const int frames_lost = ev.truth_frames - ev.result_frames_matched;
@@ -62,7 +66,10 @@ nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options
   nlohmann::json targets = nlohmann::json::array();
   targets.push_back({{"target", rms_target}, {"met", ev.samples > 0 && ev.rms_mm <= rms_bound}});
   targets.push_back({{"target", "0 identity swaps"}, {"met", ev.identity_swaps == 0}});
-  targets.push_back({{"target", "0 markers lost"}, {"met", ev.lost == 0}});
+  targets.push_back({{"target", "0 markers lost (seen apart by >= 2 cameras)"},
+                     {"met", ev.lost_apart == 0}});
+  targets.push_back({{"target", "0 markers lost (drawn by >= 2 cameras, merged or not)"},
+                     {"met", ev.lost == 0}});
   targets.push_back({{"target", "0 frames lost"}, {"met", frames_lost == 0}});
   bool all_met = true;
   for (const auto& t : targets) all_met = all_met && t["met"].get<bool>();
@@ -73,7 +80,8 @@ nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options
     per_marker.push_back({{"name", m.name},
                           {"rms_error_mm", m.rms_mm},
                           {"samples", m.samples},
-                          {"lost_samples", m.lost}});
+                          {"lost_samples", m.lost},
+                          {"lost_apart_samples", m.lost_apart}});
   j["per_marker"] = per_marker;
   if (!run.server_stats.is_null()) j["server"] = run.server_stats;
   return j;
@@ -94,9 +102,12 @@ std::string ReportTable(const nlohmann::json& r) {
   out << Row("markers lost (samples)", std::to_string(r["markers_lost_samples"].get<int>()) +
                                            " of " +
                                            std::to_string(r["observable_samples"].get<int>()));
-  out << Row("identity swaps (strict)",
-             std::to_string(r["identity_swaps"].get<int>()) + " (" +
-                 std::to_string(r.value("nearest_truth_swaps", 0)) + ")");
+  out << Row("  of those seen apart by >= 2 cams",
+             std::to_string(r.value("markers_lost_apart_samples", 0)) + " of " +
+                 std::to_string(r.value("observable_apart_samples", 0)));
+  out << Row("identity swaps (strict)", std::to_string(r["identity_swaps"].get<int>()) + " (" +
+                                            std::to_string(r.value("nearest_truth_swaps", 0)) +
+                                            ")");
   out << Row("latency p50 / p99 (ms)", Fixed(r["latency_p50_ms"].get<double>(), 3) + " / " +
                                            Fixed(r["latency_p99_ms"].get<double>(), 3));
   out << Row("wall time (s)", Fixed(r["wall_time_s"].get<double>(), 1));

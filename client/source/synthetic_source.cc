@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
-#include "client/source/disc_renderer.h"
+#include "common/synth/disc_renderer.h"
 #include "common/formats/take_reader.h"
 
 namespace mocap {

@@ -1,1 +1,1 @@
-target_sources(mocap_common PRIVATE synthetic_view.cc)
+target_sources(mocap_common PRIVATE disc_renderer.cc synthetic_view.cc)

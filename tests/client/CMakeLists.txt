@@ -1,5 +1,4 @@
 # Tests of client/ (see tests/CMakeLists.txt for mocap_add_test).
-mocap_add_test(client source_disc_renderer SOURCES source_disc_renderer_test.cc LIBS mocap_client)
 # Tracking (engineer B2: client/tracking/).
 mocap_add_test(client tracking_blob SOURCES tracking_blob_test.cc LIBS mocap_client)
 mocap_add_test(client tracking_tracker SOURCES tracking_tracker_test.cc LIBS mocap_client)

@@ -8,7 +8,7 @@
 #include <random>
 #include <tuple>
 
-#include "client/source/disc_renderer.h"
+#include "common/synth/disc_renderer.h"
 #include "client/tracking/blob.h"
 #include "client/tracking/blob_detector.h"
 #include "client/tracking/threshold.h"

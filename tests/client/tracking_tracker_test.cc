@@ -6,7 +6,7 @@
 #include <functional>
 #include <random>
 
-#include "client/source/disc_renderer.h"
+#include "common/synth/disc_renderer.h"
 #include "client/tracking/marker_tracker.h"
 #include "client/tracking/threshold.h"
 

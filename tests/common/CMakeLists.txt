@@ -5,5 +5,6 @@ mocap_add_test(common triangulation SOURCES triangulation_test.cc LIBS mocap_com
 mocap_add_test(common cli SOURCES cli_test.cc LIBS mocap_common)
 add_dependencies(test_common_cli mocap-server mocap-client mocap-calib mocap-studio mocap-face)
 mocap_add_test(common marker_set SOURCES marker_set_test.cc LIBS mocap_common)
+mocap_add_test(common disc_renderer SOURCES disc_renderer_test.cc LIBS mocap_common)
 mocap_add_test(common synthetic_view SOURCES synthetic_view_test.cc LIBS mocap_common)
 mocap_add_test(common robust_triangulation SOURCES robust_triangulation_test.cc LIBS mocap_common)

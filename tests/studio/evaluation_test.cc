@@ -40,6 +40,7 @@ TEST(EvaluateTake, PerfectResult) {
   EXPECT_NEAR(ev.rms_mm, 0, 1e-9);
   EXPECT_LT(ev.ideal_rms_mm, 1e-6);
   EXPECT_EQ(ev.lost, 0);
+  EXPECT_EQ(ev.observable_apart, 40);
   EXPECT_EQ(ev.identity_swaps, 0);
   EXPECT_EQ(ev.nearest_truth_swaps, 0);
 }
@@ -56,6 +57,35 @@ TEST(EvaluateTake, CountsErrorLostAndSwaps) {
   EXPECT_EQ(ev.identity_swaps, 2);  // each marker's run of mislabelled frames starts once
   EXPECT_EQ(ev.mislabelled_samples, 6);
   EXPECT_GT(ev.max_mm, 2.0);
+}
+
+// B 10 mm from A: one blob in every camera, so never seen apart, and its loss is counted in the
+// first count only.
+TEST(EvaluateTake, LostWhileMergedEverywhereIsNotLostApart) {
+  MarkerTake truth = Truth();
+  for (auto& frame : truth.positions) frame[1] = frame[0] + Eigen::Vector3d(10, 0, 0);
+  MarkerTake result = truth;
+  result.first_frame = 1;
+  result.positions[5][1] = MarkerTake::Missing();
+  const Evaluation ev = EvaluateTake(truth, result, Rig(), {});
+  EXPECT_EQ(ev.observable, 40);
+  EXPECT_EQ(ev.observable_apart, 0);
+  EXPECT_EQ(ev.lost, 1);
+  EXPECT_EQ(ev.lost_apart, 0);
+}
+
+// B 100 mm from A along x: cam0 and cam2 (on the x axis) see them on nearly one ray, one blob;
+// cam1 and cam3 see them 8 px apart. Two cameras apart: seen apart, and lost apart when lost.
+TEST(EvaluateTake, TwoCamerasApartMakeItObservableApart) {
+  MarkerTake truth = Truth();
+  for (auto& frame : truth.positions) frame[1] = frame[0] + Eigen::Vector3d(100, 0, 0);
+  MarkerTake result = truth;
+  result.first_frame = 1;
+  result.positions[5][1] = MarkerTake::Missing();
+  const Evaluation ev = EvaluateTake(truth, result, Rig(), {});
+  EXPECT_EQ(ev.observable_apart, 40);
+  EXPECT_EQ(ev.lost_apart, 1);
+  EXPECT_EQ(ev.per_marker[1].lost_apart, 1);
 }
 
 // The truth's B within 10 mm of A (a recording glitch: impossible for 25 mm markers); our A 7 mm

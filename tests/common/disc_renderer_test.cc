@@ -3,7 +3,7 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 
-#include "client/source/disc_renderer.h"
+#include "common/synth/disc_renderer.h"
 
 namespace mocap {
 namespace {

@@ -1,4 +1,5 @@
-// Anti-aliased marker discs for the synthetic camera (and for tracker tests and benchmarks).
+// Anti-aliased marker discs for the synthetic camera, the studio's evaluation (which blobs a
+// camera saw apart) and tracker tests and benchmarks.
 //
 // Units and frames: pixels, origin at the centre of the top-left pixel, x right, y down (as in
 // common/camera/camera.h); pixel (c, r) covers [c - 0.5, c + 0.5] x [r - 0.5, r + 0.5].

@@ -1,4 +1,4 @@
-#include "client/source/disc_renderer.h"
+#include "common/synth/disc_renderer.h"
 
 #include <algorithm>
 #include <cmath>

@@ -16,59 +16,12 @@
 #include <thread>
 
 #include "tests/client/face_scene.h"
+#include "tests/testing/xvfb.h"
 
 namespace mocap {
 namespace {
 
 namespace fs = std::filesystem;
-
-bool HaveProgram(const std::string& name) {
-  return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0;
-}
-
-// An Xvfb on a display number of our own, reported through -displayfd; stopped at the end.
-class Xvfb {
- public:
-  Xvfb() {
-    for (int attempt = 0; attempt < 8 && display_.empty(); ++attempt) {
-      Start(300 + static_cast<int>((getpid() * 11 + attempt * 17) % 600));
-    }
-  }
-  ~Xvfb() { Stop(); }
-  const std::string& display() const { return display_; }
-
- private:
-  void Start(int number) {
-    int fds[2];
-    if (pipe(fds) != 0) return;
-    pid_ = fork();
-    if (pid_ == 0) {
-      close(fds[0]);
-      const std::string display = ":" + std::to_string(number), fd = std::to_string(fds[1]);
-      execlp("Xvfb", "Xvfb", display.c_str(), "-displayfd", fd.c_str(), "-screen", "0",
-             "1024x768x24", "-nolisten", "tcp", "-noreset", static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    close(fds[1]);
-    std::string reported;
-    char c = 0;
-    while (reported.size() < 16 && read(fds[0], &c, 1) == 1 && c != '\n') reported += c;
-    close(fds[0]);
-    if (c == '\n' && std::atoi(reported.c_str()) == number) {
-      display_ = ":" + std::to_string(number);
-      return;
-    }
-    Stop();
-  }
-  void Stop() {
-    if (pid_ <= 0) return;
-    kill(pid_, SIGTERM);
-    waitpid(pid_, nullptr, 0);
-    pid_ = -1;
-  }
-  pid_t pid_ = -1;
-  std::string display_;
-};
 
 std::string ReadText(const fs::path& path) {
   std::ifstream in(path);
@@ -78,11 +31,11 @@ std::string ReadText(const fs::path& path) {
 }
 
 TEST(FaceWindow, KeysStartAndStopATakeThenEscapeQuits) {
-  if (!HaveProgram("Xvfb") || !HaveProgram("xdotool")) {
+  if (!testing::HaveProgram("Xvfb") || !testing::HaveProgram("xdotool")) {
     GTEST_SKIP() << "Xvfb or xdotool is not installed (scripts/setup installs them)";
   }
-  Xvfb xvfb;
-  if (xvfb.display().empty()) GTEST_SKIP() << "Xvfb did not start";
+  testing::Xvfb xvfb(300);
+  if (!xvfb.ok()) GTEST_SKIP() << xvfb.reason();
   const fs::path dir =
       fs::temp_directory_path() / ("mocap_face_window_" + std::to_string(getpid()));
   fs::remove_all(dir);

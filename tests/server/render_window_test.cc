@@ -15,78 +15,17 @@
 #include "server/render/live_window.h"
 #include "server/render/offscreen_renderer.h"
 #include "tests/server/render_test_scene.h"
+#include "tests/testing/xvfb.h"
 
 namespace mocap {
 namespace {
 
-bool HaveProgram(const std::string& name) {
-  return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0;
-}
-
-// An Xvfb of our own (so the test does not depend on the caller's DISPLAY), stopped at the end.
-class XvfbServer {
- public:
-  XvfbServer() {
-    if (!HaveProgram("Xvfb")) {
-      reason_ = "Xvfb is not installed (Debian package xvfb; scripts/setup installs it)";
-      return;
-    }
-    // An explicit display number well above the ones xvfb-run -a and desktops use (other
-    // X servers may come and go on this machine); Xvfb reports it on the pipe once it listens.
-    for (int attempt = 0; attempt < 8 && display_.empty(); ++attempt) {
-      const int number = 200 + static_cast<int>((getpid() * 7 + attempt * 13) % 700);
-      Start(number);
-    }
-    if (display_.empty()) return;
-    setenv("DISPLAY", display_.c_str(), 1);
-  }
-  ~XvfbServer() {
-    if (pid_ > 0) {
-      kill(pid_, SIGTERM);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  bool ok() const { return !display_.empty(); }
-  void Start(int number) {
-    int fds[2];
-    if (pipe(fds) != 0) return;
-    pid_ = fork();
-    if (pid_ == 0) {
-      close(fds[0]);
-      const std::string display = ":" + std::to_string(number), fd = std::to_string(fds[1]);
-      execlp("Xvfb", "Xvfb", display.c_str(), "-displayfd", fd.c_str(), "-screen", "0",
-             "1024x768x24", "-nolisten", "tcp", "-noreset", static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    close(fds[1]);
-    // Xvfb writes "N" then "\n" once it listens; read both (closing the pipe between the two
-    // writes kills it with "Cannot write display number").
-    std::string reported;
-    char c = 0;
-    while (reported.size() < 16 && read(fds[0], &c, 1) == 1 && c != '\n') reported += c;
-    close(fds[0]);
-    if (c == '\n' && std::atoi(reported.c_str()) == number) {
-      display_ = ":" + std::to_string(number);
-      return;
-    }
-    kill(pid_, SIGTERM);
-    waitpid(pid_, nullptr, 0);
-    pid_ = -1;
-    reason_ = "Xvfb did not start on :" + std::to_string(number);
-  }
-  const std::string& reason() const { return reason_; }
-  const std::string& display() const { return display_; }
-
- private:
-  pid_t pid_ = -1;
-  std::string display_, reason_ = "cannot start Xvfb";
-};
-
 TEST(LiveWindow, RendersLikeOsmesaAndClosesOnEscape) {
-  XvfbServer xvfb;
+  testing::Xvfb xvfb;
   if (!xvfb.ok()) GTEST_SKIP() << xvfb.reason();
   auto window = LiveWindow::Open(640, 480);
-  if (!window.ok()) GTEST_SKIP() << "no OpenGL window on " << xvfb.display() << ": " << window.error();
+  if (!window.ok())
+    GTEST_SKIP() << "no OpenGL window on " << xvfb.display() << ": " << window.error();
   ASSERT_EQ((*window)->framebuffer_width(), 640);
   ASSERT_EQ((*window)->framebuffer_height(), 480);
 
@@ -120,7 +59,7 @@ TEST(LiveWindow, RendersLikeOsmesaAndClosesOnEscape) {
   // The window still draws after the OSMesa context was current on this thread.
   EXPECT_FALSE((*window)->Draw(scene, view, true).empty());
 
-  if (!HaveProgram("xdotool")) GTEST_SKIP() << "xdotool is not installed: Esc not tested";
+  if (!testing::HaveProgram("xdotool")) GTEST_SKIP() << "xdotool is not installed: Esc not tested";
   const std::string command = "DISPLAY=" + xvfb.display() + " xdotool search --sync --name '" +
                               LiveWindow::kTitle + "' key --window %1 Escape";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
@@ -143,7 +82,10 @@ TEST(LiveWindow, NoDisplayIsAClearErrorNotACrash) {
   auto window = LiveWindow::Open(320, 240);
   ASSERT_FALSE(window.ok());
   EXPECT_NE(window.error().find("--headless"), std::string::npos) << window.error();
-  if (saved) setenv("DISPLAY", restore.c_str(), 1); else unsetenv("DISPLAY");
+  if (saved)
+    setenv("DISPLAY", restore.c_str(), 1);
+  else
+    unsetenv("DISPLAY");
 }
 
 }  // namespace

@@ -140,7 +140,9 @@ MarkerLabeller::ViewLabels MarkerLabeller::LabelByLiveTracks(View* view, const C
   }
   std::vector<bool> merged(points.size(), false);
   for (size_t p = 0; p < points.size(); ++p)
-    merged[p] = on_blob[p] >= 2 || points[p].marker_index == protocol::kMerged;
+    merged[p] = on_blob[p] >= 2 || (points[p].marker_index == protocol::kMerged &&
+                                    (!options_.client_merged_needs_lost_marker ||
+                                     LostMarkerNear(camera, points[p], sequence)));
   RecordMergedBlobs(*view, camera, merged, predicted, predicts, nearest_point, depth_m, &out);
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
     return std::tie(a.distance_px, a.point, a.marker) < std::tie(b.distance_px, b.point, b.marker);
@@ -157,6 +159,28 @@ MarkerLabeller::ViewLabels MarkerLabeller::LabelByLiveTracks(View* view, const C
     LearnSize(tracks_[c.marker], size);
   }
   return out;
+}
+
+bool MarkerLabeller::LostMarkerNear(const Camera& camera, const protocol::Point2D& point,
+                                    uint64_t sequence) const {
+  const Eigen::Vector2d at(point.x, point.y);
+  const double blob_radius_px = std::sqrt(std::max(0.0f, point.area_px) / M_PI);
+  for (const Track& track : tracks_) {
+    if (IsLive(track, sequence)) continue;
+    if (!track.ever_measured) return true;  // could be anywhere
+    const double since = static_cast<double>(sequence - track.sequence);
+    if (since > options_.max_extrapolation_groups) continue;
+    const auto pixel = camera.ProjectToPixel(track.position_m);
+    const double depth_m = camera.PointInCam(track.position_m).z();
+    if (!pixel || !(depth_m > 0)) continue;
+    const double radius_m =
+        std::min(options_.reacquire_radius_m + options_.reacquire_growth_m_per_group * since,
+                 options_.max_reacquire_radius_m);
+    const double reach_px =
+        blob_radius_px + options_.merge_margin_px + radius_m * camera.intrinsics.fx / depth_m;
+    if ((*pixel - at).norm() <= reach_px) return true;
+  }
+  return false;
 }
 
 void MarkerLabeller::RecordMergedBlobs(const View& view, const Camera& camera,
@@ -477,12 +501,7 @@ MarkerLabeller::MatchAcrossCameras(
            views[v].view->frame.points[p].marker_index == protocol::kUnlabeled;
   };
   const auto [v0, p0] = named;
-  // Where the marker would be in each camera's merged blobs, worked out when first asked.
-  std::vector<std::optional<std::vector<Eigen::Vector2d>>> in_merged(views.size());
-  auto centres_in_merged = [&](size_t w) -> const std::vector<Eigen::Vector2d>& {
-    if (!in_merged[w]) in_merged[w] = CentresInMergedBlobs(views[w], m, live_positions);
-    return *in_merged[w];
-  };
+  MergedCentres merged_centres;  // worked out for a camera when first asked
   struct Hypothesis {
     std::vector<std::pair<size_t, int>> points;  // its clean points
     int cameras = 0;                             // with the merged blobs that confirm it
@@ -517,17 +536,8 @@ MarkerLabeller::MatchAcrossCameras(
         if (nearest >= 0) h.points.push_back({w, nearest});
       }
       if (!DropMergedLooking(Track{}, views, x, &h.points)) continue;
-      h.cameras = static_cast<int>(h.points.size());
-      for (size_t w = 0; w < views.size() && options_.merged_support; ++w) {
-        const auto in_h = [&](const std::pair<size_t, int>& vp) { return vp.first == w; };
-        if (w == v0 || std::any_of(h.points.begin(), h.points.end(), in_h)) continue;
-        const auto projected = views[w].camera->ProjectToPixel(x);
-        if (!projected) continue;
-        const auto& centres = centres_in_merged(w);
-        h.cameras += std::any_of(centres.begin(), centres.end(), [&](const auto& c) {
-          return (c - *projected).norm() <= options_.merged_support_inlier_px;
-        });
-      }
+      h.cameras = static_cast<int>(h.points.size()) +
+                  MergedConfirmations(views, m, x, h.points, v0, live_positions, &merged_centres);
       // The same 3D point found again from another of its views is not a rival.
       if (best.cameras > 0 && (x - best.position_m).norm() < options_.min_marker_separation_m)
         continue;

@@ -85,9 +85,16 @@ struct MarkerLabellerOptions {
   // A marker never measured that one camera names may be confirmed by the other cameras'
   // merged blobs (CentresInMergedBlobs): where it is in a blob it merged into with live markers
   // is known to about twice a centroid's noise. Such a camera counts towards
-  // min_views_to_name; only clean points are ever triangulated.
+  // min_views_to_name; only clean points are ever triangulated. (Counting them for a lost
+  // marker found again in two cameras, as a third view, was tried: one wrong head marker
+  // 14.5 mm off in the noise-free demo, no gain with noise.)
   bool merged_support = true;
   double merged_support_inlier_px = 1.5;
+  // A blob the client flags merged (two of its 2D tracks on it) that one live marker alone falls
+  // on is that marker's, unless a marker not live here could be in it too (never measured, or
+  // lost within its reacquisition radius). The client's second track is most often one whose
+  // marker is hidden in that camera and whose search found its neighbour's blob.
+  bool client_merged_needs_lost_marker = true;
 };
 
 class MarkerLabeller {
@@ -147,6 +154,9 @@ class MarkerLabeller {
                          const std::vector<double>& depth_m, ViewLabels* out);
   ViewLabels LabelByLiveTracks(View* view, const Camera& camera, uint64_t sequence,
                                int marker_count);
+  // Whether a marker not live could be in the point's blob (client_merged_needs_lost_marker).
+  bool LostMarkerNear(const Camera& camera, const protocol::Point2D& point,
+                      uint64_t sequence) const;
   static constexpr size_t kMaxCandidatesPerView = 4;
   static constexpr size_t kMaxPairViews = 6;
   struct Reacquisition;
@@ -189,6 +199,14 @@ class MarkerLabeller {
   std::vector<Eigen::Vector2d> CentresInMergedBlobs(
       const ViewLabels& view, int m,
       const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
+  // How many views not in `clean` (and not `skip`) have a merged blob that holds m at x_m: one
+  // of its CentresInMergedBlobs within merged_support_inlier_px of x_m's projection. `centres`
+  // caches CentresInMergedBlobs per view (one entry per view, filled when first needed).
+  using MergedCentres = std::vector<std::optional<std::vector<Eigen::Vector2d>>>;
+  int MergedConfirmations(const std::vector<ViewLabels>& views, int m, const Eigen::Vector3d& x_m,
+                          const std::vector<std::pair<size_t, int>>& clean, size_t skip,
+                          const std::vector<std::optional<Eigen::Vector3d>>& live_positions,
+                          MergedCentres* centres) const;
   // Marker m's apparent size (Track::usual_size), every marker's until its own is known.
   float ExpectedSize(size_t m) const {
     return m < tracks_.size() && tracks_[m].usual_size > 0 ? tracks_[m].usual_size : usual_size_;

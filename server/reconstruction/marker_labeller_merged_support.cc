@@ -60,4 +60,26 @@ std::vector<Eigen::Vector2d> MarkerLabeller::CentresInMergedBlobs(
   return out;
 }
 
+int MarkerLabeller::MergedConfirmations(
+    const std::vector<ViewLabels>& views, int m, const Eigen::Vector3d& x_m,
+    const std::vector<std::pair<size_t, int>>& clean, size_t skip,
+    const std::vector<std::optional<Eigen::Vector3d>>& live_positions,
+    MergedCentres* centres) const {
+  if (!options_.merged_support) return 0;
+  centres->resize(views.size());
+  int confirmations = 0;
+  for (size_t w = 0; w < views.size(); ++w) {
+    const auto in_clean = [&](const std::pair<size_t, int>& vp) { return vp.first == w; };
+    if (w == skip || std::any_of(clean.begin(), clean.end(), in_clean)) continue;
+    const auto projected = views[w].camera->ProjectToPixel(x_m);
+    if (!projected) continue;
+    auto& in_merged = (*centres)[w];
+    if (!in_merged) in_merged = CentresInMergedBlobs(views[w], m, live_positions);
+    confirmations += std::any_of(in_merged->begin(), in_merged->end(), [&](const auto& c) {
+      return (c - *projected).norm() <= options_.merged_support_inlier_px;
+    });
+  }
+  return confirmations;
+}
+
 }  // namespace mocap

@@ -118,5 +118,43 @@ TEST_F(MergedSupportTest, WithoutThemTwoCleanCamerasAreTooFew) {
   EXPECT_EQ(GroupsWithD(&reconstructor), 0);
 }
 
+// A client flags A's blob merged in cameras 2 and 3 (a 2D track of a marker hidden there found
+// A's blob in its search). With only A and B in the set and both live, nothing else can be in
+// it: A is measured from all four cameras. Once B is lost (hidden everywhere longer than it
+// coasts), B could be in A's blob: the flag is trusted again and A comes from cameras 0 and 1.
+class ClientMergedTest : public GroupReconstructorTest {
+ protected:
+  Group FlaggedGroup(int g, const std::vector<int>& visible) const {
+    Group group = MakeGroup(g, visible);
+    for (int slot = 2; slot < 4; ++slot)
+      group.views[slot].frame.points.front().marker_index = protocol::kMerged;
+    return group;
+  }
+  // A's camera count at group 25 (B live) and at group 45 (B lost since group 30).
+  std::pair<size_t, size_t> CamerasOfA(GroupReconstructor* reconstructor) const {
+    for (int g = 0; g < 20; ++g) reconstructor->Reconstruct(MakeGroup(g, {0, 1}), pointers_, 2);
+    size_t with_b_live = 0, with_b_lost = 0;
+    for (int g = 20; g < 46; ++g) {
+      const std::vector<int> visible = g < 30 ? std::vector<int>{0, 1} : std::vector<int>{0};
+      const Frame3D frame = reconstructor->Reconstruct(FlaggedGroup(g, visible), pointers_, 2);
+      if (g == 25) with_b_live = frame.markers[0].camera_slots.size();
+      if (g == 45) with_b_lost = frame.markers[0].camera_slots.size();
+    }
+    return {with_b_live, with_b_lost};
+  }
+};
+
+TEST_F(ClientMergedTest, AFlagWithNobodyElseThereIsIgnored) {
+  GroupReconstructor reconstructor;
+  EXPECT_EQ(CamerasOfA(&reconstructor), std::make_pair(size_t{4}, size_t{2}));
+}
+
+TEST_F(ClientMergedTest, TrustingEveryFlagLosesTwoCameras) {
+  GroupReconstructorOptions options;
+  options.labeller.client_merged_needs_lost_marker = false;
+  GroupReconstructor reconstructor(options);
+  EXPECT_EQ(CamerasOfA(&reconstructor), std::make_pair(size_t{2}, size_t{2}));
+}
+
 }  // namespace
 }  // namespace mocap

@@ -42,7 +42,8 @@ nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options
   j["max_error_mm"] = ev.max_mm;
   j["ideal_dlt_rms_error_mm"] = ev.ideal_rms_mm;
   j["ideal_dlt_max_error_mm"] = ev.ideal_max_mm;
-  j["rms_over_ideal_ratio"] = ev.ideal_rms_mm > 0 ? ev.rms_mm / ev.ideal_rms_mm : 0.0;
+  // Noise-free the ideal is rounding error (1e-12 mm): no ratio.
+  j["rms_over_ideal_ratio"] = ev.ideal_rms_mm > 1e-6 ? ev.rms_mm / ev.ideal_rms_mm : 0.0;
   j["observable_samples"] = ev.observable;
   j["markers_lost_samples"] = ev.lost;
   j["observable_apart_samples"] = ev.observable_apart;

@@ -1,0 +1,56 @@
+// The demo's report: the targets it says are met follow the evaluation's figures.
+#include "studio/report.h"
+
+#include <gtest/gtest.h>
+
+namespace mocap::studio {
+namespace {
+
+Evaluation NoiseFree() {
+  Evaluation ev;
+  ev.truth_frames = ev.result_frames_matched = 10;
+  ev.samples = ev.observable = ev.observable_apart = 20;
+  ev.rms_mm = 0.4;
+  ev.ideal_rms_mm = 1e-12;  // what the ideal DLT of exact centres gives: rounding error
+  return ev;
+}
+
+bool Met(const nlohmann::json& report, const std::string& target) {
+  for (const auto& t : report["targets"])
+    if (t["target"] == target) return t["met"].get<bool>();
+  ADD_FAILURE() << "no target '" << target << "'";
+  return false;
+}
+
+TEST(ReportJson, NoiseFreeHasNoRatioToTheIdeal) {
+  const nlohmann::json r = ReportJson(NoiseFree(), {}, {});
+  EXPECT_EQ(r["rms_over_ideal_ratio"].get<double>(), 0.0);
+  EXPECT_TRUE(r["targets_met"].get<bool>());
+}
+
+TEST(ReportJson, LostApartAndLostMergedAreSeparateTargets) {
+  Evaluation ev = NoiseFree();
+  ev.lost = 3;  // all three inside a neighbour's blob in all cameras but one
+  nlohmann::json r = ReportJson(ev, {}, {});
+  EXPECT_TRUE(Met(r, "0 markers lost (seen apart by >= 2 cameras)"));
+  EXPECT_FALSE(Met(r, "0 markers lost (drawn by >= 2 cameras, merged or not)"));
+  EXPECT_FALSE(r["targets_met"].get<bool>());
+  ev.lost_apart = 1;
+  r = ReportJson(ev, {}, {});
+  EXPECT_FALSE(Met(r, "0 markers lost (seen apart by >= 2 cameras)"));
+  EXPECT_EQ(r["markers_lost_apart_samples"].get<int>(), 1);
+}
+
+TEST(ReportJson, NoisyRatioAndBound) {
+  Evaluation ev = NoiseFree();
+  ev.ideal_rms_mm = 3.0;
+  ev.rms_mm = 3.5;
+  EvaluationOptions options;
+  options.view.noise_px = 0.2;
+  const nlohmann::json r = ReportJson(ev, options, {});
+  EXPECT_NEAR(r["rms_over_ideal_ratio"].get<double>(), 3.5 / 3.0, 1e-12);
+  EXPECT_TRUE(Met(r, "RMS <= 1.2 x ideal (3.60 mm)"));
+}
+
+}  // namespace
+}  // namespace mocap::studio

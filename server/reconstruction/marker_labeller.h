@@ -42,7 +42,11 @@ struct MarkerLabellerOptions {
   // predicts a walking actor's markers within ~0.2 px here; 2.5 px leaves room for 0.2 px noise
   // on the velocity, a sprinting foot and 30 Hz cameras, and keeps neighbours 3 px away out.
   double gate_px = 2.5;
-  double merge_margin_px = 1.0;   // two predictions within blob radius + this: a merged blob
+  // Two predictions within the blob's radius (sqrt(area / pi)) + this: a merged blob. The blob's
+  // radius already covers its anti-aliased edge; with 1.0 px a neighbour hidden in that camera
+  // (dropout) still counted as merged into the blob 2.3 px away: the noisy demo with 20% dropout
+  // lost 604 samples with 1.0, 531 with 0.3 (RMS 3.733 -> 3.707 mm; noise-free 0.487 -> 0.491).
+  double merge_margin_px = 0.3;
   double merge_area_ratio = 1.5;  // blob area / usual area above this: a merged blob
   double merge_area_ratio_any_marker = 2.2;  // before a marker's own size is known
   // A merged blob is kept (MergedBlob) only when larger than this times its largest member's

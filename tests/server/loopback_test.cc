@@ -136,6 +136,9 @@ struct RawClient {
 TEST(Loopback, ThreeClientsTriangulateKnownPoints) {
   ServerOptions o = Fixture::Defaults();
   o.sync.expect_cameras = 3;  // no early release while a client is still connecting
+  // Every group has all three views unless one client stalls for longer than this: 300 ms was
+  // not enough once on a machine loaded by two builds (4 full groups of 10).
+  o.sync.group_timeout_ns = 2'000'000'000;
   Fixture fx(o);
   std::vector<std::unique_ptr<ServerLink>> links;
   for (int i = 0; i < 3; ++i) {

@@ -76,10 +76,13 @@ struct MarkerLabellerOptions {
   double rigid_tolerance_m = 0.012;
   double far_fit = 0.5;
   int min_rigid_support = 2;
-  // The marker set's bones count from the first groups on, with a wider tolerance (a bone
-  // between joint markers stretches a little as the joint turns).
+  // The marker set's bones count from the first groups on, with a tolerance of their own (a
+  // bone between joint markers stretches a little as the joint turns). 15 mm let LMT5, lost in
+  // the CMU walk's LTOE glitch, be found again on the blobs of an LTOE not named yet (auto-label,
+  // 2 runs of 5): LHEE-LMT5 changed by 18.3 mm against 15 + 2 x 2.8. 12 mm stops it (by a thin
+  // margin: 17.6 mm); 11 mm already costs the 3-camera demo (0.66 -> 0.70 mm), 10 mm breaks it.
   int bone_min_frames = 3;
-  double bone_tolerance_m = 0.015;
+  double bone_tolerance_m = 0.012;
   double bone_max_deviation_m = 0.01;  // a bone that varies more is not used
   // Measured vs predicted, one group on (Validate). Real takes jitter: the CMU walk has markers
   // accelerating 10-30 mm per frame squared for a frame or two (and a 84 mm glitch of LTOE).

@@ -1,7 +1,6 @@
 #include "studio/evaluation.h"
 
 #include <cmath>
-#include <map>
 #include <opencv2/imgproc.hpp>
 
 #include "common/geometry/triangulation.h"
@@ -37,9 +36,8 @@ std::vector<bool> DrawnApart(const std::vector<SyntheticMarkerView>& views, cons
   for (const SyntheticMarkerView& view : views)
     if (view.drawn) RenderDisc(image, view.drawn_pixel, view.radius_px);
   cv::Mat foreground = *image > foreground_level, blob_of_pixel;
-  cv::connectedComponents(foreground, blob_of_pixel, 8, CV_32S);
-  std::vector<int> blob(views.size(), 0);
-  std::map<int, int> centres_in_blob;
+  const int blobs = cv::connectedComponents(foreground, blob_of_pixel, 8, CV_32S);
+  std::vector<int> blob(views.size(), 0), centres_in_blob(blobs, 0);
   for (size_t m = 0; m < views.size(); ++m) {
     if (!views[m].drawn) continue;
     const int col = static_cast<int>(std::lround(views[m].drawn_pixel.x()));

@@ -161,6 +161,11 @@ MarkerLabeller::ViewLabels MarkerLabeller::LabelByLiveTracks(View* view, const C
   return out;
 }
 
+double MarkerLabeller::ReacquireRadius(double groups_lost) const {
+  return std::min(options_.reacquire_radius_m + options_.reacquire_growth_m_per_group * groups_lost,
+                  options_.max_reacquire_radius_m);
+}
+
 bool MarkerLabeller::LostMarkerNear(const Camera& camera, const protocol::Point2D& point,
                                     uint64_t sequence) const {
   const Eigen::Vector2d at(point.x, point.y);
@@ -173,11 +178,8 @@ bool MarkerLabeller::LostMarkerNear(const Camera& camera, const protocol::Point2
     const auto pixel = camera.ProjectToPixel(track.position_m);
     const double depth_m = camera.PointInCam(track.position_m).z();
     if (!pixel || !(depth_m > 0)) continue;
-    const double radius_m =
-        std::min(options_.reacquire_radius_m + options_.reacquire_growth_m_per_group * since,
-                 options_.max_reacquire_radius_m);
-    const double reach_px =
-        blob_radius_px + options_.merge_margin_px + radius_m * camera.intrinsics.fx / depth_m;
+    const double reach_px = blob_radius_px + options_.merge_margin_px +
+                            ReacquireRadius(since) * camera.intrinsics.fx / depth_m;
     if ((*pixel - at).norm() <= reach_px) return true;
   }
   return false;
@@ -327,9 +329,7 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
   // Where the marker can be: near the segment from its last position to where its last velocity
   // would have carried it (it kept moving, or it stopped), within a radius growing with time.
   const double since = static_cast<double>(sequence - track.sequence);
-  const double radius_m =
-      std::min(options_.reacquire_radius_m + options_.reacquire_growth_m_per_group * since,
-               options_.max_reacquire_radius_m);
+  const double radius_m = ReacquireRadius(since);
   const Eigen::Vector3d from_m = track.position_m;
   const Eigen::Vector3d to_m =
       track.position_m + std::min(since, static_cast<double>(options_.max_extrapolation_groups)) *

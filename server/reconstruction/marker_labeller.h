@@ -47,7 +47,7 @@ struct MarkerLabellerOptions {
   // (dropout) still counted as merged into the blob 2.3 px away: the noisy demo with 20% dropout
   // lost 604 samples with 1.0, 531 with 0.3 (RMS 3.733 -> 3.707 mm; noise-free 0.487 -> 0.491).
   double merge_margin_px = 0.3;
-  double merge_area_ratio = 1.5;  // blob area / usual area above this: a merged blob
+  double merge_area_ratio = 1.5;             // blob area / usual area above this: a merged blob
   double merge_area_ratio_any_marker = 2.2;  // before a marker's own size is known
   // A merged blob is kept (MergedBlob) only when larger than this times its largest member's
   // expected area: smaller, one member is hidden in that camera, not merged into it.
@@ -161,6 +161,8 @@ class MarkerLabeller {
                          const std::vector<double>& depth_m, ViewLabels* out);
   ViewLabels LabelByLiveTracks(View* view, const Camera& camera, uint64_t sequence,
                                int marker_count);
+  // How far (m) a marker lost for `groups_lost` groups is searched for from where it was.
+  double ReacquireRadius(double groups_lost) const;
   // Whether a marker not live could be in the point's blob (client_merged_needs_lost_marker).
   bool LostMarkerNear(const Camera& camera, const protocol::Point2D& point,
                       uint64_t sequence) const;

@@ -28,6 +28,21 @@ MarkerTake Truth() {
   return take;
 }
 
+// Truth() with B moved to A + offset_mm in every frame.
+MarkerTake TruthWithBAt(const Eigen::Vector3d& offset_mm) {
+  MarkerTake take = Truth();
+  for (auto& frame : take.positions) frame[1] = frame[0] + offset_mm;
+  return take;
+}
+
+// The evaluation of a perfect result of `truth` but for B, missing in frame 5.
+Evaluation EvaluateWithBLostInFrame5(const MarkerTake& truth) {
+  MarkerTake result = truth;
+  result.first_frame = 1;
+  result.positions[5][1] = MarkerTake::Missing();
+  return EvaluateTake(truth, result, Rig(), {});
+}
+
 TEST(EvaluateTake, PerfectResult) {
   const MarkerTake truth = Truth();
   MarkerTake result = truth;
@@ -62,12 +77,7 @@ TEST(EvaluateTake, CountsErrorLostAndSwaps) {
 // B 10 mm from A: one blob in every camera, so never seen apart, and its loss is counted in the
 // first count only.
 TEST(EvaluateTake, LostWhileMergedEverywhereIsNotLostApart) {
-  MarkerTake truth = Truth();
-  for (auto& frame : truth.positions) frame[1] = frame[0] + Eigen::Vector3d(10, 0, 0);
-  MarkerTake result = truth;
-  result.first_frame = 1;
-  result.positions[5][1] = MarkerTake::Missing();
-  const Evaluation ev = EvaluateTake(truth, result, Rig(), {});
+  const Evaluation ev = EvaluateWithBLostInFrame5(TruthWithBAt({10, 0, 0}));
   EXPECT_EQ(ev.observable, 40);
   EXPECT_EQ(ev.observable_apart, 0);
   EXPECT_EQ(ev.lost, 1);
@@ -77,12 +87,7 @@ TEST(EvaluateTake, LostWhileMergedEverywhereIsNotLostApart) {
 // B 100 mm from A along x: cam0 and cam2 (on the x axis) see them on nearly one ray, one blob;
 // cam1 and cam3 see them 8 px apart. Two cameras apart: seen apart, and lost apart when lost.
 TEST(EvaluateTake, TwoCamerasApartMakeItObservableApart) {
-  MarkerTake truth = Truth();
-  for (auto& frame : truth.positions) frame[1] = frame[0] + Eigen::Vector3d(100, 0, 0);
-  MarkerTake result = truth;
-  result.first_frame = 1;
-  result.positions[5][1] = MarkerTake::Missing();
-  const Evaluation ev = EvaluateTake(truth, result, Rig(), {});
+  const Evaluation ev = EvaluateWithBLostInFrame5(TruthWithBAt({100, 0, 0}));
   EXPECT_EQ(ev.observable_apart, 40);
   EXPECT_EQ(ev.lost_apart, 1);
   EXPECT_EQ(ev.per_marker[1].lost_apart, 1);
@@ -91,8 +96,7 @@ TEST(EvaluateTake, TwoCamerasApartMakeItObservableApart) {
 // The truth's B within 10 mm of A (a recording glitch: impossible for 25 mm markers); our A 7 mm
 // from its truth, 3 mm from B's: nearer B's, but on its own marker: not a swap (strictly, one).
 TEST(EvaluateTake, ASampleOnItsOwnMarkerIsNotASwap) {
-  MarkerTake truth = Truth();
-  for (auto& frame : truth.positions) frame[1] = frame[0] + Eigen::Vector3d(10, 0, 0);
+  const MarkerTake truth = TruthWithBAt({10, 0, 0});
   MarkerTake result = truth;
   result.first_frame = 1;
   result.positions[4][0].x() += 7.0;

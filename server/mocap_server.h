@@ -32,19 +32,23 @@ namespace mocap {
 
 struct ServerOptions {
   std::string bind_address = "0.0.0.0";
-  uint16_t port = 7878;  // 0: an ephemeral port (see port())
+  uint16_t port = 7878;      // 0: an ephemeral port (see port())
   std::string access_token;  // empty: none needed
   std::optional<MarkerSet> marker_set;
   SyncOptions sync;
-  int network_threads = 2;
+  // One thread serves 16 cameras at 240 Hz with room to spare; on the 2-core reference machine
+  // it halves the load benchmark's p99 latency against 2 threads (fewer threads to wake and
+  // contend). More help only when parsing, not waking, is the cost.
+  int network_threads = 1;
   int max_clients = 64;
   size_t pipeline_queue_capacity = 8192;              // frames
   size_t session_write_queue_capacity = 256;          // messages per session
   std::chrono::milliseconds handshake_timeout{5000};  // Hello + Calibration
-  std::chrono::milliseconds drop_grace{3000};  // a dropped camera counts as done after this
+  std::chrono::milliseconds drop_grace{3000};         // a dropped camera counts as done after this
   TakeRecorder* recorder = nullptr;  // not owned: journals takes (take_recorder.h); null: none
-  bool quiet = false;  // no session log lines on stderr
-  std::optional<MarkerOneEuroOptions> live_filter;  // --filter: LatestFrame and the callback filtered
+  bool quiet = false;                // no session log lines on stderr
+  std::optional<MarkerOneEuroOptions>
+      live_filter;  // --filter: LatestFrame and the callback filtered
 };
 
 class MocapServer {

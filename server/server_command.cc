@@ -70,7 +70,7 @@ po::options_description Options() {
       ("exit-when-done", po::bool_switch(),
        "exit once every camera sent EndOfStream (or dropped for > 3 s)")
       ("duration", po::value<double>()->default_value(0), "exit after this many seconds (0: run)")
-      ("threads", po::value<int>()->default_value(2), "network threads")
+      ("threads", po::value<int>()->default_value(1), "network threads")
       ("max-clients", po::value<int>()->default_value(64), "clients served at once")
       ("quiet", po::bool_switch(), "no per-session log lines");
   return options;

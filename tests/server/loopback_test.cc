@@ -78,6 +78,7 @@ struct Fixture {
     o.port = 0;
     o.quiet = true;
     o.sync.mode = SyncMode::kSequence;
+    o.network_threads = 2;  // sessions on strands across threads: what TSan must see race-free
     o.sync.group_timeout_ns = 300'000'000;
     return o;
   }
@@ -107,9 +108,7 @@ bool WaitConnected(const ServerLink& link) {
 struct RawClient {
   asio::io_context io;
   asio::ip::tcp::socket socket{io};
-  explicit RawClient(uint16_t port) {
-    socket.connect({asio::ip::make_address("127.0.0.1"), port});
-  }
+  explicit RawClient(uint16_t port) { socket.connect({asio::ip::make_address("127.0.0.1"), port}); }
   void Send(const std::vector<uint8_t>& bytes) { asio::write(socket, asio::buffer(bytes)); }
   void Send(const protocol::Message& m) { Send(protocol::Encode(m)); }
   // Reads until an Error arrives or the server closes; returns the Error if one came.
@@ -262,7 +261,8 @@ TEST(Loopback, FirstMarkerSetWins) {
   EXPECT_EQ(first.ServerMarkerSet(), Markers("A"));
   EXPECT_EQ(second.ServerMarkerSet(), Markers("A"));
   EXPECT_EQ(fx.server.marker_set(), Markers("A"));
-  for (int i = 0; i < 200 && second.Stats().last_error.empty(); ++i) std::this_thread::sleep_for(10ms);
+  for (int i = 0; i < 200 && second.Stats().last_error.empty(); ++i)
+    std::this_thread::sleep_for(10ms);
   EXPECT_NE(second.Stats().last_error.find("cam0"), std::string::npos) << second.Stats().last_error;
 }
 
@@ -279,7 +279,8 @@ TEST(Loopback, SixteenClients) {
   }
   for (auto& l : links) ASSERT_TRUE(WaitConnected(*l));
   for (uint64_t seq = 0; seq < 5; ++seq) {
-    for (int i = 0; i < kClients; ++i) links[i]->SendFrame(Project(RingCamera(i, kClients), i, seq));
+    for (int i = 0; i < kClients; ++i)
+      links[i]->SendFrame(Project(RingCamera(i, kClients), i, seq));
   }
   EXPECT_TRUE(fx.collector.WaitFor(5, kClients, 3s));
   EXPECT_EQ(links[3]->ServerMarkerSet(), Markers());

@@ -7,6 +7,7 @@ add_library(mocap_server
   reconstruction/group_reconstructor.cc
   reconstruction/group_triangulation.cc
   reconstruction/marker_labeller.cc
+  reconstruction/marker_labeller_bone_naming.cc
   reconstruction/marker_labeller_merged_support.cc
   reconstruction/merged_blobs.cc
   mocap_server.cc

@@ -33,6 +33,7 @@ void MarkerLabeller::Relabel(Group* group, const std::vector<const Camera*>& cam
   }
   Reacquire(&views, group->sequence, marker_count);
   LabelNewMarkers(&views, group->sequence, marker_count);
+  if (options_.name_by_bones) NameByBones(&views, group->sequence, marker_count);
   for (ViewLabels& v : views) {
     for (size_t p = 0; p < v.label.size(); ++p) v.view->frame.points[p].marker_index = v.label[p];
   }
@@ -289,6 +290,27 @@ void MarkerLabeller::Reacquire(std::vector<ViewLabels>* views, uint64_t sequence
   }
 }
 
+void MarkerLabeller::AddSupport(const std::vector<ViewLabels>& views,
+                                const std::vector<std::vector<int>>& candidates,
+                                const Eigen::Vector3d& x,
+                                std::vector<std::pair<size_t, int>>* points) const {
+  const size_t given = points->size();
+  for (size_t v = 0; v < views.size(); ++v) {
+    const auto in_given = [&](const std::pair<size_t, int>& vp) { return vp.first == v; };
+    if (std::any_of(points->begin(), points->begin() + given, in_given)) continue;
+    const auto projected = views[v].camera->ProjectToPixel(x);
+    if (!projected) continue;
+    int nearest = -1;
+    double nearest_px = options_.reacquire_inlier_px;
+    for (const int p : candidates[v]) {
+      const auto& point = views[v].view->frame.points[p];
+      const double d = (Eigen::Vector2d(point.x, point.y) - *projected).norm();
+      if (d <= nearest_px) nearest_px = d, nearest = p;
+    }
+    if (nearest >= 0) points->push_back({v, nearest});
+  }
+}
+
 bool MarkerLabeller::DropMergedLooking(const Track& track, const std::vector<ViewLabels>& views,
                                        const Eigen::Vector3d& x_m,
                                        std::vector<std::pair<size_t, int>>* points) const {
@@ -399,18 +421,7 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
           if (!rigid_support) continue;
           // Support: the nearest unclaimed point of every other camera within the inlier bound.
           Reacquisition r{{{a, pa}, {b, pb}}, x, distance / radius_m, *rigid_support};
-          for (size_t v = 0; v < views.size(); ++v) {
-            if (v == a || v == b) continue;
-            const auto projected = views[v].camera->ProjectToPixel(x);
-            if (!projected) continue;
-            int nearest = -1;
-            double nearest_px = options_.reacquire_inlier_px;
-            for (int p : near[v]) {
-              const double d = (pixel_of(v, p) - *projected).norm();
-              if (d <= nearest_px) nearest_px = d, nearest = p;
-            }
-            if (nearest >= 0) r.points.push_back({v, nearest});
-          }
+          AddSupport(views, near, x, &r.points);
           if (!DropMergedLooking(track, views, x, &r.points)) continue;
           if (!Plausible(r)) continue;
           if (!best || r.Better(*best)) best = std::move(r);
@@ -501,6 +512,12 @@ MarkerLabeller::MatchAcrossCameras(
            views[v].view->frame.points[p].marker_index == protocol::kUnlabeled;
   };
   const auto [v0, p0] = named;
+  std::vector<std::vector<int>> free(views.size());
+  for (size_t v = 0; v < views.size(); ++v) {
+    if (v == v0) continue;
+    for (size_t p = 0; p < views[v].view->frame.points.size(); ++p)
+      if (free_unlabelled(v, static_cast<int>(p))) free[v].push_back(static_cast<int>(p));
+  }
   MergedCentres merged_centres;  // worked out for a camera when first asked
   struct Hypothesis {
     std::vector<std::pair<size_t, int>> points;  // its clean points
@@ -510,31 +527,17 @@ MarkerLabeller::MatchAcrossCameras(
   Hypothesis best, second;
   for (size_t v = 0; v < views.size(); ++v) {
     if (v == v0) continue;
-    const auto& points = views[v].view->frame.points;
-    for (size_t p = 0; p < points.size(); ++p) {
-      if (!free_unlabelled(v, static_cast<int>(p))) continue;
-      const auto pair = TriangulateDlt({{views[v0].camera, pixel_of(v0, p0)},
-                                        {views[v].camera, pixel_of(v, static_cast<int>(p))}});
+    for (const int p : free[v]) {
+      const auto pair =
+          TriangulateDlt({{views[v0].camera, pixel_of(v0, p0)}, {views[v].camera, pixel_of(v, p)}});
       if (!pair || pair->rms_reprojection_error_px > options_.reacquire_inlier_px) continue;
       const Eigen::Vector3d& x = pair->point_in_world;
       bool on_live = false;
       for (const auto& live : live_positions)
         on_live = on_live || (live && (x - *live).norm() < options_.min_marker_separation_m);
       if (on_live) continue;
-      Hypothesis h{{named, {v, static_cast<int>(p)}}, 0, x};
-      for (size_t w = 0; w < views.size(); ++w) {
-        if (w == v0 || w == v) continue;
-        const auto projected = views[w].camera->ProjectToPixel(x);
-        if (!projected) continue;
-        int nearest = -1;
-        double nearest_px = options_.reacquire_inlier_px;
-        for (size_t q = 0; q < views[w].view->frame.points.size(); ++q) {
-          if (!free_unlabelled(w, static_cast<int>(q))) continue;
-          const double d = (pixel_of(w, static_cast<int>(q)) - *projected).norm();
-          if (d <= nearest_px) nearest_px = d, nearest = static_cast<int>(q);
-        }
-        if (nearest >= 0) h.points.push_back({w, nearest});
-      }
+      Hypothesis h{{named, {v, p}}, 0, x};
+      AddSupport(views, free, x, &h.points);
       if (!DropMergedLooking(Track{}, views, x, &h.points)) continue;
       h.cameras = static_cast<int>(h.points.size()) +
                   MergedConfirmations(views, m, x, h.points, v0, live_positions, &merged_centres);

@@ -102,6 +102,17 @@ struct MarkerLabellerOptions {
   // lost within its reacquisition radius). The client's second track is most often one whose
   // marker is hidden in that camera and whose search found its neighbour's blob.
   bool client_merged_needs_lost_marker = true;
+  // A marker no camera names (the naming camera never sees it apart: LFHD and LBHD lie within
+  // 2.5 px of each other in cam0 all through the CMU walk) is named from the marker set's bones
+  // (NameByBones): an "orphan" (unclaimed clean points of min_views_to_name cameras that
+  // triangulate to one point, on no live marker and not where a lost one may be) within
+  // max_bone_length_m of each of the marker's live bone partners, nearer to them on average than
+  // any other orphan is and than the orphan is to any other unnamed marker's partners, both by
+  // name_by_bones_margin_m, for name_by_bones_groups groups in a row.
+  bool name_by_bones = true;
+  double max_bone_length_m = 0.5;
+  double name_by_bones_margin_m = 0.02;
+  int name_by_bones_groups = 10;
 };
 
 class MarkerLabeller {
@@ -229,6 +240,30 @@ class MarkerLabeller {
                          const Eigen::Vector3d& x_m,
                          std::vector<std::pair<size_t, int>>* points) const;
   void LearnSize(Track& track, float size);
+  // The nearest of `candidates[v]` to x's projection within reacquire_inlier_px, for every view
+  // v not yet in `points`: the cameras that confirm a hypothesis.
+  void AddSupport(const std::vector<ViewLabels>& views,
+                  const std::vector<std::vector<int>>& candidates, const Eigen::Vector3d& x,
+                  std::vector<std::pair<size_t, int>>* points) const;
+  // Bone naming (see MarkerLabellerOptions::name_by_bones): marker_labeller_bone_naming.cc.
+  struct Orphan {
+    std::vector<std::pair<size_t, int>> points;
+    Eigen::Vector3d position_m;
+  };
+  struct PendingName {  // an orphan a marker has been given in consecutive groups
+    Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+    uint64_t sequence = 0;
+    int groups = 0;
+  };
+  void NameByBones(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
+  // Per view, the unclaimed unlabelled points within max_bone_length_m of a partner (nearest
+  // first, a few).
+  std::vector<std::vector<int>> OrphanCandidates(
+      const std::vector<ViewLabels>& views, const std::vector<Eigen::Vector3d>& partners_m) const;
+  std::vector<Orphan> FindOrphans(
+      const std::vector<ViewLabels>& views, uint64_t sequence,
+      const std::vector<std::vector<int>>& candidates,
+      const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
 
   MarkerLabellerOptions options_;
   std::vector<Track> tracks_;
@@ -236,8 +271,9 @@ class MarkerLabeller {
   size_t pair_stride_ = 0;  // markers the pair table was made for
   std::vector<PairDistance> pair_distances_;  // pair_stride_ x pair_stride_
   std::vector<Bone> bones_;
-  std::vector<MergedBlob> merged_blobs_;  // of the last group
-  std::vector<bool> distrusted_;          // of the last Relabel
+  std::vector<MergedBlob> merged_blobs_;    // of the last group
+  std::vector<bool> distrusted_;            // of the last Relabel
+  std::vector<PendingName> pending_names_;  // per marker
 };
 
 }  // namespace mocap

@@ -72,7 +72,8 @@ class LabellerTest : public ::testing::Test {
 TEST_F(LabellerTest, TracksCorrectAClientThatSwappedTwoLabels) {
   for (int g = 0; g < 10; ++g) Step(MakeGroup(g, Markers(g)), 4);
   Group group = MakeGroup(10, Markers(10));
-  std::swap(group.views[1].frame.points[1].marker_index, group.views[1].frame.points[2].marker_index);
+  std::swap(group.views[1].frame.points[1].marker_index,
+            group.views[1].frame.points[2].marker_index);
   const Frame3D frame = Step(group, 4);
   for (int m = 0; m < 4; ++m) {
     ASSERT_TRUE(frame.markers[m].position_m) << m;
@@ -182,6 +183,79 @@ TEST_F(LabellerTest, ValidateDropsAMarkerThatJumpedAwayFromItsTrack) {
   EXPECT_EQ(labeller_.Validate(&frame), 1);
   EXPECT_FALSE(frame.markers[0].position_m);
   EXPECT_TRUE(frame.markers[1].position_m);
+}
+
+// Markers(g) plus `extra` offsets from markers[anchor] that no client names (unlabelled).
+std::vector<Eigen::Vector3d> WithUnnamed(
+    int g, const std::vector<std::pair<int, Eigen::Vector3d>>& extra) {
+  std::vector<Eigen::Vector3d> markers = LabellerTestMarkers(g);
+  const std::vector<Eigen::Vector3d> base = markers;
+  for (const auto& [anchor, offset] : extra) markers.push_back(base[anchor] + offset);
+  return markers;
+}
+
+class BoneNamingTest : public LabellerTest {
+ protected:
+  // Steps group g with markers 0-3 named by every client and the rest unlabelled everywhere.
+  Frame3D StepUnnamed(int g, const std::vector<Eigen::Vector3d>& markers) {
+    Group group = MakeGroup(g, markers);
+    for (View& v : group.views)
+      for (auto& p : v.frame.points)
+        if (p.marker_index >= 4) p.marker_index = protocol::kUnlabeled;
+    return Step(group, static_cast<int>(markers.size()));
+  }
+  int GroupsToName() const { return MarkerLabellerOptions{}.name_by_bones_groups; }
+};
+
+TEST_F(BoneNamingTest, AMarkerNoCameraNamesIsNamedFromItsBoneAfterConsecutiveGroups) {
+  labeller_.SetBones({{1, 4}});
+  const std::vector<std::pair<int, Eigen::Vector3d>> extra = {{1, {0.02, 0.12, 0.06}}};
+  int named_at = -1;
+  for (int g = 0; g < 30; ++g) {
+    const auto markers = WithUnnamed(g, extra);
+    const Frame3D frame = StepUnnamed(g, markers);
+    if (named_at < 0 && frame.markers[4].position_m) named_at = g;
+    if (named_at >= 0) {
+      ASSERT_TRUE(frame.markers[4].position_m) << "group " << g;
+      EXPECT_LT((*frame.markers[4].position_m - markers[4]).norm(), 1e-6) << "group " << g;
+    }
+  }
+  // Not on sight: its bone partner is live from group 1, then GroupsToName() decisions.
+  EXPECT_EQ(named_at, GroupsToName());
+}
+
+TEST_F(BoneNamingTest, TwoUnnamedMarkersTakeTheOrphansNearTheirOwnPartners) {
+  // Marker 1 is at +0.1 X and marker 2 at -0.1 X: 4 hangs off 1 and 5 off 2, 8 cm each.
+  labeller_.SetBones({{1, 4}, {2, 5}});
+  const std::vector<std::pair<int, Eigen::Vector3d>> extra = {{1, {0.03, 0.07, 0.03}},
+                                                              {2, {-0.03, 0.07, 0.03}}};
+  for (int g = 0; g < 30; ++g) StepUnnamed(g, WithUnnamed(g, extra));
+  const auto markers = WithUnnamed(30, extra);
+  const Frame3D frame = StepUnnamed(30, markers);
+  for (int m : {4, 5}) {
+    ASSERT_TRUE(frame.markers[m].position_m) << m;
+    EXPECT_LT((*frame.markers[m].position_m - markers[m]).norm(), 1e-6) << m;
+  }
+}
+
+TEST_F(BoneNamingTest, TwoMarkersWithTheSameBonePartnersAreNeverNamed) {
+  // 4 and 5 both hang off marker 1 only, as LTOE and LMT5 off LHEE: the bones cannot tell
+  // them apart, so neither gets a name (a wrong one would be worse than none).
+  labeller_.SetBones({{1, 4}, {1, 5}, {4, 5}});
+  const std::vector<std::pair<int, Eigen::Vector3d>> extra = {{1, {0.02, 0.1, 0.05}},
+                                                              {1, {0.03, -0.1, 0.06}}};
+  for (int g = 0; g < 40; ++g) {
+    const Frame3D frame = StepUnnamed(g, WithUnnamed(g, extra));
+    EXPECT_FALSE(frame.markers[4].position_m) << "group " << g;
+    EXPECT_FALSE(frame.markers[5].position_m) << "group " << g;
+  }
+}
+
+TEST_F(BoneNamingTest, AnOrphanBeyondTheLongestBoneIsNotNamed) {
+  labeller_.SetBones({{1, 4}});
+  const std::vector<std::pair<int, Eigen::Vector3d>> extra = {{1, {0.0, 0.6, 0.0}}};
+  for (int g = 0; g < 30; ++g)
+    EXPECT_FALSE(StepUnnamed(g, WithUnnamed(g, extra)).markers[4].position_m) << "group " << g;
 }
 
 }  // namespace

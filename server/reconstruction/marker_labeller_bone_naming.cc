@@ -1,0 +1,211 @@
+// MarkerLabeller::NameByBones and FindOrphans (see MarkerLabellerOptions::name_by_bones).
+// Units: pixels (distorted image), metres; groups are counted by sequence number.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "common/geometry/triangulation.h"
+#include "server/reconstruction/marker_labeller.h"
+
+namespace mocap {
+
+namespace {
+
+constexpr size_t kMaxOrphanCandidatesPerView = 8;
+
+struct Unnamed {
+  int marker;
+  std::vector<Eigen::Vector3d> partners_m;  // its live bone partners' predicted positions
+};
+
+// The mean distance from x to the partners, or +inf when one is beyond the longest bone.
+double BoneCost(const Unnamed& u, const Eigen::Vector3d& x, double max_bone_length_m) {
+  double sum = 0;
+  for (const Eigen::Vector3d& partner : u.partners_m) {
+    const double d = (x - partner).norm();
+    if (d > max_bone_length_m) return std::numeric_limits<double>::infinity();
+    sum += d;
+  }
+  return sum / static_cast<double>(u.partners_m.size());
+}
+
+// Unnamed marker i's orphan when it is the mutual nearest: nearer to i's partners than any
+// other orphan is, and nearer to them than to any other unnamed marker's, both by `margin_m`.
+std::optional<size_t> ClearestOrphan(const std::vector<std::vector<double>>& cost, size_t i,
+                                     double margin_m) {
+  const std::vector<double>& row = cost[i];
+  if (row.empty()) return std::nullopt;
+  const size_t best = std::min_element(row.begin(), row.end()) - row.begin();
+  if (!std::isfinite(row[best])) return std::nullopt;
+  for (size_t o = 0; o < row.size(); ++o)
+    if (o != best && row[o] - row[best] < margin_m) return std::nullopt;
+  for (size_t j = 0; j < cost.size(); ++j)
+    if (j != i && cost[j][best] - row[best] < margin_m) return std::nullopt;
+  return best;
+}
+
+}  // namespace
+
+void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequence,
+                                 int marker_count) {
+  if (pending_names_.size() < static_cast<size_t>(marker_count))
+    pending_names_.resize(marker_count);
+  std::vector<std::optional<Eigen::Vector3d>> live_positions(marker_count);
+  for (int m = 0; m < marker_count; ++m)
+    if (IsLive(tracks_[m], sequence)) live_positions[m] = Predict(tracks_[m], sequence);
+  // The markers no camera named this group, with at least one live bone partner.
+  std::vector<Unnamed> unnamed;
+  for (int m = 0; m < marker_count; ++m) {
+    if (tracks_[m].ever_measured) continue;
+    if (std::any_of(views->begin(), views->end(),
+                    [&](const ViewLabels& v) { return v.marker_taken[m]; }))
+      continue;
+    Unnamed u{m, {}};
+    for (const Bone& bone : bones_) {
+      const int other = bone.from == m ? bone.to : bone.to == m ? bone.from : -1;
+      if (other >= 0 && other < marker_count && live_positions[other])
+        u.partners_m.push_back(*live_positions[other]);
+    }
+    if (u.partners_m.empty()) {
+      pending_names_[m].groups = 0;
+      continue;
+    }
+    unnamed.push_back(std::move(u));
+  }
+  if (unnamed.empty()) return;
+  std::vector<Eigen::Vector3d> partners_m;
+  for (const Unnamed& u : unnamed)
+    partners_m.insert(partners_m.end(), u.partners_m.begin(), u.partners_m.end());
+  const auto candidates = OrphanCandidates(*views, partners_m);
+  const std::vector<Orphan> orphans = FindOrphans(*views, sequence, candidates, live_positions);
+  std::vector<std::vector<double>> cost(unnamed.size(), std::vector<double>(orphans.size()));
+  for (size_t i = 0; i < unnamed.size(); ++i)
+    for (size_t o = 0; o < orphans.size(); ++o)
+      cost[i][o] = BoneCost(unnamed[i], orphans[o].position_m, options_.max_bone_length_m);
+  for (size_t i = 0; i < unnamed.size(); ++i) {
+    PendingName& pending = pending_names_[unnamed[i].marker];
+    const auto best = ClearestOrphan(cost, i, options_.name_by_bones_margin_m);
+    if (!best) continue;  // undecided: neither for nor against
+    const Orphan& orphan = orphans[*best];
+    const double gap = static_cast<double>(sequence - pending.sequence);
+    const bool continues =
+        pending.groups > 0 && gap <= options_.max_coast_groups &&
+        (orphan.position_m - pending.position_m).norm() <= options_.max_jump_m * gap;
+    pending.groups = continues ? pending.groups + 1 : 1;
+    pending.position_m = orphan.position_m;
+    pending.sequence = sequence;
+    if (pending.groups < options_.name_by_bones_groups) continue;
+    const int m = unnamed[i].marker;
+    const auto taken = [&](const std::pair<size_t, int>& vp) {
+      return (*views)[vp.first].point_taken[vp.second];
+    };
+    if (std::any_of(orphan.points.begin(), orphan.points.end(), taken)) continue;
+    for (const auto& [v, p] : orphan.points) {
+      ViewLabels& view = (*views)[v];
+      view.label[p] = m;
+      view.point_taken[p] = true;
+      view.marker_taken[m] = true;
+    }
+    pending.groups = 0;
+  }
+}
+
+std::vector<std::vector<int>> MarkerLabeller::OrphanCandidates(
+    const std::vector<ViewLabels>& views, const std::vector<Eigen::Vector3d>& partners_m) const {
+  std::vector<std::vector<int>> candidates(views.size());
+  for (size_t v = 0; v < views.size(); ++v) {
+    const ViewLabels& view = views[v];
+    std::vector<std::pair<Eigen::Vector2d, double>> reach;  // partner's pixel, a bone in pixels
+    for (const Eigen::Vector3d& partner : partners_m) {
+      const auto pixel = view.camera->ProjectToPixel(partner);
+      const double depth_m = view.camera->PointInCam(partner).z();
+      if (pixel && depth_m > 0)
+        reach.push_back(
+            {*pixel, options_.max_bone_length_m * view.camera->intrinsics.fx / depth_m});
+    }
+    const auto& points = view.view->frame.points;
+    std::vector<std::pair<double, int>> by_distance;
+    for (size_t p = 0; p < points.size(); ++p) {
+      if (view.point_taken[p] || points[p].marker_index != protocol::kUnlabeled) continue;
+      const Eigen::Vector2d at(points[p].x, points[p].y);
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const auto& [pixel, reach_px] : reach) {
+        const double d = (at - pixel).norm();
+        if (d <= reach_px) nearest = std::min(nearest, d);
+      }
+      if (std::isfinite(nearest)) by_distance.push_back({nearest, static_cast<int>(p)});
+    }
+    std::sort(by_distance.begin(), by_distance.end());
+    if (by_distance.size() > kMaxOrphanCandidatesPerView)
+      by_distance.resize(kMaxOrphanCandidatesPerView);
+    for (const auto& [d, p] : by_distance) candidates[v].push_back(p);
+  }
+  return candidates;
+}
+
+std::vector<MarkerLabeller::Orphan> MarkerLabeller::FindOrphans(
+    const std::vector<ViewLabels>& views, uint64_t sequence,
+    const std::vector<std::vector<int>>& candidates,
+    const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const {
+  auto where_a_marker_is = [&](const Eigen::Vector3d& x) {
+    for (const auto& live : live_positions)
+      if (live && (x - *live).norm() < options_.min_marker_separation_m) return true;
+    for (const Track& track : tracks_) {  // a lost marker is searched for there (Reacquire)
+      if (!track.ever_measured || IsLive(track, sequence)) continue;
+      const double since = static_cast<double>(sequence - track.sequence);
+      if (since > options_.max_extrapolation_groups) continue;
+      if ((x - track.position_m).norm() <= ReacquireRadius(since)) return true;
+    }
+    return false;
+  };
+  // Pairs among the cameras with the fewest candidates, as in BestReacquisition.
+  std::vector<size_t> pair_views;
+  for (size_t v = 0; v < views.size(); ++v)
+    if (!candidates[v].empty()) pair_views.push_back(v);
+  std::stable_sort(pair_views.begin(), pair_views.end(),
+                   [&](size_t x, size_t y) { return candidates[x].size() < candidates[y].size(); });
+  if (pair_views.size() > kMaxPairViews) pair_views.resize(kMaxPairViews);
+  std::sort(pair_views.begin(), pair_views.end());
+  auto pixel_of = [&](size_t v, int p) {
+    const auto& point = views[v].view->frame.points[p];
+    return Eigen::Vector2d(point.x, point.y);
+  };
+  std::vector<Orphan> orphans;
+  MergedCentres merged_centres;
+  for (size_t i = 0; i < pair_views.size(); ++i) {
+    for (size_t j = i + 1; j < pair_views.size(); ++j) {
+      const size_t a = pair_views[i], b = pair_views[j];
+      for (const int pa : candidates[a]) {
+        for (const int pb : candidates[b]) {
+          const auto pair = TriangulateDlt(
+              {{views[a].camera, pixel_of(a, pa)}, {views[b].camera, pixel_of(b, pb)}});
+          if (!pair || pair->rms_reprojection_error_px > options_.reacquire_inlier_px) continue;
+          const Eigen::Vector3d& x = pair->point_in_world;
+          if (where_a_marker_is(x)) continue;
+          Orphan orphan{{{a, pa}, {b, pb}}, x};
+          AddSupport(views, candidates, x, &orphan.points);
+          if (!DropMergedLooking(Track{}, views, x, &orphan.points)) continue;
+          // As for a named marker (MatchAcrossCameras), merged blobs it fits in confirm it.
+          constexpr int kNoMarkerYet = -1;
+          const int cameras = static_cast<int>(orphan.points.size()) +
+                              MergedConfirmations(views, kNoMarkerYet, x, orphan.points,
+                                                  views.size(), live_positions, &merged_centres);
+          if (cameras < options_.min_views_to_name) continue;
+          // The same point found again from another pair of its views: the better supported.
+          auto same = std::find_if(orphans.begin(), orphans.end(), [&](const Orphan& o) {
+            return (o.position_m - x).norm() < options_.min_marker_separation_m;
+          });
+          if (same == orphans.end()) {
+            orphans.push_back(std::move(orphan));
+          } else if (orphan.points.size() > same->points.size()) {
+            *same = std::move(orphan);
+          }
+        }
+      }
+    }
+  }
+  return orphans;
+}
+
+}  // namespace mocap

@@ -171,11 +171,14 @@ bool MarkerLabeller::LostMarkerNear(const Camera& camera, const protocol::Point2
                                     uint64_t sequence) const {
   const Eigen::Vector2d at(point.x, point.y);
   const double blob_radius_px = std::sqrt(std::max(0.0f, point.area_px) / M_PI);
-  for (const Track& track : tracks_) {
+  for (size_t m = 0; m < tracks_.size(); ++m) {
+    const Track& track = tracks_[m];
     if (IsLive(track, sequence)) continue;
-    if (!track.ever_measured) return true;  // could be anywhere
     const double since = static_cast<double>(sequence - track.sequence);
-    if (since > options_.max_extrapolation_groups) continue;
+    if (!track.ever_measured || since > options_.max_extrapolation_groups) {
+      if (UnplacedMarkerCouldBeAt(camera, at, m, sequence)) return true;
+      continue;
+    }
     const auto pixel = camera.ProjectToPixel(track.position_m);
     const double depth_m = camera.PointInCam(track.position_m).z();
     if (!pixel || !(depth_m > 0)) continue;
@@ -184,6 +187,25 @@ bool MarkerLabeller::LostMarkerNear(const Camera& camera, const protocol::Point2
     if ((*pixel - at).norm() <= reach_px) return true;
   }
   return false;
+}
+
+bool MarkerLabeller::UnplacedMarkerCouldBeAt(const Camera& camera, const Eigen::Vector2d& at,
+                                             size_t m, uint64_t sequence) const {
+  // Within the longest bone of each live bone partner; anywhere without one.
+  for (const Bone& bone : bones_) {
+    const int other = bone.from == static_cast<int>(m) ? bone.to
+                      : bone.to == static_cast<int>(m) ? bone.from
+                                                       : -1;
+    if (other < 0 || other >= static_cast<int>(tracks_.size())) continue;
+    if (!IsLive(tracks_[other], sequence)) continue;
+    const Eigen::Vector3d partner_m = Predict(tracks_[other], sequence);
+    const auto pixel = camera.ProjectToPixel(partner_m);
+    const double depth_m = camera.PointInCam(partner_m).z();
+    if (!pixel || !(depth_m > 0)) continue;
+    if ((*pixel - at).norm() > options_.max_bone_length_m * camera.intrinsics.fx / depth_m)
+      return false;
+  }
+  return true;
 }
 
 void MarkerLabeller::RecordMergedBlobs(const View& view, const Camera& camera,

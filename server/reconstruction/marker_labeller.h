@@ -177,6 +177,11 @@ class MarkerLabeller {
   // Whether a marker not live could be in the point's blob (client_merged_needs_lost_marker).
   bool LostMarkerNear(const Camera& camera, const protocol::Point2D& point,
                       uint64_t sequence) const;
+  // Whether marker m, never measured or lost for longer than max_extrapolation_groups, could be
+  // at pixel `at`: within max_bone_length_m of each of its live bone partners (in the image, at
+  // the partner's depth); anywhere without one.
+  bool UnplacedMarkerCouldBeAt(const Camera& camera, const Eigen::Vector2d& at, size_t m,
+                               uint64_t sequence) const;
   static constexpr size_t kMaxCandidatesPerView = 4;
   static constexpr size_t kMaxPairViews = 6;
   struct Reacquisition;

@@ -149,6 +149,18 @@ TEST_F(ClientMergedTest, AFlagWithNobodyElseThereIsIgnored) {
   EXPECT_EQ(CamerasOfA(&reconstructor), std::make_pair(size_t{4}, size_t{2}));
 }
 
+TEST_F(ClientMergedTest, AMarkerLostForLongerThanItIsExtrapolatedCouldBeInAnyBlob) {
+  // B hidden from group 30 on: at group 70 it has been lost for 40 groups, past the 30 its
+  // path is extrapolated. Nothing says where it is, so the flag on A's blob is trusted.
+  GroupReconstructor reconstructor;
+  for (int g = 0; g < 20; ++g) reconstructor.Reconstruct(MakeGroup(g, {0, 1}), pointers_, 2);
+  for (int g = 20; g < 30; ++g) reconstructor.Reconstruct(FlaggedGroup(g, {0, 1}), pointers_, 2);
+  for (int g = 30; g < 70; ++g) reconstructor.Reconstruct(FlaggedGroup(g, {0}), pointers_, 2);
+  const Frame3D frame = reconstructor.Reconstruct(FlaggedGroup(70, {0}), pointers_, 2);
+  ASSERT_TRUE(frame.markers[0].position_m);
+  EXPECT_EQ(frame.markers[0].camera_slots.size(), 2u);
+}
+
 TEST_F(ClientMergedTest, TrustingEveryFlagLosesTwoCameras) {
   GroupReconstructorOptions options;
   options.labeller.client_merged_needs_lost_marker = false;

@@ -1,5 +1,5 @@
-// One-Euro filter (Casiez, Roussel, Vogel, CHI 2012): a low-pass filter whose cutoff rises with
-// the speed, so slow jitter is smoothed while fast motion keeps little lag.
+// One-Euro filter (Casiez, Roussel, Vogel, CHI 2012; common/util/one_euro.h): a low-pass filter
+// whose cutoff rises with the speed, so slow jitter is smoothed while fast motion keeps little lag.
 //   cutoff_hz = min_cutoff_hz + beta * |filtered derivative|  (derivative low-passed at d_cutoff)
 // Used by mocap-face --smooth on each coordinate of each marker, with the real frame times.
 // A gap (a lost marker) restarts the filter at the next sample.
@@ -11,6 +11,8 @@
 #include <optional>
 #include <vector>
 
+#include "common/util/one_euro.h"
+
 namespace mocap {
 
 struct OneEuroOptions {
@@ -19,16 +21,18 @@ struct OneEuroOptions {
   double d_cutoff_hz = 1.0;
 };
 
+// The facial mode's filter on one coordinate (common/util/one_euro.h with N = 1).
 class OneEuroFilter {
  public:
-  explicit OneEuroFilter(OneEuroOptions options = {}) : options_(options) {}
-  double Filter(double value, double t_s);
-  void Reset() { has_last_ = false; }
+  explicit OneEuroFilter(OneEuroOptions o = {})
+      : filter_({o.min_cutoff_hz, o.beta, o.d_cutoff_hz}) {}
+  double Filter(double value, double t_s) {
+    return filter_.Filter(OneEuro<1>::Vector(value), t_s)(0);
+  }
+  void Reset() { filter_.Reset(); }
 
  private:
-  OneEuroOptions options_;
-  bool has_last_ = false;
-  double last_t_s_ = 0, last_value_ = 0, last_derivative_ = 0;
+  OneEuro<1> filter_;
 };
 
 // Smooths a whole track (one optional point per frame); nullopt frames stay nullopt and restart

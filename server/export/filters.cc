@@ -31,12 +31,6 @@ std::vector<double> Pass(const Biquad& f, const std::vector<double>& x) {
   return y;
 }
 
-// Smoothing factor of a first-order low-pass at `cutoff_hz` over `dt_s`.
-double Alpha(double cutoff_hz, double dt_s) {
-  const double tau_s = 1.0 / (2 * M_PI * cutoff_hz);
-  return 1.0 / (1.0 + tau_s / dt_s);
-}
-
 std::optional<double> ParseNumber(const std::string& text) {
   std::istringstream in(text);
   double value = 0;
@@ -83,26 +77,6 @@ std::string DescribeOneEuro(const MarkerOneEuroOptions& options) {
   return "One-Euro (min cut-off " + Number(options.min_cutoff_hz) + " Hz, beta " +
          Number(options.beta) + " Hz per m/s, velocity cut-off " + Number(options.d_cutoff_hz) +
          " Hz)";
-}
-
-Eigen::Vector3d MarkerOneEuroFilter::Filter(const Eigen::Vector3d& position_m, double t_s) {
-  if (!primed_) {
-    primed_ = true;
-    last_t_s_ = t_s;
-    last_m_ = position_m;
-    velocity_m_s_.setZero();
-    return position_m;
-  }
-  const double dt_s = t_s - last_t_s_;
-  if (!(dt_s > 0)) return last_m_;
-  const Eigen::Vector3d raw_velocity = (position_m - last_m_) / dt_s;
-  const double a_d = Alpha(options_.d_cutoff_hz, dt_s);
-  velocity_m_s_ += a_d * (raw_velocity - velocity_m_s_);
-  const double cutoff_hz = options_.min_cutoff_hz + options_.beta * velocity_m_s_.norm();
-  const double a = Alpha(cutoff_hz, dt_s);
-  last_m_ += a * (position_m - last_m_);  // exact for a constant input
-  last_t_s_ = t_s;
-  return last_m_;
 }
 
 void LiveMarkerFilter::Apply(Frame3D* frame, int64_t capture_t_ns) {
@@ -189,8 +163,10 @@ std::vector<std::vector<bool>> FillGaps(MarkerTake* take, int max_gap) {
       const Eigen::Vector3d pa = pos[a][m], pb = pos[b][m];
       // Tangents per frame from the neighbours, else the chord.
       const Eigen::Vector3d chord = (pb - pa) / span;
-      const Eigen::Vector3d ta = a > 0 && take->IsVisible(a - 1, m) ? Eigen::Vector3d(pa - pos[a - 1][m]) : chord;
-      const Eigen::Vector3d tb = b + 1 < frames && take->IsVisible(b + 1, m) ? Eigen::Vector3d(pos[b + 1][m] - pb) : chord;
+      const Eigen::Vector3d ta =
+          a > 0 && take->IsVisible(a - 1, m) ? Eigen::Vector3d(pa - pos[a - 1][m]) : chord;
+      const Eigen::Vector3d tb =
+          b + 1 < frames && take->IsVisible(b + 1, m) ? Eigen::Vector3d(pos[b + 1][m] - pb) : chord;
       for (int g = a + 1; g < b; ++g) {
         const double s = (g - a) / span;
         const double h00 = 2 * s * s * s - 3 * s * s + 1, h10 = s * s * s - 2 * s * s + s;

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "common/formats/marker_take.h"
+#include "common/util/one_euro.h"
 #include "common/util/status.h"
 #include "server/frame3d.h"
 
@@ -48,22 +49,13 @@ StatusOr<std::optional<MarkerOneEuroOptions>> ParseLiveFilter(const std::string&
 // "One-Euro (min cut-off 2 Hz, beta 200 Hz per m/s, velocity cut-off 1 Hz)".
 std::string DescribeOneEuro(const MarkerOneEuroOptions& options);
 
-// One marker's filter, positions in metres, times in seconds: one cut-off from the 3D speed
-// (client/face/one_euro.h is the per-coordinate 2D one of the facial mode; the names differ so
-// that a program linking both libraries has one definition of each class).
-class MarkerOneEuroFilter {
+// One marker's filter: common/util/one_euro.h on its position in metres, one cut-off from the
+// 3D speed (client/face/one_euro.h is the per-coordinate 2D one of the facial mode; the names
+// differ so that a program linking both libraries has one definition of each class).
+class MarkerOneEuroFilter : public OneEuro<3> {
  public:
-  explicit MarkerOneEuroFilter(MarkerOneEuroOptions options = {}) : options_(options) {}
-  Eigen::Vector3d Filter(const Eigen::Vector3d& position_m, double t_s);
-  void Reset() { primed_ = false; }
-  bool primed() const { return primed_; }
-
- private:
-  MarkerOneEuroOptions options_;
-  bool primed_ = false;
-  double last_t_s_ = 0;
-  Eigen::Vector3d last_m_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d velocity_m_s_ = Eigen::Vector3d::Zero();
+  explicit MarkerOneEuroFilter(MarkerOneEuroOptions o = {})
+      : OneEuro<3>({o.min_cutoff_hz, o.beta, o.d_cutoff_hz}) {}
 };
 
 // The live filter: one MarkerOneEuroFilter per marker, fed each Frame3D in order.

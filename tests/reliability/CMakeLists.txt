@@ -9,6 +9,10 @@ endforeach()
 # measured 2026-12-16 on the 2-core CI machine), so the frames-late / latency / views
 # assertions fail with no TSan report; server_restart failed the same way in 1 of 3 runs
 # (37 frames late). They all still run under ASan and in scripts/test.
+# RUN_SERIAL: they time real processes (a restarted client back in the solution within 1 s:
+# about 300 ms on the idle machine, 250 ms of it the client's start-up linking OpenCV's 260
+# shared libraries; 1077 ms once beside the other tests and a build, 2026-12-16).
 set_tests_properties(reliability/client_kill reliability/slow_clients reliability/server_restart
   PROPERTIES
-  LABELS "fault;slow_under_tsan")
+  LABELS "fault;slow_under_tsan"
+  RUN_SERIAL TRUE)

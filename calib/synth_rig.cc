@@ -24,23 +24,18 @@ Status CheckOptions(const SynthRigOptions& o) {
 }  // namespace
 
 StatusOr<Camera> LookAt(const Eigen::Vector3d& center_in_world,
-                        const Eigen::Vector3d& target_in_world, int image_width,
-                        int image_height, double hfov_deg) {
-  const Eigen::Vector3d z = target_in_world - center_in_world;
-  if (z.norm() < 1e-9) return Error{"camera centre equals the look-at point"};
-  const Eigen::Vector3d z_axis = z.normalized();
-  const Eigen::Vector3d x = z_axis.cross(Eigen::Vector3d::UnitZ());
-  if (x.norm() < 1e-6) return Error{"camera looks straight up or down: image up is undefined"};
-  const Eigen::Vector3d x_axis = x.normalized();
-  const Eigen::Vector3d y_axis = z_axis.cross(x_axis);  // points down in the world
+                        const Eigen::Vector3d& target_in_world, int image_width, int image_height,
+                        double hfov_deg) {
+  if ((target_in_world - center_in_world).norm() < 1e-9)
+    return Error{"camera centre equals the look-at point"};
+  const auto rotation = RotationCamFromWorldLookingAt(center_in_world, target_in_world);
+  if (!rotation) return Error{"camera looks straight up or down: image up is undefined"};
   Camera cam;
   cam.image_width = image_width;
   cam.image_height = image_height;
   const double f = 0.5 * image_width / std::tan(0.5 * Rad(hfov_deg));
   cam.intrinsics = {f, f, 0.5 * (image_width - 1), 0.5 * (image_height - 1), 0};
-  cam.rotation_cam_from_world.row(0) = x_axis;
-  cam.rotation_cam_from_world.row(1) = y_axis;
-  cam.rotation_cam_from_world.row(2) = z_axis;
+  cam.rotation_cam_from_world = *rotation;
   cam.translation_cam_from_world = -cam.rotation_cam_from_world * center_in_world;
   return cam;
 }
@@ -60,11 +55,10 @@ StatusOr<std::vector<Camera>> MakeSynthRig(const SynthRigOptions& o) {
     if (!cam) return Error{"camera " + std::to_string(i) + ": " + cam.error()};
     if (o.jitter) {
       const double s = Rad(o.jitter_angle_deg);
-      const Eigen::Matrix3d turn =
-          (Eigen::AngleAxisd(s * unit(rng), Eigen::Vector3d::UnitX()) *
-           Eigen::AngleAxisd(s * unit(rng), Eigen::Vector3d::UnitY()) *
-           Eigen::AngleAxisd(s * unit(rng), Eigen::Vector3d::UnitZ()))
-              .toRotationMatrix();
+      const Eigen::Matrix3d turn = (Eigen::AngleAxisd(s * unit(rng), Eigen::Vector3d::UnitX()) *
+                                    Eigen::AngleAxisd(s * unit(rng), Eigen::Vector3d::UnitY()) *
+                                    Eigen::AngleAxisd(s * unit(rng), Eigen::Vector3d::UnitZ()))
+                                       .toRotationMatrix();
       cam->rotation_cam_from_world = turn * cam->rotation_cam_from_world;
       cam->translation_cam_from_world = -cam->rotation_cam_from_world * center;
     }

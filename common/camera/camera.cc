@@ -133,4 +133,19 @@ bool Camera::InImage(const Eigen::Vector2d& pixel) const {
          pixel.y() < image_height - 0.5;
 }
 
+std::optional<Eigen::Matrix3d> RotationCamFromWorldLookingAt(
+    const Eigen::Vector3d& center_in_world, const Eigen::Vector3d& target_in_world) {
+  const Eigen::Vector3d z = target_in_world - center_in_world;
+  if (z.norm() < 1e-9) return std::nullopt;
+  const Eigen::Vector3d z_axis = z.normalized();
+  const Eigen::Vector3d x = z_axis.cross(Eigen::Vector3d::UnitZ());
+  if (x.norm() < 1e-6) return std::nullopt;
+  const Eigen::Vector3d x_axis = x.normalized();
+  Eigen::Matrix3d rotation;
+  rotation.row(0) = x_axis;
+  rotation.row(1) = z_axis.cross(x_axis);  // points down in the world
+  rotation.row(2) = z_axis;
+  return rotation;
+}
+
 }  // namespace mocap

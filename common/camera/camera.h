@@ -82,4 +82,10 @@ Eigen::Vector2d Distort(const Distortion& d, const Eigen::Vector2d& normalized);
 // d Distort / d normalized at `normalized`.
 Eigen::Matrix2d DistortJacobian(const Distortion& d, const Eigen::Vector2d& normalized);
 
+// The rotation of a camera at `center_in_world` looking at `target_in_world`, the image's up
+// along the world's +Z (Z up): rows x (image right), y (image down), z (optical axis).
+// nullopt when the two points coincide or the camera looks straight up or down.
+std::optional<Eigen::Matrix3d> RotationCamFromWorldLookingAt(
+    const Eigen::Vector3d& center_in_world, const Eigen::Vector3d& target_in_world);
+
 }  // namespace mocap

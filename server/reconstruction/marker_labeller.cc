@@ -189,16 +189,21 @@ bool MarkerLabeller::LostMarkerNear(const Camera& camera, const protocol::Point2
   return false;
 }
 
+std::vector<Eigen::Vector3d> MarkerLabeller::LiveBonePartners(size_t m, uint64_t sequence) const {
+  std::vector<Eigen::Vector3d> partners_m;
+  for (const Bone& bone : bones_) {
+    const int self = static_cast<int>(m);
+    const int other = bone.from == self ? bone.to : bone.to == self ? bone.from : -1;
+    if (other < 0 || other >= static_cast<int>(tracks_.size())) continue;
+    if (IsLive(tracks_[other], sequence)) partners_m.push_back(Predict(tracks_[other], sequence));
+  }
+  return partners_m;
+}
+
 bool MarkerLabeller::UnplacedMarkerCouldBeAt(const Camera& camera, const Eigen::Vector2d& at,
                                              size_t m, uint64_t sequence) const {
   // Within the longest bone of each live bone partner; anywhere without one.
-  for (const Bone& bone : bones_) {
-    const int other = bone.from == static_cast<int>(m) ? bone.to
-                      : bone.to == static_cast<int>(m) ? bone.from
-                                                       : -1;
-    if (other < 0 || other >= static_cast<int>(tracks_.size())) continue;
-    if (!IsLive(tracks_[other], sequence)) continue;
-    const Eigen::Vector3d partner_m = Predict(tracks_[other], sequence);
+  for (const Eigen::Vector3d& partner_m : LiveBonePartners(m, sequence)) {
     const auto pixel = camera.ProjectToPixel(partner_m);
     const double depth_m = camera.PointInCam(partner_m).z();
     if (!pixel || !(depth_m > 0)) continue;

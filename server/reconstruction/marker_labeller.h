@@ -180,6 +180,8 @@ class MarkerLabeller {
   // Whether marker m, never measured or lost for longer than max_extrapolation_groups, could be
   // at pixel `at`: within max_bone_length_m of each of its live bone partners (in the image, at
   // the partner's depth); anywhere without one.
+  // The predicted positions of marker m's live bone partners (the marker set's bones).
+  std::vector<Eigen::Vector3d> LiveBonePartners(size_t m, uint64_t sequence) const;
   bool UnplacedMarkerCouldBeAt(const Camera& camera, const Eigen::Vector2d& at, size_t m,
                                uint64_t sequence) const;
   static constexpr size_t kMaxCandidatesPerView = 4;

@@ -61,12 +61,7 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
     if (std::any_of(views->begin(), views->end(),
                     [&](const ViewLabels& v) { return v.marker_taken[m]; }))
       continue;
-    Unnamed u{m, {}};
-    for (const Bone& bone : bones_) {
-      const int other = bone.from == m ? bone.to : bone.to == m ? bone.from : -1;
-      if (other >= 0 && other < marker_count && live_positions[other])
-        u.partners_m.push_back(*live_positions[other]);
-    }
+    Unnamed u{m, LiveBonePartners(m, sequence)};
     if (u.partners_m.empty()) {
       pending_names_[m].groups = 0;
       continue;

@@ -30,9 +30,8 @@ void OrbitView::Zoom(double steps) {
 
 Eigen::Vector3d OrbitView::EyeInWorld() const {
   const double az = Radians(azimuth_deg), el = Radians(elevation_deg);
-  return target_m +
-         distance_m * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
-                                      std::sin(el));
+  return target_m + distance_m * Eigen::Vector3d(std::cos(el) * std::cos(az),
+                                                 std::cos(el) * std::sin(az), std::sin(el));
 }
 
 Camera OrbitView::ToCamera(int width_px, int height_px) const {
@@ -42,14 +41,9 @@ Camera OrbitView::ToCamera(int width_px, int height_px) const {
   const double f = 0.5 * height_px / std::tan(0.5 * Radians(fov_y_deg));
   cam.intrinsics = {f, f, 0.5 * (width_px - 1), 0.5 * (height_px - 1), 0};
   const Eigen::Vector3d eye = EyeInWorld();
-  const Eigen::Vector3d forward = (target_m - eye).normalized();
-  Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ());
-  if (right.norm() < 1e-9) right = Eigen::Vector3d::UnitX();
-  right.normalize();
-  const Eigen::Vector3d down = forward.cross(right);
-  cam.rotation_cam_from_world.row(0) = right;
-  cam.rotation_cam_from_world.row(1) = down;
-  cam.rotation_cam_from_world.row(2) = forward;
+  // Orbit() keeps the elevation within +-89 degrees: the view is never vertical.
+  cam.rotation_cam_from_world =
+      RotationCamFromWorldLookingAt(eye, target_m).value_or(Eigen::Matrix3d::Identity());
   cam.translation_cam_from_world = -cam.rotation_cam_from_world * eye;
   return cam;
 }

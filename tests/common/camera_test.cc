@@ -24,6 +24,19 @@ TEST(Camera, ProjectionMatrixIsKTimesRt) {
   EXPECT_NEAR((h.hnormalized() - *pixel).norm(), 0, 1e-9);
 }
 
+TEST(RotationCamFromWorldLookingAt, AxisOnTheTargetAndWorldUpUpInTheImage) {
+  const Eigen::Vector3d center(4, -3, 2), target(0, 0, 1);
+  const auto r = RotationCamFromWorldLookingAt(center, target);
+  ASSERT_TRUE(r);
+  EXPECT_NEAR((*r * r->transpose() - Eigen::Matrix3d::Identity()).norm(), 0, 1e-12);
+  EXPECT_NEAR(r->determinant(), 1, 1e-12);
+  EXPECT_NEAR((r->row(2).transpose() - (target - center).normalized()).norm(), 0, 1e-12);
+  EXPECT_LT((*r * Eigen::Vector3d::UnitZ()).y(), 0);           // world up is image up (camera -Y)
+  EXPECT_NEAR((*r * Eigen::Vector3d::UnitZ()).x(), 0, 1e-12);  // and never sideways
+  EXPECT_FALSE(RotationCamFromWorldLookingAt(center, center));
+  EXPECT_FALSE(RotationCamFromWorldLookingAt({0, 0, 5}, {0, 0, 1}));  // straight down
+}
+
 TEST(Camera, CenterInWorld) {
   const Camera cam = LookAtCamera({5, -1, 2}, {0, 0, 1});
   EXPECT_NEAR((cam.CenterInWorld() - Eigen::Vector3d(5, -1, 2)).norm(), 0, 1e-12);

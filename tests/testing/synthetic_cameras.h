@@ -19,14 +19,8 @@ inline Camera LookAtCamera(const Eigen::Vector3d& center_in_world,
   cam.image_height = 480;
   cam.intrinsics = {focal_px, focal_px, 319.5, 239.5, 0};
   cam.distortion = distortion;
-  const Eigen::Vector3d z = (target_in_world - center_in_world).normalized();
-  Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ());
-  if (x.norm() < 1e-9) x = Eigen::Vector3d::UnitX();
-  x.normalize();
-  const Eigen::Vector3d y = z.cross(x);
-  cam.rotation_cam_from_world.row(0) = x;
-  cam.rotation_cam_from_world.row(1) = y;
-  cam.rotation_cam_from_world.row(2) = z;
+  cam.rotation_cam_from_world =
+      RotationCamFromWorldLookingAt(center_in_world, target_in_world).value();  // never vertical
   cam.translation_cam_from_world = -cam.rotation_cam_from_world * center_in_world;
   return cam;
 }

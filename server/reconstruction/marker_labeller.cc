@@ -330,12 +330,27 @@ void MarkerLabeller::AddSupport(const std::vector<ViewLabels>& views,
     int nearest = -1;
     double nearest_px = options_.reacquire_inlier_px;
     for (const int p : candidates[v]) {
-      const auto& point = views[v].view->frame.points[p];
-      const double d = (Eigen::Vector2d(point.x, point.y) - *projected).norm();
+      const double d = (PixelOf(views[v], p) - *projected).norm();
       if (d <= nearest_px) nearest_px = d, nearest = p;
     }
     if (nearest >= 0) points->push_back({v, nearest});
   }
+}
+
+std::vector<size_t> MarkerLabeller::PairViews(const std::vector<std::vector<int>>& candidates) {
+  std::vector<size_t> pair_views;
+  for (size_t v = 0; v < candidates.size(); ++v)
+    if (!candidates[v].empty()) pair_views.push_back(v);
+  std::stable_sort(pair_views.begin(), pair_views.end(),
+                   [&](size_t x, size_t y) { return candidates[x].size() < candidates[y].size(); });
+  if (pair_views.size() > kMaxPairViews) pair_views.resize(kMaxPairViews);
+  std::sort(pair_views.begin(), pair_views.end());
+  return pair_views;
+}
+
+Eigen::Vector2d MarkerLabeller::PixelOf(const ViewLabels& view, int point) {
+  const auto& p = view.view->frame.points[point];
+  return Eigen::Vector2d(p.x, p.y);
 }
 
 bool MarkerLabeller::DropMergedLooking(const Track& track, const std::vector<ViewLabels>& views,
@@ -418,20 +433,8 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
     cameras_with_points += !near[v].empty();
   }
   if (cameras_with_points < 2) return std::nullopt;
-  // Pairs are formed among a few cameras (those with the fewest candidates: the least
-  // ambiguous); every camera still confirms. Bounds the work with 16 cameras.
-  std::vector<size_t> pair_views;
-  for (size_t v = 0; v < views.size(); ++v)
-    if (!near[v].empty()) pair_views.push_back(v);
-  std::stable_sort(pair_views.begin(), pair_views.end(),
-                   [&](size_t x, size_t y) { return near[x].size() < near[y].size(); });
-  if (pair_views.size() > kMaxPairViews) pair_views.resize(kMaxPairViews);
-  std::sort(pair_views.begin(), pair_views.end());
-
-  auto pixel_of = [&](size_t v, int p) {
-    const auto& point = views[v].view->frame.points[p];
-    return Eigen::Vector2d(point.x, point.y);
-  };
+  const std::vector<size_t> pair_views = PairViews(near);
+  auto pixel_of = [&](size_t v, int p) { return PixelOf(views[v], p); };
   std::optional<Reacquisition> best;
   for (size_t i = 0; i < pair_views.size(); ++i) {
     for (size_t j = i + 1; j < pair_views.size(); ++j) {
@@ -530,10 +533,7 @@ std::optional<std::pair<std::vector<std::pair<size_t, int>>, Eigen::Vector3d>>
 MarkerLabeller::MatchAcrossCameras(
     const std::vector<ViewLabels>& views, std::pair<size_t, int> named, int m,
     const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const {
-  auto pixel_of = [&](size_t v, int p) {
-    const auto& point = views[v].view->frame.points[p];
-    return Eigen::Vector2d(point.x, point.y);
-  };
+  auto pixel_of = [&](size_t v, int p) { return PixelOf(views[v], p); };
   auto free_unlabelled = [&](size_t v, int p) {
     return !views[v].point_taken[p] &&
            views[v].view->frame.points[p].marker_index == protocol::kUnlabeled;

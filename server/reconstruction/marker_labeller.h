@@ -186,6 +186,11 @@ class MarkerLabeller {
                                uint64_t sequence) const;
   static constexpr size_t kMaxCandidatesPerView = 4;
   static constexpr size_t kMaxPairViews = 6;
+  // The views hypotheses are triangulated from, pairwise: the kMaxPairViews with the fewest
+  // candidates (the least ambiguous; every view still confirms), in view order. Bounds the work
+  // with 16 cameras.
+  static std::vector<size_t> PairViews(const std::vector<std::vector<int>>& candidates);
+  static Eigen::Vector2d PixelOf(const ViewLabels& view, int point);
   struct Reacquisition;
   bool Plausible(const Reacquisition& r) const;
   struct Reacquisition {

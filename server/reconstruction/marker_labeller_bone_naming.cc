@@ -154,18 +154,8 @@ std::vector<MarkerLabeller::Orphan> MarkerLabeller::FindOrphans(
     }
     return false;
   };
-  // Pairs among the cameras with the fewest candidates, as in BestReacquisition.
-  std::vector<size_t> pair_views;
-  for (size_t v = 0; v < views.size(); ++v)
-    if (!candidates[v].empty()) pair_views.push_back(v);
-  std::stable_sort(pair_views.begin(), pair_views.end(),
-                   [&](size_t x, size_t y) { return candidates[x].size() < candidates[y].size(); });
-  if (pair_views.size() > kMaxPairViews) pair_views.resize(kMaxPairViews);
-  std::sort(pair_views.begin(), pair_views.end());
-  auto pixel_of = [&](size_t v, int p) {
-    const auto& point = views[v].view->frame.points[p];
-    return Eigen::Vector2d(point.x, point.y);
-  };
+  const std::vector<size_t> pair_views = PairViews(candidates);
+  auto pixel_of = [&](size_t v, int p) { return PixelOf(views[v], p); };
   std::vector<Orphan> orphans;
   MergedCentres merged_centres;
   for (size_t i = 0; i < pair_views.size(); ++i) {

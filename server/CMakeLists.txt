@@ -9,6 +9,8 @@ add_library(mocap_server
   reconstruction/marker_labeller.cc
   reconstruction/marker_labeller_bone_naming.cc
   reconstruction/marker_labeller_merged_support.cc
+  reconstruction/marker_labeller_new_markers.cc
+  reconstruction/marker_labeller_reacquire.cc
   reconstruction/merged_blobs.cc
   mocap_server.cc
   pipeline.cc

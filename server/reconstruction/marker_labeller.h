@@ -18,6 +18,9 @@
 // (as initialized by the user or the synthetic truth) on the points no track claimed. After
 // triangulation, Update() feeds the results back into the tracks.
 //
+// Files: marker_labeller.cc (labelling by the live tracks, Validate, Update), _reacquire.cc (lost
+// markers), _new_markers.cc (markers never measured, named by a client), _bone_naming.cc (named
+// by no client), _merged_support.cc (merged blobs confirming a marker).
 // Units: pixels (distorted image), metres; groups are counted by sequence number.
 // Threading: bound to one thread (the pipeline). Failure: none; a marker no camera confirms
 // simply coasts and then falls back to the clients' labels.

@@ -1,0 +1,181 @@
+// MarkerLabeller::Reacquire and its hypotheses: lost markers found again on unclaimed points (see
+// marker_labeller.h). Units: pixels (distorted image), metres; groups are counted by sequence
+// number.
+#include <algorithm>
+#include <cmath>
+
+#include "common/geometry/triangulation.h"
+#include "server/reconstruction/marker_labeller.h"
+
+namespace mocap {
+
+void MarkerLabeller::Reacquire(std::vector<ViewLabels>* views, uint64_t sequence,
+                               int marker_count) {
+  std::vector<int> lost;
+  std::vector<std::optional<Eigen::Vector3d>> live_positions(marker_count);
+  for (int m = 0; m < marker_count; ++m) {
+    if (IsLive(tracks_[m], sequence))
+      live_positions[m] = Predict(tracks_[m], sequence);
+    else if (tracks_[m].ever_measured)
+      lost.push_back(m);
+  }
+  // Every lost marker's best hypothesis on the unclaimed points; the most confirmed and then
+  // the best fitting (distance relative to how far it may have gone) is accepted first, its
+  // points removed, and the others are searched again, until none is left.
+  // A marker's hypothesis is searched again only when one of its points was taken; otherwise
+  // it is only re-checked against the markers accepted since (cheap).
+  std::vector<bool> done(marker_count, false);
+  std::vector<std::optional<Reacquisition>> cached(marker_count);
+  std::vector<bool> stale(marker_count, true);
+  while (true) {
+    int best_marker = -1;
+    for (int m : lost) {
+      if (done[m]) continue;
+      if (stale[m]) {
+        cached[m] = BestReacquisition(*views, tracks_[m], sequence, live_positions);
+        stale[m] = false;
+      } else if (cached[m]) {
+        const auto support = RigidSupport(tracks_[m], cached[m]->position_m, live_positions);
+        if (support) cached[m]->rigid_support = *support;
+        if (!support || !Plausible(*cached[m])) stale[m] = true;
+        if (stale[m]) {
+          cached[m] = BestReacquisition(*views, tracks_[m], sequence, live_positions);
+          stale[m] = false;
+        }
+      }
+      if (!cached[m]) {
+        done[m] = true;  // nothing now; taking points away will not make one appear
+        continue;
+      }
+      if (best_marker < 0 || cached[m]->Better(*cached[best_marker])) best_marker = m;
+    }
+    if (best_marker < 0) break;
+    const Reacquisition best = *cached[best_marker];
+    for (const auto& [v, p] : best.points) {
+      ViewLabels& view = (*views)[v];
+      view.label[p] = best_marker;
+      view.point_taken[p] = true;
+      view.marker_taken[best_marker] = true;
+    }
+    live_positions[best_marker] = best.position_m;
+    done[best_marker] = true;
+    for (int m : lost) {  // hypotheses that used a point just taken must be searched again
+      if (done[m] || !cached[m]) continue;
+      for (const auto& vp : cached[m]->points)
+        if ((*views)[vp.first].point_taken[vp.second]) stale[m] = true;
+    }
+  }
+}
+
+bool MarkerLabeller::Plausible(const Reacquisition& r) const {
+  const bool two_views = r.points.size() < 3;
+  const bool far = r.fit > options_.far_fit;
+  if (two_views && far) return false;
+  if (two_views || far) return r.rigid_support >= options_.min_rigid_support;
+  return true;
+}
+
+bool MarkerLabeller::Reacquisition::Better(const Reacquisition& other) const {
+  // Nearest to where the marker should be first: two lost neighbours then each take their own
+  // blob (a greedy approximation of the assignment with the smallest total distance).
+  constexpr double kSameFit = 0.05;
+  if (std::abs(fit - other.fit) > kSameFit) return fit < other.fit;
+  if (points.size() != other.points.size()) return points.size() > other.points.size();
+  return fit < other.fit;
+}
+
+std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
+    const std::vector<ViewLabels>& views, const Track& track, uint64_t sequence,
+    const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const {
+  // Where the marker can be: near the segment from its last position to where its last velocity
+  // would have carried it (it kept moving, or it stopped), within a radius growing with time.
+  const double since = static_cast<double>(sequence - track.sequence);
+  const double radius_m = ReacquireRadius(since);
+  const Eigen::Vector3d from_m = track.position_m;
+  const Eigen::Vector3d to_m =
+      track.position_m + std::min(since, static_cast<double>(options_.max_extrapolation_groups)) *
+                             track.velocity_m_per_group;
+  auto distance_to_path = [&](const Eigen::Vector3d& x) {
+    const Eigen::Vector3d d = to_m - from_m;
+    const double s =
+        d.squaredNorm() > 0 ? std::clamp((x - from_m).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+    return (x - (from_m + s * d)).norm();
+  };
+  // Unclaimed points of each camera that could be this marker.
+  std::vector<std::vector<int>> near(views.size());
+  int cameras_with_points = 0;
+  for (size_t v = 0; v < views.size(); ++v) {
+    const ViewLabels& view = views[v];
+    if (view.marker_taken[&track - tracks_.data()]) continue;
+    const auto a = view.camera->ProjectToPixel(from_m);
+    const auto b = view.camera->ProjectToPixel(to_m);
+    if (!a || !b) continue;
+    const double depth = view.camera->PointInCam(from_m).z();
+    const double radius_px = radius_m * view.camera->intrinsics.fx / depth + options_.gate_px;
+    const Eigen::Vector2d ab = *b - *a;
+    const auto& points = view.view->frame.points;
+    std::vector<std::pair<double, int>> by_distance;
+    for (size_t p = 0; p < points.size(); ++p) {
+      if (view.point_taken[p]) continue;
+      const Eigen::Vector2d at(points[p].x, points[p].y);
+      const double s =
+          ab.squaredNorm() > 0 ? std::clamp((at - *a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+      const double d = (at - (*a + s * ab)).norm();
+      if (d <= radius_px) by_distance.push_back({d, static_cast<int>(p)});
+    }
+    // The nearest few only: the cost of the pair search below grows with their square.
+    std::sort(by_distance.begin(), by_distance.end());
+    if (by_distance.size() > kMaxCandidatesPerView) by_distance.resize(kMaxCandidatesPerView);
+    for (const auto& [d, p] : by_distance) near[v].push_back(p);
+    cameras_with_points += !near[v].empty();
+  }
+  if (cameras_with_points < 2) return std::nullopt;
+  const std::vector<size_t> pair_views = PairViews(near);
+  auto pixel_of = [&](size_t v, int p) { return PixelOf(views[v], p); };
+  std::optional<Reacquisition> best;
+  for (size_t i = 0; i < pair_views.size(); ++i) {
+    for (size_t j = i + 1; j < pair_views.size(); ++j) {
+      const size_t a = pair_views[i], b = pair_views[j];
+      for (int pa : near[a]) {
+        for (int pb : near[b]) {
+          const auto pair = TriangulateDlt(
+              {{views[a].camera, pixel_of(a, pa)}, {views[b].camera, pixel_of(b, pb)}});
+          if (!pair || pair->rms_reprojection_error_px > options_.reacquire_inlier_px) continue;
+          const Eigen::Vector3d& x = pair->point_in_world;
+          const double distance = distance_to_path(x);
+          if (distance > radius_m) continue;
+          const auto rigid_support = RigidSupport(track, x, live_positions);
+          if (!rigid_support) continue;
+          // Support: the nearest unclaimed point of every other camera within the inlier bound.
+          Reacquisition r{{{a, pa}, {b, pb}}, x, distance / radius_m, *rigid_support};
+          AddSupport(views, near, x, &r.points);
+          if (!DropMergedLooking(track, views, x, &r.points)) continue;
+          if (!Plausible(r)) continue;
+          if (!best || r.Better(*best)) best = std::move(r);
+        }
+      }
+    }
+  }
+  return best;
+}
+
+std::optional<int> MarkerLabeller::RigidSupport(
+    const Track& track, const Eigen::Vector3d& x,
+    const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const {
+  for (const auto& live : live_positions) {  // on a live marker: its leftover blobs
+    if (live && (x - *live).norm() < options_.min_marker_separation_m) return std::nullopt;
+  }
+  // At the distance it always had from the live markers it moves rigidly with (its limb).
+  const size_t m = static_cast<size_t>(&track - tracks_.data());
+  int support = 0;
+  for (size_t n = 0; n < live_positions.size(); ++n) {
+    if (n == m || !live_positions[n]) continue;
+    const auto fits = PairFits(m, n, (x - *live_positions[n]).norm());
+    if (!fits) continue;
+    if (!*fits) return std::nullopt;
+    ++support;
+  }
+  return support;
+}
+
+}  // namespace mocap

@@ -1,9 +1,9 @@
 #include "client/face/face_input.h"
 
 #include <chrono>
-#include <filesystem>
 #include <opencv2/imgproc.hpp>
 
+#include "client/source/opencv_source.h"
 #include "client/source/source_uri.h"
 
 namespace mocap {
@@ -47,29 +47,6 @@ StatusOr<cv::VideoCapture> OpenCamera(const SourceUri& uri) {
   return capture;
 }
 
-StatusOr<cv::VideoCapture> OpenFile(const SourceUri& uri) {
-  if (Status keys = CheckQueryKeys(uri, {}); !keys.ok()) return Error{keys.error()};
-  const bool images = uri.scheme == "images";
-  if (!images && !std::filesystem::exists(uri.target)) {
-    return Error{"source '" + uri.text + "': no such file"};
-  }
-  cv::VideoCapture capture;
-  const std::vector<int> backends = images ? std::vector<int>{cv::CAP_IMAGES}
-                                           : std::vector<int>{cv::CAP_FFMPEG, cv::CAP_OPENCV_MJPEG};
-  for (const int backend : backends) {
-    try {
-      if (capture.open(uri.target, backend)) break;
-    } catch (const cv::Exception& e) {
-      return Error{"source '" + uri.text + "': OpenCV cannot open it: " + e.what()};
-    }
-  }
-  if (!capture.isOpened()) {
-    return Error{"source '" + uri.text + "': " +
-                 (images ? "no image matches the pattern" : "OpenCV cannot read this file")};
-  }
-  return capture;
-}
-
 }  // namespace
 
 StatusOr<std::unique_ptr<FaceInput>> FaceInput::Open(const std::string& text, double fps_hint) {
@@ -79,7 +56,7 @@ StatusOr<std::unique_ptr<FaceInput>> FaceInput::Open(const std::string& text, do
   if (!live && uri->scheme != "video" && uri->scheme != "images") {
     return Error{"source '" + text + "': mocap-face reads video:, images: or v4l2: sources"};
   }
-  StatusOr<cv::VideoCapture> capture = live ? OpenCamera(*uri) : OpenFile(*uri);
+  StatusOr<cv::VideoCapture> capture = live ? OpenCamera(*uri) : OpenVideoCapture(*uri);
   if (!capture.ok()) return Error{capture.error()};
   double fps = fps_hint;
   if (fps <= 0 && uri->scheme == "video") fps = capture->get(cv::CAP_PROP_FPS);

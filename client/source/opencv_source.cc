@@ -78,7 +78,7 @@ cv::Mat ToGrey8(const cv::Mat& image) {
   return grey;
 }
 
-StatusOr<std::unique_ptr<FrameSource>> OpenOpenCvSource(const SourceUri& uri) {
+StatusOr<cv::VideoCapture> OpenVideoCapture(const SourceUri& uri) {
   const Status keys = CheckQueryKeys(uri, {});
   if (!keys.ok()) return Error{keys.error()};
   const bool images = uri.scheme == "images";
@@ -101,6 +101,13 @@ StatusOr<std::unique_ptr<FrameSource>> OpenOpenCvSource(const SourceUri& uri) {
     return Error{"source '" + uri.text + "': " +
                  (images ? "no image matches the pattern" : "OpenCV cannot read this file")};
   }
+  return capture;
+}
+
+StatusOr<std::unique_ptr<FrameSource>> OpenOpenCvSource(const SourceUri& uri) {
+  StatusOr<cv::VideoCapture> opened = OpenVideoCapture(uri);
+  if (!opened.ok()) return Error{opened.error()};
+  cv::VideoCapture capture = std::move(*opened);
   cv::Mat first;
   if (!capture.read(first) || first.empty()) {
     return Error{"source '" + uri.text + "': cannot read the first frame"};

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <memory>
+#include <opencv2/videoio.hpp>
 #include <string>
 
 #include "client/source/frame_source.h"
@@ -18,6 +19,10 @@
 namespace mocap {
 
 StatusOr<std::unique_ptr<FrameSource>> OpenOpenCvSource(const SourceUri& uri);
+
+// The cv::VideoCapture of a `video:` or `images:` URI, opened (no frame read yet); also used by
+// the facial mode's colour input. Error names the URI.
+StatusOr<cv::VideoCapture> OpenVideoCapture(const SourceUri& uri);
 
 // 8-bit single-channel copy of any 1/3/4-channel 8- or 16-bit image.
 cv::Mat ToGrey8(const cv::Mat& image);

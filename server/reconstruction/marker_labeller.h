@@ -111,7 +111,8 @@ struct MarkerLabellerOptions {
   // triangulate to one point, on no live marker and not where a lost one may be) within
   // max_bone_length_m of each of the marker's live bone partners, nearer to them on average than
   // any other orphan is and than the orphan is to any other unnamed marker's partners, both by
-  // name_by_bones_margin_m, for name_by_bones_groups groups in a row.
+  // name_by_bones_margin_m, in name_by_bones_groups decisions in a row (a gap of up to
+  // max_coast_groups groups without a decision is allowed; the orphan must not jump).
   bool name_by_bones = true;
   double max_bone_length_m = 0.5;
   double name_by_bones_margin_m = 0.02;
@@ -180,11 +181,11 @@ class MarkerLabeller {
   // Whether a marker not live could be in the point's blob (client_merged_needs_lost_marker).
   bool LostMarkerNear(const Camera& camera, const protocol::Point2D& point,
                       uint64_t sequence) const;
+  // The predicted positions of marker m's live bone partners (the marker set's bones).
+  std::vector<Eigen::Vector3d> LiveBonePartners(size_t m, uint64_t sequence) const;
   // Whether marker m, never measured or lost for longer than max_extrapolation_groups, could be
   // at pixel `at`: within max_bone_length_m of each of its live bone partners (in the image, at
   // the partner's depth); anywhere without one.
-  // The predicted positions of marker m's live bone partners (the marker set's bones).
-  std::vector<Eigen::Vector3d> LiveBonePartners(size_t m, uint64_t sequence) const;
   bool UnplacedMarkerCouldBeAt(const Camera& camera, const Eigen::Vector2d& at, size_t m,
                                uint64_t sequence) const;
   static constexpr size_t kMaxCandidatesPerView = 4;
@@ -275,6 +276,8 @@ class MarkerLabeller {
   // first, a few).
   std::vector<std::vector<int>> OrphanCandidates(
       const std::vector<ViewLabels>& views, const std::vector<Eigen::Vector3d>& partners_m) const;
+  // The orphans among the candidates: pairs of views triangulated, confirmed by the other
+  // views (clean points and merged blobs), at least min_views_to_name cameras, one per 3D point.
   std::vector<Orphan> FindOrphans(
       const std::vector<ViewLabels>& views, uint64_t sequence,
       const std::vector<std::vector<int>>& candidates,

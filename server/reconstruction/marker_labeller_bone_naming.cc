@@ -1,4 +1,5 @@
-// MarkerLabeller::NameByBones and FindOrphans (see MarkerLabellerOptions::name_by_bones).
+// MarkerLabeller::NameByBones, OrphanCandidates and FindOrphans (see
+// MarkerLabellerOptions::name_by_bones).
 // Units: pixels (distorted image), metres; groups are counted by sequence number.
 #include <algorithm>
 #include <cmath>

@@ -12,7 +12,7 @@
 namespace mocap {
 namespace {
 
-StatusOr<std::vector<MarkerTracker::NamedPosition>> ParseInit(cv::FileStorage& fs,
+StatusOr<std::vector<MarkerTracker::NamedPosition>> ParseInit(const cv::FileStorage& fs,
                                                               const std::string& source) {
   const cv::FileNode list = fs["markers"];
   if (list.empty() || !list.isSeq()) return Error{source + ": key 'markers': expected a list"};
@@ -49,18 +49,8 @@ StatusOr<std::vector<MarkerTracker::NamedPosition>> ParseInit(cv::FileStorage& f
 
 StatusOr<std::vector<MarkerTracker::NamedPosition>> ReadInitFromString(const std::string& yaml,
                                                                        const std::string& source) {
-  auto text = GuardYamlText(yaml, source);  // OpenCV's parser hangs on some bad text
-  if (!text) return Error{text.error()};
-  try {
-    cv::FileStorage fs(
-        *text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
-    if (!fs.isOpened()) return Error{source + ": not a YAML file"};
-    return ParseInit(fs, source);
-  } catch (const cv::Exception& e) {
-    return Error{source + ": not valid YAML (" + e.msg + ")"};
-  } catch (const std::exception& e) {  // OpenCV's parser also throws std::length_error & co.
-    return Error{source + ": not valid YAML (" + e.what() + ")"};
-  }
+  return ParseYamlText(yaml, source,
+                       [&](const cv::FileStorage& fs) { return ParseInit(fs, source); });
 }
 
 StatusOr<std::vector<MarkerTracker::NamedPosition>> ReadInitFile(const std::string& path) {

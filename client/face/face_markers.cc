@@ -24,7 +24,7 @@ bool IsRigid(const cv::FileNode& node, const std::string& name) {
   return false;
 }
 
-StatusOr<std::vector<FaceMarker>> ParseList(cv::FileStorage& fs, const std::string& source) {
+StatusOr<std::vector<FaceMarker>> ParseList(const cv::FileStorage& fs, const std::string& source) {
   const cv::FileNode list = fs["markers"];
   if (list.empty() || !list.isSeq()) return Error{source + ": key 'markers': expected a list"};
   if (static_cast<int>(list.size()) > kMaxFaceMarkers) {
@@ -61,18 +61,8 @@ StatusOr<std::vector<FaceMarker>> ParseList(cv::FileStorage& fs, const std::stri
 
 StatusOr<std::vector<FaceMarker>> ParseFaceMarkers(const std::string& yaml,
                                                    const std::string& source) {
-  auto text = GuardYamlText(yaml, source);  // OpenCV's parser hangs on some bad text
-  if (!text) return Error{text.error()};
-  try {
-    cv::FileStorage fs(
-        *text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
-    if (!fs.isOpened()) return Error{source + ": not a YAML file"};
-    return ParseList(fs, source);
-  } catch (const cv::Exception& e) {
-    return Error{source + ": not valid YAML (" + e.msg + ")"};
-  } catch (const std::exception& e) {  // OpenCV's parser also throws std::length_error & co.
-    return Error{source + ": not valid YAML (" + e.what() + ")"};
-  }
+  return ParseYamlText(yaml, source,
+                       [&](const cv::FileStorage& fs) { return ParseList(fs, source); });
 }
 
 StatusOr<std::vector<FaceMarker>> ReadFaceMarkersFile(const std::string& path) {

@@ -29,7 +29,8 @@ StatusOr<cv::Mat> ReadMatrix(const cv::FileNode& root, const std::string& source
   if (!rows.isInt() || !cols.isInt()) return KeyError(source, key, "rows/cols are not integers");
   const int r = static_cast<int>(rows), c = static_cast<int>(cols);
   if (r < 0 || c < 0 || r > kMaxMatrixSide || c > kMaxMatrixSide)
-    return KeyError(source, key, std::to_string(r) + "x" + std::to_string(c) + " is not a camera matrix size");
+    return KeyError(source, key,
+                    std::to_string(r) + "x" + std::to_string(c) + " is not a camera matrix size");
   if (!data.isSeq() || static_cast<int>(data.size()) != r * c)
     return KeyError(source, key, "data does not hold rows x cols numbers");
   cv::Mat m;
@@ -114,19 +115,6 @@ StatusOr<Camera> ParseCamera(const cv::FileStorage& fs, const std::string& sourc
   return cam;
 }
 
-StatusOr<Camera> ReadWithFlags(const std::string& text_or_path, int flags,
-                               const std::string& source) {
-  try {
-    cv::FileStorage fs(text_or_path, flags | cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);
-    if (!fs.isOpened()) return Error{source + ": cannot open as a YAML file"};
-    return ParseCamera(fs, source);
-  } catch (const cv::Exception& e) {
-    return Error{source + ": malformed YAML (" + e.err + ")"};
-  } catch (const std::exception& e) {  // OpenCV's parser also throws std::length_error & co.
-    return Error{source + ": malformed YAML (" + e.what() + ")"};
-  }
-}
-
 }  // namespace
 
 Status ValidateCamera(const Camera& cam, const std::string& source) {
@@ -149,9 +137,8 @@ StatusOr<Camera> ReadCameraFile(const std::string& path) {
 }
 
 StatusOr<Camera> ReadCameraFromString(const std::string& yaml, const std::string& source_name) {
-  auto text = GuardYamlText(yaml, source_name);
-  if (!text) return Error{text.error()};
-  return ReadWithFlags(*text, cv::FileStorage::MEMORY, source_name);
+  return ParseYamlText(yaml, source_name,
+                       [&](const cv::FileStorage& fs) { return ParseCamera(fs, source_name); });
 }
 
 std::string CameraToYamlString(const Camera& cam) {

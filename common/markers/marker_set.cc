@@ -83,20 +83,6 @@ StatusOr<MarkerSet> ParseMarkerSet(const cv::FileStorage& fs, const std::string&
   return set;
 }
 
-// `text` has passed GuardYamlText.
-StatusOr<MarkerSet> ParseGuardedText(const std::string& text, const std::string& source) {
-  try {
-    cv::FileStorage fs(
-        text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
-    if (!fs.isOpened()) return Error{source + ": cannot open as a YAML file"};
-    return ParseMarkerSet(fs, source);
-  } catch (const cv::Exception& e) {
-    return Error{source + ": malformed YAML (" + e.err + ")"};
-  } catch (const std::exception& e) {  // OpenCV's parser also throws std::length_error & co.
-    return Error{source + ": malformed YAML (" + e.what() + ")"};
-  }
-}
-
 }  // namespace
 
 StatusOr<MarkerSet> ReadMarkerSetFile(const std::string& path) {
@@ -106,17 +92,18 @@ StatusOr<MarkerSet> ReadMarkerSetFile(const std::string& path) {
 }
 
 StatusOr<MarkerSet> ReadMarkerSetFromString(const std::string& yaml, const std::string& source) {
-  auto text = GuardYamlText(yaml, source);
-  if (!text) return Error{text.error()};
-  return ParseGuardedText(*text, source);
+  return ParseYamlText(yaml, source,
+                       [&](const cv::FileStorage& fs) { return ParseMarkerSet(fs, source); });
 }
 
 Status WriteMarkerSetFile(const std::string& path, const MarkerSet& set) {
   cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
-  fs << "markers" << "[";
+  fs << "markers"
+     << "[";
   for (const std::string& n : set.names) fs << n;
   fs << "]";
-  fs << "bones" << "[";
+  fs << "bones"
+     << "[";
   for (const Bone& b : set.bones) fs << "[" << set.names[b.from] << set.names[b.to] << "]";
   fs << "]";
   if (set.reference) fs << "reference" << set.names[*set.reference];

@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "calib/report.h"
+#include "calib/rig_summary.h"
 
 namespace mocap::calib {
 namespace {
@@ -31,13 +32,14 @@ std::string IntrinsicSummaryText(const IntrinsicResult& r, size_t images,
                 "%zu of %zu images used; reprojection RMS %.3f px\n"
                 "fx %.2f  fy %.2f  cx %.2f  cy %.2f (px)\n"
                 "distortion k1 %.4f  k2 %.4f  p1 %.5f  p2 %.5f  k3 %.4f\n",
-                r.views.size(), images, r.rms_px, c.intrinsics.fx, c.intrinsics.fy,
-                c.intrinsics.cx, c.intrinsics.cy, c.distortion.k1, c.distortion.k2,
-                c.distortion.p1, c.distortion.p2, c.distortion.k3);
+                r.views.size(), images, r.rms_px, c.intrinsics.fx, c.intrinsics.fy, c.intrinsics.cx,
+                c.intrinsics.cy, c.distortion.k1, c.distortion.k2, c.distortion.p1, c.distortion.p2,
+                c.distortion.k3);
   out += buf;
   if (!r.views.empty()) {
     const ViewResult& w = r.views[WorstViewIndex(r)];
-    std::snprintf(buf, sizeof(buf), "worst view: %s (%.3f px)\n", BaseName(w.name).c_str(), w.rms_px);
+    std::snprintf(buf, sizeof(buf), "worst view: %s (%.3f px)\n", BaseName(w.name).c_str(),
+                  w.rms_px);
     out += buf;
   }
   for (const std::string& s : skipped) out += "skipped (board not found): " + s + "\n";
@@ -46,19 +48,12 @@ std::string IntrinsicSummaryText(const IntrinsicResult& r, size_t images,
 
 nlohmann::json IntrinsicSummaryJson(const IntrinsicResult& r,
                                     const std::vector<std::string>& skipped) {
-  const Camera& c = r.camera;
-  nlohmann::json j = {{"rms_px", r.rms_px},
-                      {"image_width", c.image_width},
-                      {"image_height", c.image_height},
-                      {"fx_px", c.intrinsics.fx},
-                      {"fy_px", c.intrinsics.fy},
-                      {"cx_px", c.intrinsics.cx},
-                      {"cy_px", c.intrinsics.cy},
-                      {"distortion", {c.distortion.k1, c.distortion.k2, c.distortion.p1,
-                                      c.distortion.p2, c.distortion.k3}},
-                      {"skipped", skipped}};
+  nlohmann::json j = IntrinsicsJson(r.camera);
+  j["rms_px"] = r.rms_px;
+  j["skipped"] = skipped;
   j["views"] = nlohmann::json::array();
-  for (const ViewResult& v : r.views) j["views"].push_back({{"name", v.name}, {"rms_px", v.rms_px}});
+  for (const ViewResult& v : r.views)
+    j["views"].push_back({{"name", v.name}, {"rms_px", v.rms_px}});
   return j;
 }
 

@@ -22,8 +22,9 @@ std::vector<Baseline> Baselines(const std::vector<NamedCamera>& cameras) {
   std::vector<Baseline> out;
   for (size_t i = 0; i < cameras.size(); ++i)
     for (size_t j = i + 1; j < cameras.size(); ++j)
-      out.push_back({cameras[i].name, cameras[j].name,
-                     (CenterInMetres(cameras[i].camera) - CenterInMetres(cameras[j].camera)).norm()});
+      out.push_back(
+          {cameras[i].name, cameras[j].name,
+           (CenterInMetres(cameras[i].camera) - CenterInMetres(cameras[j].camera)).norm()});
   return out;
 }
 
@@ -52,19 +53,23 @@ std::string RigSummaryText(const std::vector<NamedCamera>& cameras) {
   return out;
 }
 
+nlohmann::json IntrinsicsJson(const Camera& c) {
+  return {{"image_width", c.image_width},
+          {"image_height", c.image_height},
+          {"fx_px", c.intrinsics.fx},
+          {"fy_px", c.intrinsics.fy},
+          {"cx_px", c.intrinsics.cx},
+          {"cy_px", c.intrinsics.cy},
+          {"distortion",
+           {c.distortion.k1, c.distortion.k2, c.distortion.p1, c.distortion.p2, c.distortion.k3}}};
+}
+
 nlohmann::json CameraJson(const NamedCamera& nc) {
   const Camera& c = nc.camera;
   const Eigen::Vector3d p = CenterInMetres(c);
-  nlohmann::json j = {{"name", nc.name},
-                      {"image_width", c.image_width},
-                      {"image_height", c.image_height},
-                      {"fx_px", c.intrinsics.fx},
-                      {"fy_px", c.intrinsics.fy},
-                      {"cx_px", c.intrinsics.cx},
-                      {"cy_px", c.intrinsics.cy},
-                      {"distortion", {c.distortion.k1, c.distortion.k2, c.distortion.p1,
-                                      c.distortion.p2, c.distortion.k3}},
-                      {"center_in_world_m", {p.x(), p.y(), p.z()}}};
+  nlohmann::json j = IntrinsicsJson(c);
+  j["name"] = nc.name;
+  j["center_in_world_m"] = {p.x(), p.y(), p.z()};
   if (c.rms_px) j["rms_px"] = *c.rms_px;
   return j;
 }

@@ -24,5 +24,7 @@ std::vector<Baseline> Baselines(const std::vector<NamedCamera>& cameras);
 std::string RigSummaryText(const std::vector<NamedCamera>& cameras);
 nlohmann::json RigSummaryJson(const std::vector<NamedCamera>& cameras);
 nlohmann::json CameraJson(const NamedCamera& camera);
+// image_width, image_height, fx_px, fy_px, cx_px, cy_px and distortion [k1, k2, p1, p2, k3].
+nlohmann::json IntrinsicsJson(const Camera& camera);
 
 }  // namespace mocap::calib

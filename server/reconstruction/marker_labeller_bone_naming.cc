@@ -69,7 +69,15 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
     }
     unnamed.push_back(std::move(u));
   }
-  if (unnamed.empty()) return;
+  // Two unnamed markers with the same live partners (LTOE and LMT5 off LHEE) have the same
+  // costs, and ClearestOrphan never decides for either: when every unnamed marker has such a
+  // twin, the orphan search (pairs of views triangulated every group) would be wasted.
+  const auto has_twin = [&](const Unnamed& u) {
+    return std::any_of(unnamed.begin(), unnamed.end(), [&](const Unnamed& other) {
+      return &other != &u && other.partners_m == u.partners_m;
+    });
+  };
+  if (std::all_of(unnamed.begin(), unnamed.end(), has_twin)) return;
   std::vector<Eigen::Vector3d> partners_m;
   for (const Unnamed& u : unnamed)
     partners_m.insert(partners_m.end(), u.partners_m.begin(), u.partners_m.end());

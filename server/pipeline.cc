@@ -118,7 +118,7 @@ void Pipeline::Handle(Event& event) {
     stats_.OnCameraLeft(left->slot);
   } else if (auto* set = std::get_if<MarkerSetDefined>(&event)) {
     marker_set_ = std::move(set->marker_set);
-    reconstructor_.SetBones(marker_set_->bones);
+    reconstructor_.SetMarkerSet(*marker_set_);
     if (options_.recorder) options_.recorder->OnMarkerSet(*marker_set_);
   } else if (auto* frame = std::get_if<FrameArrived>(&event)) {
     View view;

@@ -2,6 +2,7 @@
 
 #include <opencv2/core.hpp>
 #include <set>
+#include <utility>
 
 #include "common/util/atomic_file.h"
 #include "common/util/yaml_guard.h"
@@ -19,6 +20,46 @@ std::string StripSubjectPrefix(const std::string& label) {
   std::string name = colon == std::string::npos ? label : label.substr(colon + 1);
   const auto end = name.find_last_not_of(' ');
   return end == std::string::npos ? "" : name.substr(0, end + 1);
+}
+
+namespace {
+
+// `name` with its left/right mark swapped ("LANK" -> "RANK"), or "" when it has none.
+std::string OtherSideName(const std::string& name) {
+  struct Affix {
+    const char* left;
+    const char* right;
+    bool prefix;
+  };
+  static constexpr Affix kAffixes[] = {
+      {"Left", "Right", true}, {"left", "right", true}, {"L_", "R_", true}, {"l_", "r_", true},
+      {"L", "R", true},        {"_L", "_R", false},     {"_l", "_r", false}};
+  for (const Affix& affix : kAffixes) {
+    for (const auto& [from, to] :
+         {std::pair{affix.left, affix.right}, std::pair{affix.right, affix.left}}) {
+      const std::string mark = from;
+      if (name.size() <= mark.size() + 1) continue;  // the mark and at least two more characters
+      const size_t at = affix.prefix ? 0 : name.size() - mark.size();
+      if (name.compare(at, mark.size(), mark) != 0) continue;
+      std::string other = name;
+      other.replace(at, mark.size(), to);
+      return other;
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+std::vector<int> MirrorMarkers(const MarkerSet& set) {
+  std::vector<int> mirror(set.names.size(), -1);
+  for (size_t m = 0; m < set.names.size(); ++m) {
+    const std::string other = OtherSideName(set.names[m]);
+    if (other.empty()) continue;
+    const int n = set.IndexOf(other);
+    if (n >= 0 && OtherSideName(other) == set.names[m]) mirror[m] = n;
+  }
+  return mirror;
 }
 
 Status ValidateMarkerSet(const MarkerSet& set, const std::string& source) {

@@ -58,7 +58,7 @@ class Retriangulator : public take::JournalVisitor {
   }
   void OnMarkerSet(const MarkerSet& set) override {
     marker_set_ = set;
-    reconstructor_.SetBones(set.bones);
+    reconstructor_.SetMarkerSet(set);
   }
   void OnGroup(const Group& group, const take::GroupEnd& end) override {
     int count = marker_set_ ? marker_set_->size() : 0;

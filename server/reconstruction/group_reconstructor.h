@@ -32,7 +32,11 @@ class GroupReconstructor {
   explicit GroupReconstructor(GroupReconstructorOptions options = {})
       : options_(options), labeller_(options.labeller) {}
 
-  void SetBones(const std::vector<Bone>& bones) { labeller_.SetBones(bones); }
+  // The marker set's bones and left/right pairs, for the labeller.
+  void SetMarkerSet(const MarkerSet& set) {
+    labeller_.SetBones(set.bones);
+    labeller_.SetMirrors(MirrorMarkers(set));
+  }
   // `cameras_by_slot[slot]`: the calibration of that slot (nullptr: unknown), in metres.
   Frame3D Reconstruct(const Group& group, const std::vector<const Camera*>& cameras_by_slot,
                       int marker_count);

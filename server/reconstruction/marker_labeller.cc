@@ -187,13 +187,16 @@ bool MarkerLabeller::LostMarkerNear(const Camera& camera, const protocol::Point2
   return false;
 }
 
-std::vector<Eigen::Vector3d> MarkerLabeller::LiveBonePartners(size_t m, uint64_t sequence) const {
+std::vector<Eigen::Vector3d> MarkerLabeller::LiveBonePartners(size_t m, uint64_t sequence,
+                                                              std::vector<int>* indices) const {
   std::vector<Eigen::Vector3d> partners_m;
   for (const Bone& bone : bones_) {
     const int self = static_cast<int>(m);
     const int other = bone.from == self ? bone.to : bone.to == self ? bone.from : -1;
     if (other < 0 || other >= static_cast<int>(tracks_.size())) continue;
-    if (IsLive(tracks_[other], sequence)) partners_m.push_back(Predict(tracks_[other], sequence));
+    if (!IsLive(tracks_[other], sequence)) continue;
+    partners_m.push_back(Predict(tracks_[other], sequence));
+    if (indices) indices->push_back(other);
   }
   return partners_m;
 }
@@ -422,6 +425,8 @@ void MarkerLabeller::SetBones(const std::vector<Bone>& bones) {
   bones_ = bones;
   MarkBones();
 }
+
+void MarkerLabeller::SetMirrors(const std::vector<int>& mirror) { mirror_ = mirror; }
 
 void MarkerLabeller::MarkBones() {
   for (const Bone& b : bones_) {

@@ -117,6 +117,17 @@ struct MarkerLabellerOptions {
   double max_bone_length_m = 0.5;
   double name_by_bones_margin_m = 0.02;
   int name_by_bones_groups = 10;
+  // Two such markers with the same live partners (LTOE and LMT5, both off LHEE, when neither is
+  // named) are the same distance from any orphan on average. Their mirrored bones tell them
+  // apart (RHEE-RTOE 220 mm, RHEE-RMT5 183 mm in the CMU walk): when every live partner's bone
+  // has a mirror image (SetMirrors; a marker with no counterpart counts as its own) measured in
+  // rigid_min_frames groups and varying no more than bone_max_deviation_m, the marker is costed
+  // by how far the orphan's distances to the partners are from those lengths (each within
+  // name_by_mirror_tolerance_m; the left and right feet's bones differ by up to 11 mm there),
+  // with a margin of name_by_mirror_margin_m, and compared with markers costed the same way.
+  bool name_by_mirror = true;
+  double name_by_mirror_tolerance_m = 0.03;
+  double name_by_mirror_margin_m = 0.01;
 };
 
 class MarkerLabeller {
@@ -132,6 +143,8 @@ class MarkerLabeller {
                const std::vector<bool>& distrusted = {});
   // The marker set's bones (marker index pairs): rigid-ish pairs known before any group.
   void SetBones(const std::vector<Bone>& bones);
+  // Per marker, its counterpart on the other side of the body or -1 (MirrorMarkers()).
+  void SetMirrors(const std::vector<int>& mirror);
   // Drops (makes missing) the triangulated markers that cannot be right: a live track's marker
   // far from its prediction, or a marker at the wrong distance from the markers it moves
   // rigidly with. Returns how many were dropped. Call between triangulation and Update().
@@ -181,8 +194,10 @@ class MarkerLabeller {
   // Whether a marker not live could be in the point's blob (client_merged_needs_lost_marker).
   bool LostMarkerNear(const Camera& camera, const protocol::Point2D& point,
                       uint64_t sequence) const;
-  // The predicted positions of marker m's live bone partners (the marker set's bones).
-  std::vector<Eigen::Vector3d> LiveBonePartners(size_t m, uint64_t sequence) const;
+  // The predicted positions of marker m's live bone partners (the marker set's bones), and
+  // their indices in `indices` when given.
+  std::vector<Eigen::Vector3d> LiveBonePartners(size_t m, uint64_t sequence,
+                                                std::vector<int>* indices = nullptr) const;
   // Whether marker m, never measured or lost for longer than max_extrapolation_groups, could be
   // at pixel `at`: within max_bone_length_m of each of its live bone partners (in the image, at
   // the partner's depth); anywhere without one.
@@ -272,6 +287,9 @@ class MarkerLabeller {
     int groups = 0;
   };
   void NameByBones(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
+  // The lengths of the bones mirroring those from marker m to `partners` (name_by_mirror), or
+  // empty when one is not known.
+  std::vector<double> MirroredBoneLengths(size_t m, const std::vector<int>& partners) const;
   // Per view, the unclaimed unlabelled points within max_bone_length_m of a partner (nearest
   // first, a few).
   std::vector<std::vector<int>> OrphanCandidates(
@@ -289,6 +307,7 @@ class MarkerLabeller {
   size_t pair_stride_ = 0;  // markers the pair table was made for
   std::vector<PairDistance> pair_distances_;  // pair_stride_ x pair_stride_
   std::vector<Bone> bones_;
+  std::vector<int> mirror_;                 // per marker (SetMirrors)
   std::vector<MergedBlob> merged_blobs_;    // of the last group
   std::vector<bool> distrusted_;            // of the last Relabel
   std::vector<PendingName> pending_names_;  // per marker

@@ -1,8 +1,9 @@
-// MarkerLabeller::NameByBones, OrphanCandidates and FindOrphans (see
-// MarkerLabellerOptions::name_by_bones).
+// MarkerLabeller::NameByBones, MirroredBoneLengths, OrphanCandidates and FindOrphans (see
+// MarkerLabellerOptions::name_by_bones and name_by_mirror).
 // Units: pixels (distorted image), metres; groups are counted by sequence number.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 
@@ -18,23 +19,41 @@ constexpr size_t kMaxOrphanCandidatesPerView = 8;
 struct Unnamed {
   int marker;
   std::vector<Eigen::Vector3d> partners_m;  // its live bone partners' predicted positions
+  // Per partner, the length of the mirrored bone (on the other side of the body), when every
+  // partner has one (see MarkerLabellerOptions::name_by_mirror).
+  std::vector<double> mirror_lengths_m;
+  bool by_mirror() const { return !mirror_lengths_m.empty(); }
+  bool SameCosts(const Unnamed& o) const {
+    return partners_m == o.partners_m && mirror_lengths_m == o.mirror_lengths_m;
+  }
 };
 
-// The mean distance from x to the partners, or +inf when one is beyond the longest bone.
-double BoneCost(const Unnamed& u, const Eigen::Vector3d& x, double max_bone_length_m) {
+// By the mirrored bones: the mean difference between the distances from x to the partners and
+// the mirrored bones' lengths, +inf when one differs by more than `mirror_tolerance_m`. Else the
+// mean distance from x to the partners. Both +inf when a partner is beyond the longest bone.
+double BoneCost(const Unnamed& u, const Eigen::Vector3d& x, double max_bone_length_m,
+                double mirror_tolerance_m) {
   double sum = 0;
-  for (const Eigen::Vector3d& partner : u.partners_m) {
-    const double d = (x - partner).norm();
+  for (size_t p = 0; p < u.partners_m.size(); ++p) {
+    const double d = (x - u.partners_m[p]).norm();
     if (d > max_bone_length_m) return std::numeric_limits<double>::infinity();
-    sum += d;
+    if (!u.by_mirror()) {
+      sum += d;
+      continue;
+    }
+    const double off = std::abs(d - u.mirror_lengths_m[p]);
+    if (off > mirror_tolerance_m) return std::numeric_limits<double>::infinity();
+    sum += off;
   }
   return sum / static_cast<double>(u.partners_m.size());
 }
 
 // Unnamed marker i's orphan when it is the mutual nearest: nearer to i's partners than any
-// other orphan is, and nearer to them than to any other unnamed marker's, both by `margin_m`.
+// other orphan is, and nearer to them than to any other unnamed marker's costed the same way
+// (`comparable`), both by `margin_m`.
 std::optional<size_t> ClearestOrphan(const std::vector<std::vector<double>>& cost, size_t i,
-                                     double margin_m) {
+                                     double margin_m,
+                                     const std::function<bool(size_t, size_t)>& comparable) {
   const std::vector<double>& row = cost[i];
   if (row.empty()) return std::nullopt;
   const size_t best = std::min_element(row.begin(), row.end()) - row.begin();
@@ -42,7 +61,7 @@ std::optional<size_t> ClearestOrphan(const std::vector<std::vector<double>>& cos
   for (size_t o = 0; o < row.size(); ++o)
     if (o != best && row[o] - row[best] < margin_m) return std::nullopt;
   for (size_t j = 0; j < cost.size(); ++j)
-    if (j != i && cost[j][best] - row[best] < margin_m) return std::nullopt;
+    if (j != i && comparable(i, j) && cost[j][best] - row[best] < margin_m) return std::nullopt;
   return best;
 }
 
@@ -62,20 +81,22 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
     if (std::any_of(views->begin(), views->end(),
                     [&](const ViewLabels& v) { return v.marker_taken[m]; }))
       continue;
-    Unnamed u{m, LiveBonePartners(m, sequence)};
+    std::vector<int> partners;
+    Unnamed u{m, LiveBonePartners(m, sequence, &partners), {}};
+    if (options_.name_by_mirror) u.mirror_lengths_m = MirroredBoneLengths(m, partners);
     if (u.partners_m.empty()) {
       pending_names_[m].groups = 0;
       continue;
     }
     unnamed.push_back(std::move(u));
   }
-  // Two unnamed markers with the same live partners (LTOE and LMT5 off LHEE) have the same
-  // costs, and ClearestOrphan never decides for either: when every unnamed marker has such a
-  // twin, the orphan search (pairs of views triangulated every group) would be wasted.
+  // Two unnamed markers with the same live partners and no mirrored bones to tell them apart
+  // (LTOE and LMT5 off LHEE, before the right foot's bones are known) have the same costs, and
+  // ClearestOrphan never decides for either: when every unnamed marker has such a twin, the
+  // orphan search (pairs of views triangulated every group) would be wasted.
   const auto has_twin = [&](const Unnamed& u) {
-    return std::any_of(unnamed.begin(), unnamed.end(), [&](const Unnamed& other) {
-      return &other != &u && other.partners_m == u.partners_m;
-    });
+    return std::any_of(unnamed.begin(), unnamed.end(),
+                       [&](const Unnamed& other) { return &other != &u && other.SameCosts(u); });
   };
   if (std::all_of(unnamed.begin(), unnamed.end(), has_twin)) return;
   std::vector<Eigen::Vector3d> partners_m;
@@ -86,10 +107,24 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
   std::vector<std::vector<double>> cost(unnamed.size(), std::vector<double>(orphans.size()));
   for (size_t i = 0; i < unnamed.size(); ++i)
     for (size_t o = 0; o < orphans.size(); ++o)
-      cost[i][o] = BoneCost(unnamed[i], orphans[o].position_m, options_.max_bone_length_m);
+      cost[i][o] = BoneCost(unnamed[i], orphans[o].position_m, options_.max_bone_length_m,
+                            options_.name_by_mirror_tolerance_m);
+  const auto comparable = [&](size_t i, size_t j) {
+    return unnamed[i].by_mirror() == unnamed[j].by_mirror();
+  };
+  std::vector<std::optional<size_t>> picks(unnamed.size());
+  for (size_t i = 0; i < unnamed.size(); ++i) {
+    const double margin_m =
+        unnamed[i].by_mirror() ? options_.name_by_mirror_margin_m : options_.name_by_bones_margin_m;
+    picks[i] = ClearestOrphan(cost, i, margin_m, comparable);
+  }
+  // An orphan picked by markers costed both ways is given to neither.
+  for (size_t i = 0; i < picks.size(); ++i)
+    for (size_t j = i + 1; j < picks.size(); ++j)
+      if (picks[i] && picks[i] == picks[j]) picks[i].reset(), picks[j].reset();
   for (size_t i = 0; i < unnamed.size(); ++i) {
     PendingName& pending = pending_names_[unnamed[i].marker];
-    const auto best = ClearestOrphan(cost, i, options_.name_by_bones_margin_m);
+    const auto best = picks[i];
     if (!best) continue;  // undecided: neither for nor against
     const Orphan& orphan = orphans[*best];
     const double gap = static_cast<double>(sequence - pending.sequence);
@@ -113,6 +148,23 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
     }
     pending.groups = 0;
   }
+}
+
+std::vector<double> MarkerLabeller::MirroredBoneLengths(size_t m,
+                                                        const std::vector<int>& partners) const {
+  if (m >= mirror_.size() || mirror_[m] < 0) return {};
+  const size_t m_mirror = static_cast<size_t>(mirror_[m]);
+  std::vector<double> lengths_m;
+  for (const int p : partners) {
+    const int p_mirror =
+        static_cast<size_t>(p) < mirror_.size() && mirror_[p] >= 0 ? mirror_[p] : p;
+    if (m_mirror >= pair_stride_ || static_cast<size_t>(p_mirror) >= pair_stride_) return {};
+    const PairDistance& pair = pair_distances_[PairIndex(m_mirror, p_mirror)];
+    if (pair.frames < options_.rigid_min_frames || pair.deviation_m > options_.bone_max_deviation_m)
+      return {};
+    lengths_m.push_back(pair.mean_m);
+  }
+  return lengths_m;
 }
 
 std::vector<std::vector<int>> MarkerLabeller::OrphanCandidates(

@@ -52,5 +52,33 @@ TEST(MarkerSet, StripSubjectPrefix) {
   EXPECT_EQ(StripSubjectPrefix("plain"), "plain");
 }
 
+TEST(MarkerSet, MirrorMarkersPairsTheLeftAndRightNames) {
+  const auto set = ReadMarkerSetFile(MOCAP_SOURCE_DIR "/data/markersets/cmu41.yaml");
+  ASSERT_TRUE(set) << set.error();
+  const std::vector<int> mirror = MirrorMarkers(*set);
+  ASSERT_EQ(mirror.size(), 41u);
+  EXPECT_EQ(mirror[set->IndexOf("LTOE")], set->IndexOf("RTOE"));
+  EXPECT_EQ(mirror[set->IndexOf("RMT5")], set->IndexOf("LMT5"));
+  EXPECT_EQ(mirror[set->IndexOf("LFHD")], set->IndexOf("RFHD"));
+  EXPECT_EQ(mirror[set->IndexOf("C7")], -1);
+  EXPECT_EQ(mirror[set->IndexOf("STRN")], -1);
+  EXPECT_EQ(mirror[set->IndexOf("RBAC")], -1);  // no LBAC in the CMU set
+  int paired = 0;
+  for (int m = 0; m < set->size(); ++m) {
+    if (mirror[m] < 0) continue;
+    ++paired;
+    EXPECT_EQ(mirror[mirror[m]], m);
+  }
+  EXPECT_EQ(paired, 36);  // 41 less C7, T10, CLAV, STRN, RBAC
+}
+
+TEST(MarkerSet, MirrorMarkersKnowsTheUsualSpellings) {
+  MarkerSet set;
+  set.names = {"l_knee",    "r_knee", "Ankle_L", "Ankle_R", "LeftHand",
+               "RightHand", "Lx",     "Rx",      "LOW"};
+  const std::vector<int> mirror = MirrorMarkers(set);
+  EXPECT_EQ(mirror, (std::vector<int>{1, 0, 3, 2, 5, 4, -1, -1, -1}));
+}
+
 }  // namespace
 }  // namespace mocap

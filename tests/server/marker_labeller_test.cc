@@ -251,6 +251,68 @@ TEST_F(BoneNamingTest, TwoMarkersWithTheSameBonePartnersAreNeverNamed) {
   }
 }
 
+// Two feet, as in the CMU set: markers 1 and 2 are the left and right heels, 4 and 5 the right
+// toe and fifth metatarsal (named by every client), 6 and 7 the left ones (named by none).
+class MirrorNamingTest : public BoneNamingTest {
+ protected:
+  void SetUp() override {
+    BoneNamingTest::SetUp();
+    labeller_.SetBones({{2, 4}, {2, 5}, {4, 5}, {1, 6}, {1, 7}, {6, 7}});
+  }
+  // Toe 220 mm and metatarsal 185 mm from the heel, on both feet unless `right_mt5` moves
+  // the right metatarsal.
+  static std::vector<Eigen::Vector3d> Feet(int g, const Eigen::Vector3d& right_mt5) {
+    return WithUnnamed(g, {{2, {-0.02, 0.2, -0.09}},
+                           {2, right_mt5},
+                           {1, {0.02, 0.2, -0.09}},
+                           {1, {0.07, 0.16, -0.06}}});
+  }
+  Frame3D StepLeftUnnamed(int g, const std::vector<Eigen::Vector3d>& markers) {
+    Group group = MakeGroup(g, markers);
+    for (View& v : group.views)
+      for (auto& p : v.frame.points)
+        if (p.marker_index >= 6) p.marker_index = protocol::kUnlabeled;
+    return Step(group, static_cast<int>(markers.size()));
+  }
+};
+
+TEST_F(MirrorNamingTest, TwinsOffOneMarkerAreNamedByTheLengthsOfTheirMirroredBones) {
+  labeller_.SetMirrors({-1, 2, 1, -1, 6, 7, 4, 5});
+  const Eigen::Vector3d right_mt5(-0.07, 0.16, -0.06);
+  int named_at = -1;
+  for (int g = 0; g < 60; ++g) {
+    const auto markers = Feet(g, right_mt5);
+    const Frame3D frame = StepLeftUnnamed(g, markers);
+    if (named_at < 0 && frame.markers[6].position_m) named_at = g;
+    if (named_at < 0) continue;
+    for (int m : {6, 7}) {
+      ASSERT_TRUE(frame.markers[m].position_m) << m << " group " << g;
+      EXPECT_LT((*frame.markers[m].position_m - markers[m]).norm(), 1e-6) << m << " group " << g;
+    }
+  }
+  // The right foot's bones measured in rigid_min_frames groups, then GroupsToName() decisions.
+  EXPECT_EQ(named_at, MarkerLabellerOptions{}.rigid_min_frames + GroupsToName() - 1);
+}
+
+TEST_F(MirrorNamingTest, TwinsWhoseMirroredBonesAreAlikeAreNeverNamed) {
+  labeller_.SetMirrors({-1, 2, 1, -1, 6, 7, 4, 5});
+  // The right metatarsal as far from its heel as the toe (220 mm): no length tells them apart.
+  const Eigen::Vector3d right_mt5(-0.07, 0.2, -0.05);
+  for (int g = 0; g < 60; ++g) {
+    const Frame3D frame = StepLeftUnnamed(g, Feet(g, right_mt5));
+    EXPECT_FALSE(frame.markers[6].position_m) << "group " << g;
+    EXPECT_FALSE(frame.markers[7].position_m) << "group " << g;
+  }
+}
+
+TEST_F(MirrorNamingTest, WithoutMirrorsTheTwinsAreNeverNamed) {
+  for (int g = 0; g < 60; ++g) {
+    const Frame3D frame = StepLeftUnnamed(g, Feet(g, {-0.07, 0.16, -0.06}));
+    EXPECT_FALSE(frame.markers[6].position_m) << "group " << g;
+    EXPECT_FALSE(frame.markers[7].position_m) << "group " << g;
+  }
+}
+
 TEST_F(BoneNamingTest, AnOrphanBeyondTheLongestBoneIsNotNamed) {
   labeller_.SetBones({{1, 4}});
   const std::vector<std::pair<int, Eigen::Vector3d>> extra = {{1, {0.0, 0.6, 0.0}}};

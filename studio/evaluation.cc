@@ -23,7 +23,8 @@ struct RunningError {
 
 struct DrawnMarker {
   std::vector<Observation> observations;  // the cameras' drawn centres
-  int cameras_apart = 0;                  // cameras where its disc is a blob of its own
+  std::vector<int> cameras_drawn;         // rig index of each observation
+  std::vector<int> cameras_apart;         // cameras where its disc is a blob of its own
 };
 
 // For each marker of `views`: drawn, and its disc a connected foreground blob (8-connected,
@@ -65,7 +66,8 @@ std::vector<DrawnMarker> DrawnObservations(const std::vector<Camera>& cameras,
     for (size_t m = 0; m < views.size(); ++m) {
       if (!views[m].drawn) continue;
       drawn[m].observations.push_back({&cameras[c], views[m].drawn_pixel});
-      drawn[m].cameras_apart += apart[m];
+      drawn[m].cameras_drawn.push_back(static_cast<int>(c));
+      if (apart[m]) drawn[m].cameras_apart.push_back(static_cast<int>(c));
     }
   }
   return drawn;
@@ -119,7 +121,7 @@ Evaluation EvaluateTake(const MarkerTake& truth_in, const MarkerTake& result_in,
     const auto drawn = DrawnObservations(cameras, truth.positions[f], f, options, &image);
     for (int m = 0; m < truth.marker_count(); ++m) {
       const bool observable = drawn[m].observations.size() >= 2;
-      const bool observable_apart = drawn[m].cameras_apart >= 2;
+      const bool observable_apart = drawn[m].cameras_apart.size() >= 2;
       ev.observable_apart += observable_apart;
       if (observable) {
         ++ev.observable;
@@ -131,6 +133,8 @@ Evaluation EvaluateTake(const MarkerTake& truth_in, const MarkerTake& result_in,
       if (!present) {
         if (observable) ++ev.lost, ++lost_per_marker[m];
         if (observable_apart) ++ev.lost_apart, ++lost_apart_per_marker[m];
+        if (observable)
+          ev.lost_samples.push_back({f, m, drawn[m].cameras_drawn, drawn[m].cameras_apart});
         continue;
       }
       if (!observable) ++ev.invented;

@@ -45,6 +45,14 @@ struct MarkerError {
   int lost_apart = 0;  // lost where >= 2 cameras drew it apart from every other marker
 };
 
+// A marker the cameras drew (>= 2 of them) but the result does not have in that frame.
+struct LostSample {
+  int frame = 0;                   // truth frame index (0-based)
+  int marker = 0;                  // truth marker index
+  std::vector<int> cameras_drawn;  // rig indices
+  std::vector<int> cameras_apart;  // of those, where its disc was a blob of its own
+};
+
 struct Evaluation {
   int truth_frames = 0;
   int result_frames_matched = 0;  // truth frames with a row in the result
@@ -64,6 +72,7 @@ struct Evaluation {
   double ideal_max_mm = 0;
   std::vector<std::string> missing_names;  // truth markers absent from the result
   std::vector<MarkerError> per_marker;
+  std::vector<LostSample> lost_samples;  // every lost one, by frame then marker
 };
 
 // `truth` and `result` in any units/up axis (converted with TakeToWorldMetres). The synthetic

@@ -67,10 +67,10 @@ nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options
   nlohmann::json targets = nlohmann::json::array();
   targets.push_back({{"target", rms_target}, {"met", ev.samples > 0 && ev.rms_mm <= rms_bound}});
   targets.push_back({{"target", "0 identity swaps"}, {"met", ev.identity_swaps == 0}});
-  targets.push_back({{"target", "0 markers lost (seen apart by >= 2 cameras)"},
-                     {"met", ev.lost_apart == 0}});
-  targets.push_back({{"target", "0 markers lost (drawn by >= 2 cameras, merged or not)"},
-                     {"met", ev.lost == 0}});
+  targets.push_back(
+      {{"target", "0 markers lost (seen apart by >= 2 cameras)"}, {"met", ev.lost_apart == 0}});
+  targets.push_back(
+      {{"target", "0 markers lost (drawn by >= 2 cameras, merged or not)"}, {"met", ev.lost == 0}});
   targets.push_back({{"target", "0 frames lost"}, {"met", frames_lost == 0}});
   bool all_met = true;
   for (const auto& t : targets) all_met = all_met && t["met"].get<bool>();
@@ -120,6 +120,27 @@ std::string ReportTable(const nlohmann::json& r) {
   out << Row("targets met (issue 6)", met.empty() ? "none" : met);
   out << Row("targets NOT met", missed.empty() ? "none" : missed);
   return out.str();
+}
+
+std::string LostSamplesCsv(const Evaluation& ev, const std::vector<std::string>& camera_names) {
+  const auto names = [&](const std::vector<int>& cameras) {
+    std::string out;
+    for (const int c : cameras) {
+      if (!out.empty()) out += ' ';
+      out +=
+          c >= 0 && c < static_cast<int>(camera_names.size()) ? camera_names[c] : std::to_string(c);
+    }
+    return out;
+  };
+  std::string csv = "frame,marker,cameras_drawn,cameras_apart\n";
+  for (const LostSample& s : ev.lost_samples) {
+    const std::string marker = s.marker < static_cast<int>(ev.per_marker.size())
+                                   ? ev.per_marker[s.marker].name
+                                   : std::to_string(s.marker);
+    csv += std::to_string(s.frame) + ',' + marker + ',' + names(s.cameras_drawn) + ',' +
+           names(s.cameras_apart) + '\n';
+  }
+  return csv;
 }
 
 }  // namespace mocap::studio

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "studio/evaluation.h"
 
@@ -19,5 +20,9 @@ struct RunFigures {
 nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options,
                           const RunFigures& run);
 std::string ReportTable(const nlohmann::json& report);
+// lost.csv: one row per lost sample (frame,marker,cameras_drawn,cameras_apart; the cameras as
+// space-separated names, frame as the truth's 0-based index), where to look first when a run
+// loses markers the cameras saw.
+std::string LostSamplesCsv(const Evaluation& ev, const std::vector<std::string>& camera_names);
 
 }  // namespace mocap::studio

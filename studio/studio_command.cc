@@ -18,7 +18,7 @@ constexpr const char* kUsage =
     "      prints a line look_at=X,Y,Z for mocap-calib synth-rig --look-at\n"
     "  evaluate --truth TAKE --result take.trc --rig DIR [--noise PX] [--dropout P]\n"
     "      [--marker-mm MM] [--seed-base N] [--frames N] [--stats server_stats.json] [--wall-s S]\n"
-    "      [--json report.json] [--max-rms-mm X] [--max-lost-fraction F]\n"
+    "      [--json report.json] [--lost-csv lost.csv] [--max-rms-mm X] [--max-lost-fraction F]\n"
     "      compares a reconstructed take with the ground truth it was rendered from";
 
 int TakeInfo(int argc, char** argv) {
@@ -63,21 +63,22 @@ nlohmann::json ReadJsonOrNull(const std::string& path) {
 
 int Evaluate(int argc, char** argv) {
   po::options_description options("mocap-studio evaluate options");
-  options.add_options()
-      ("truth", po::value<std::string>()->required(), "the take the cameras rendered")
-      ("result", po::value<std::string>()->required(), "the reconstructed take (TRC/C3D)")
-      ("rig", po::value<std::string>()->required(), "folder of the cameras' YAML files")
-      ("noise", po::value<double>()->default_value(0), "rendered centre noise (px)")
-      ("dropout", po::value<double>()->default_value(0), "rendered dropout probability")
-      ("marker-mm", po::value<double>()->default_value(25), "marker diameter (mm)")
-      ("seed-base", po::value<uint64_t>()->default_value(1), "seed of camera 0 (k: base + k)")
-      ("frames", po::value<int>(), "compare only the take's first N frames (the slice played)")
-      ("stats", po::value<std::string>(), "the server's --stats JSON")
-      ("wall-s", po::value<double>()->default_value(0), "wall time of the run (s)")
-      ("json", po::value<std::string>(), "write the report as JSON here")
-      ("max-rms-mm", po::value<double>(), "fail (exit 1) above this RMS error")
-      ("max-lost-fraction", po::value<double>()->default_value(0.05),
-       "fail (exit 1) when more observable samples than this fraction are lost");
+  options.add_options()("truth", po::value<std::string>()->required(),
+                        "the take the cameras rendered")(
+      "result", po::value<std::string>()->required(), "the reconstructed take (TRC/C3D)")(
+      "rig", po::value<std::string>()->required(), "folder of the cameras' YAML files")(
+      "noise", po::value<double>()->default_value(0), "rendered centre noise (px)")(
+      "dropout", po::value<double>()->default_value(0), "rendered dropout probability")(
+      "marker-mm", po::value<double>()->default_value(25), "marker diameter (mm)")(
+      "seed-base", po::value<uint64_t>()->default_value(1), "seed of camera 0 (k: base + k)")(
+      "frames", po::value<int>(), "compare only the take's first N frames (the slice played)")(
+      "stats", po::value<std::string>(), "the server's --stats JSON")(
+      "wall-s", po::value<double>()->default_value(0), "wall time of the run (s)")(
+      "json", po::value<std::string>(), "write the report as JSON here")(
+      "lost-csv", po::value<std::string>(), "list the lost samples here (CSV)")(
+      "max-rms-mm", po::value<double>(), "fail (exit 1) above this RMS error")(
+      "max-lost-fraction", po::value<double>()->default_value(0.05),
+      "fail (exit 1) when more observable samples than this fraction are lost");
   const auto vm = ParseCommandLineOrExit(argc, argv, 2, "mocap-studio evaluate", kUsage, options);
   const char* program = "mocap-studio evaluate";
   auto truth = ReadTakeFile(vm["truth"].as<std::string>());
@@ -108,6 +109,13 @@ int Evaluate(int argc, char** argv) {
     const Status written = WriteFileAtomically(vm["json"].as<std::string>(), report.dump(2) + "\n");
     if (!written) return std::cerr << program << ": " << written.error() << std::endl, 1;
   }
+  if (vm.count("lost-csv")) {
+    std::vector<std::string> camera_names;
+    for (const NamedCamera& nc : *rig) camera_names.push_back(nc.name);
+    const Status written = WriteFileAtomically(vm["lost-csv"].as<std::string>(),
+                                               studio::LostSamplesCsv(ev, camera_names));
+    if (!written) return std::cerr << program << ": " << written.error() << std::endl, 1;
+  }
   int exit_code = 0;
   if (vm.count("max-rms-mm") && !(ev.rms_mm <= vm["max-rms-mm"].as<double>())) {
     std::cerr << program << ": RMS error " << ev.rms_mm << " mm exceeds the bound "
@@ -117,8 +125,8 @@ int Evaluate(int argc, char** argv) {
   const double lost_fraction = ev.observable > 0 ? double(ev.lost) / ev.observable : 1.0;
   if (lost_fraction > vm["max-lost-fraction"].as<double>()) {
     std::cerr << program << ": " << ev.lost << " of " << ev.observable
-              << " observable marker samples lost (bound "
-              << vm["max-lost-fraction"].as<double>() << ")" << std::endl;
+              << " observable marker samples lost (bound " << vm["max-lost-fraction"].as<double>()
+              << ")" << std::endl;
     exit_code = 1;
   }
   return exit_code;

@@ -74,6 +74,12 @@ bool MarkerLabeller::IsLive(const Track& track, uint64_t sequence) const {
   return track.live && ahead >= 0 && ahead <= options_.max_coast_groups;
 }
 
+bool MarkerLabeller::Unplaced(const Track& track, uint64_t sequence) const {
+  if (!track.ever_measured) return true;
+  if (IsLive(track, sequence)) return false;
+  return static_cast<double>(sequence - track.sequence) > options_.max_extrapolation_groups;
+}
+
 Eigen::Vector3d MarkerLabeller::Predict(const Track& track, uint64_t sequence) const {
   const int64_t ahead = static_cast<int64_t>(sequence) - static_cast<int64_t>(track.sequence);
   return track.position_m + static_cast<double>(ahead) * track.velocity_m_per_group;
@@ -173,7 +179,7 @@ bool MarkerLabeller::LostMarkerNear(const Camera& camera, const protocol::Point2
     const Track& track = tracks_[m];
     if (IsLive(track, sequence)) continue;
     const double since = static_cast<double>(sequence - track.sequence);
-    if (!track.ever_measured || since > options_.max_extrapolation_groups) {
+    if (Unplaced(track, sequence)) {
       if (UnplacedMarkerCouldBeAt(camera, at, m, sequence)) return true;
       continue;
     }

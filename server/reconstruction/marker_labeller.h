@@ -182,6 +182,8 @@ class MarkerLabeller {
     std::vector<bool> marker_taken;  // per marker: has its point (or is hidden) in this camera
   };
   bool IsLive(const Track& track, uint64_t sequence) const;
+  // Never measured, or lost for longer than max_extrapolation_groups: nothing says where it is.
+  bool Unplaced(const Track& track, uint64_t sequence) const;
   Eigen::Vector3d Predict(const Track& track, uint64_t sequence) const;
   void RecordMergedBlobs(const View& view, const Camera& camera, const std::vector<bool>& merged,
                          const std::vector<Eigen::Vector2d>& predicted,
@@ -236,7 +238,10 @@ class MarkerLabeller {
   int RigidViolations(const Frame3D& frame, size_t m, int* checked) const;
   // Markers never measured yet: the clients' labels (the user's or the synthetic truth's
   // initialization). Named by one camera only (auto-labelling: the others send unlabelled
-  // blobs), the marker is found in the others by MatchAcrossCameras.
+  // blobs), the marker is found in the others by MatchAcrossCameras. A marker lost for longer
+  // than max_extrapolation_groups (nothing says where it is any more) is named again the same
+  // way when one camera names it (with two or more, Reacquire decides): LBHD, seen once early in
+  // the CMU walk, was lost from frame 44 to 56 with cam3 naming it and cam2 seeing it apart.
   void LabelNewMarkers(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
   // The views' points that are the named marker m, and where it is.
   std::optional<std::pair<std::vector<std::pair<size_t, int>>, Eigen::Vector3d>> MatchAcrossCameras(

@@ -1,6 +1,6 @@
-// MarkerLabeller::LabelNewMarkers and MatchAcrossCameras: markers never measured, named by the
-// clients (see marker_labeller.h). Units: pixels (distorted image), metres; groups are counted by
-// sequence number.
+// MarkerLabeller::LabelNewMarkers and MatchAcrossCameras: markers never measured (or lost for
+// longer than they are extrapolated), named by the clients (see marker_labeller.h). Units: pixels
+// (distorted image), metres; groups are counted by sequence number.
 #include <algorithm>
 #include <cmath>
 
@@ -15,7 +15,8 @@ void MarkerLabeller::LabelNewMarkers(std::vector<ViewLabels>* views, uint64_t se
   for (int m = 0; m < marker_count; ++m)
     if (IsLive(tracks_[m], sequence)) live_positions[m] = Predict(tracks_[m], sequence);
   for (int m = 0; m < marker_count; ++m) {
-    if (tracks_[m].ever_measured) continue;
+    if (!Unplaced(tracks_[m], sequence)) continue;
+    const bool long_lost = tracks_[m].ever_measured;
     // The clients' labels for it on points nothing else claimed (the first per camera).
     std::vector<std::pair<size_t, int>> named;
     for (size_t v = 0; v < views->size(); ++v) {
@@ -28,6 +29,7 @@ void MarkerLabeller::LabelNewMarkers(std::vector<ViewLabels>* views, uint64_t se
         break;
       }
     }
+    if (long_lost && named.size() != 1) continue;
     if (named.size() == 1) {  // one camera named it: find it in the others
       const auto found = MatchAcrossCameras(*views, named[0], m, live_positions);
       if (!found) continue;

@@ -175,6 +175,45 @@ TEST_F(LabellerTest, OneNamedViewAndOneOtherCameraIsNotEnoughToName) {
   for (int m = 0; m < 4; ++m) EXPECT_FALSE(frame.markers[m].position_m) << m;
 }
 
+// Marker 3 seen for 5 groups, hidden for 40 (longer than it is extrapolated), then back 35 cm
+// from where it would be (re-taped): too far out in the search radius to be re-acquired
+// without rigid partners, which it never had time to get. Camera 0's client names it; the
+// cameras in `unlabelled` see it unlabelled; the others do not see it.
+class LongLostTest : public LabellerTest {
+ protected:
+  Frame3D Back(const std::vector<int>& unlabelled) {
+    for (int g = 0; g < 5; ++g) Step(MakeGroup(g, Markers(g)), 4);
+    for (int g = 5; g < 45; ++g) {
+      Group group = MakeGroup(g, Markers(g));
+      for (View& v : group.views) v.frame.points.pop_back();
+      Step(group, 4);
+    }
+    std::vector<Eigen::Vector3d> markers = Markers(45);
+    markers[3] += Eigen::Vector3d(0, 0, 0.35);
+    Group group = MakeGroup(45, markers);
+    for (int slot = 1; slot < static_cast<int>(group.views.size()); ++slot) {
+      auto& points = group.views[slot].frame.points;
+      if (std::find(unlabelled.begin(), unlabelled.end(), slot) == unlabelled.end())
+        points.pop_back();
+      else
+        points.back().marker_index = protocol::kUnlabeled;
+    }
+    truth_ = markers[3];
+    return Step(group, 4);
+  }
+  Eigen::Vector3d truth_;
+};
+
+TEST_F(LongLostTest, AMarkerLostForLongerThanItIsExtrapolatedIsNamedAgainLikeANewOne) {
+  const Frame3D frame = Back({1, 2});  // one name and two cameras that agree: as for a new one
+  ASSERT_TRUE(frame.markers[3].position_m);
+  EXPECT_LT((*frame.markers[3].position_m - truth_).norm(), 1e-6);
+}
+
+TEST_F(LongLostTest, ANameAndOneOtherCameraAreNotEnough) {
+  EXPECT_FALSE(Back({1}).markers[3].position_m);
+}
+
 TEST_F(LabellerTest, ValidateDropsAMarkerThatJumpedAwayFromItsTrack) {
   for (int g = 0; g < 10; ++g) Step(MakeGroup(g, Markers(g)), 4);
   Group group = MakeGroup(10, Markers(10));

@@ -193,6 +193,19 @@ bool MarkerLabeller::LostMarkerNear(const Camera& camera, const protocol::Point2
   return false;
 }
 
+bool MarkerLabeller::OtherUnplacedMarkerCouldBeAt(size_t m, const Eigen::Vector3d& x,
+                                                  uint64_t sequence) const {
+  for (size_t n = 0; n < tracks_.size(); ++n) {
+    if (n == m || !Unplaced(tracks_[n], sequence)) continue;
+    const std::vector<Eigen::Vector3d> partners_m = LiveBonePartners(n, sequence);
+    if (std::all_of(partners_m.begin(), partners_m.end(), [&](const Eigen::Vector3d& p) {
+          return (x - p).norm() <= options_.max_bone_length_m;
+        }))
+      return true;
+  }
+  return false;
+}
+
 std::vector<Eigen::Vector3d> MarkerLabeller::LiveBonePartners(size_t m, uint64_t sequence,
                                                               std::vector<int>* indices) const {
   std::vector<Eigen::Vector3d> partners_m;

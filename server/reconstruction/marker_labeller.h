@@ -118,15 +118,16 @@ struct MarkerLabellerOptions {
   double name_by_bones_margin_m = 0.02;
   int name_by_bones_groups = 10;
   // Two such markers with the same live partners (LTOE and LMT5, both off LHEE, when neither is
-  // named) are the same distance from any orphan on average. Their mirrored bones tell them
+  // named) are the same distance from any orphan on average. Their mirrored bones can tell them
   // apart (RHEE-RTOE 220 mm, RHEE-RMT5 183 mm in the CMU walk): when every live partner's bone
   // has a mirror image (SetMirrors; a marker with no counterpart counts as its own) measured in
-  // rigid_min_frames groups and varying no more than bone_max_deviation_m, the marker is costed
-  // by how far the orphan's distances to the partners are from those lengths (each within
-  // name_by_mirror_tolerance_m; the left and right feet's bones differ by up to 11 mm there),
-  // with a margin of name_by_mirror_margin_m, and compared with markers costed the same way.
+  // rigid_min_frames groups and varying no more than bone_max_deviation_m, each twin is costed
+  // by how far the orphan's distances to the partners are from those lengths, with a margin of
+  // name_by_mirror_margin_m, and compared with markers costed the same way. Only twins: the
+  // CMU set places markers asymmetrically on purpose (LFWT-LTHI 347 mm, RFWT-RTHI 213 mm; the
+  // head 131 and 169 mm), so a mirrored length is no measure of one marker on its own; between
+  // twins it only has to say which fits better (the feet's bones differ by 3-18 mm).
   bool name_by_mirror = true;
-  double name_by_mirror_tolerance_m = 0.03;
   double name_by_mirror_margin_m = 0.01;
 };
 
@@ -184,6 +185,9 @@ class MarkerLabeller {
   bool IsLive(const Track& track, uint64_t sequence) const;
   // Never measured, or lost for longer than max_extrapolation_groups: nothing says where it is.
   bool Unplaced(const Track& track, uint64_t sequence) const;
+  // Whether an unplaced marker other than m could be at x: within max_bone_length_m of each of
+  // its live bone partners, or anywhere when none is live.
+  bool OtherUnplacedMarkerCouldBeAt(size_t m, const Eigen::Vector3d& x, uint64_t sequence) const;
   Eigen::Vector3d Predict(const Track& track, uint64_t sequence) const;
   void RecordMergedBlobs(const View& view, const Camera& camera, const std::vector<bool>& merged,
                          const std::vector<Eigen::Vector2d>& predicted,

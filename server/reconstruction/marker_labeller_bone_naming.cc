@@ -18,9 +18,10 @@ constexpr size_t kMaxOrphanCandidatesPerView = 8;
 
 struct Unnamed {
   int marker;
-  std::vector<Eigen::Vector3d> partners_m;  // its live bone partners' predicted positions
-  // Per partner, the length of the mirrored bone (on the other side of the body), when every
-  // partner has one (see MarkerLabellerOptions::name_by_mirror).
+  std::vector<int> partners;                // its live bone partners
+  std::vector<Eigen::Vector3d> partners_m;  // and their predicted positions
+  // Per partner, the length of the mirrored bone (on the other side of the body), for a marker
+  // with a twin when every partner has one (see MarkerLabellerOptions::name_by_mirror).
   std::vector<double> mirror_lengths_m;
   bool by_mirror() const { return !mirror_lengths_m.empty(); }
   bool SameCosts(const Unnamed& o) const {
@@ -29,21 +30,14 @@ struct Unnamed {
 };
 
 // By the mirrored bones: the mean difference between the distances from x to the partners and
-// the mirrored bones' lengths, +inf when one differs by more than `mirror_tolerance_m`. Else the
-// mean distance from x to the partners. Both +inf when a partner is beyond the longest bone.
-double BoneCost(const Unnamed& u, const Eigen::Vector3d& x, double max_bone_length_m,
-                double mirror_tolerance_m) {
+// the mirrored bones' lengths. Else the mean distance from x to the partners. Both +inf when a
+// partner is beyond the longest bone.
+double BoneCost(const Unnamed& u, const Eigen::Vector3d& x, double max_bone_length_m) {
   double sum = 0;
   for (size_t p = 0; p < u.partners_m.size(); ++p) {
     const double d = (x - u.partners_m[p]).norm();
     if (d > max_bone_length_m) return std::numeric_limits<double>::infinity();
-    if (!u.by_mirror()) {
-      sum += d;
-      continue;
-    }
-    const double off = std::abs(d - u.mirror_lengths_m[p]);
-    if (off > mirror_tolerance_m) return std::numeric_limits<double>::infinity();
-    sum += off;
+    sum += u.by_mirror() ? std::abs(d - u.mirror_lengths_m[p]) : d;
   }
   return sum / static_cast<double>(u.partners_m.size());
 }
@@ -81,14 +75,22 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
     if (std::any_of(views->begin(), views->end(),
                     [&](const ViewLabels& v) { return v.marker_taken[m]; }))
       continue;
-    std::vector<int> partners;
-    Unnamed u{m, LiveBonePartners(m, sequence, &partners), {}};
-    if (options_.name_by_mirror) u.mirror_lengths_m = MirroredBoneLengths(m, partners);
+    Unnamed u{m, {}, {}, {}};
+    u.partners_m = LiveBonePartners(m, sequence, &u.partners);
     if (u.partners_m.empty()) {
       pending_names_[m].groups = 0;
       continue;
     }
     unnamed.push_back(std::move(u));
+  }
+  // Twins (the same live partners) are costed by their mirrored bones when both have them.
+  if (options_.name_by_mirror) {
+    for (Unnamed& u : unnamed) {
+      const bool twin = std::any_of(unnamed.begin(), unnamed.end(), [&](const Unnamed& other) {
+        return &other != &u && other.partners == u.partners;
+      });
+      if (twin) u.mirror_lengths_m = MirroredBoneLengths(u.marker, u.partners);
+    }
   }
   // Two unnamed markers with the same live partners and no mirrored bones to tell them apart
   // (LTOE and LMT5 off LHEE, before the right foot's bones are known) have the same costs, and
@@ -107,8 +109,7 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
   std::vector<std::vector<double>> cost(unnamed.size(), std::vector<double>(orphans.size()));
   for (size_t i = 0; i < unnamed.size(); ++i)
     for (size_t o = 0; o < orphans.size(); ++o)
-      cost[i][o] = BoneCost(unnamed[i], orphans[o].position_m, options_.max_bone_length_m,
-                            options_.name_by_mirror_tolerance_m);
+      cost[i][o] = BoneCost(unnamed[i], orphans[o].position_m, options_.max_bone_length_m);
   const auto comparable = [&](size_t i, size_t j) {
     return unnamed[i].by_mirror() == unnamed[j].by_mirror();
   };

@@ -33,6 +33,12 @@ void MarkerLabeller::LabelNewMarkers(std::vector<ViewLabels>* views, uint64_t se
     if (named.size() == 1) {  // one camera named it: find it in the others
       const auto found = MatchAcrossCameras(*views, named[0], m, live_positions);
       if (!found) continue;
+      // A client's name for a marker it lost long ago may be on a neighbour's blob that its
+      // tracker followed (LTOE's on LMT5's in the 3-camera demo, after the take's LTOE glitch):
+      // not where another marker nothing places could be, nor breaking a rigid distance.
+      if (long_lost && (OtherUnplacedMarkerCouldBeAt(m, found->second, sequence) ||
+                        !RigidSupport(tracks_[m], found->second, live_positions)))
+        continue;
       named = found->first;
       live_positions[m] = found->second;  // no other new marker on the same spot
     }

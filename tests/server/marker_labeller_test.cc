@@ -181,11 +181,14 @@ TEST_F(LabellerTest, OneNamedViewAndOneOtherCameraIsNotEnoughToName) {
 // cameras in `unlabelled` see it unlabelled; the others do not see it.
 class LongLostTest : public LabellerTest {
  protected:
-  Frame3D Back(const std::vector<int>& unlabelled) {
+  // `also_lost`: marker 2 is hidden from group 5 on too.
+  Frame3D Back(const std::vector<int>& unlabelled, bool also_lost = false) {
     for (int g = 0; g < 5; ++g) Step(MakeGroup(g, Markers(g)), 4);
     for (int g = 5; g < 45; ++g) {
       Group group = MakeGroup(g, Markers(g));
       for (View& v : group.views) v.frame.points.pop_back();
+      if (also_lost)
+        for (View& v : group.views) v.frame.points.pop_back();
       Step(group, 4);
     }
     std::vector<Eigen::Vector3d> markers = Markers(45);
@@ -198,6 +201,8 @@ class LongLostTest : public LabellerTest {
       else
         points.back().marker_index = protocol::kUnlabeled;
     }
+    if (also_lost)
+      for (View& v : group.views) v.frame.points.erase(v.frame.points.begin() + 2);
     truth_ = markers[3];
     return Step(group, 4);
   }
@@ -212,6 +217,12 @@ TEST_F(LongLostTest, AMarkerLostForLongerThanItIsExtrapolatedIsNamedAgainLikeANe
 
 TEST_F(LongLostTest, ANameAndOneOtherCameraAreNotEnough) {
   EXPECT_FALSE(Back({1}).markers[3].position_m);
+}
+
+TEST_F(LongLostTest, NotWhereAnotherMarkerNothingPlacesCouldBe) {
+  // Marker 2, lost as long, could be anywhere (no bones): the client's name may be on its blob.
+  const Frame3D frame = Back({1, 2}, /*also_lost=*/true);
+  EXPECT_FALSE(frame.markers[3].position_m);
 }
 
 TEST_F(LabellerTest, ValidateDropsAMarkerThatJumpedAwayFromItsTrack) {

@@ -37,32 +37,64 @@ void MarkerLabeller::Relabel(Group* group, const std::vector<const Camera*>& cam
   }
 }
 
-bool MarkerLabeller::LooksMerged(const Track& track, float size) const {
-  if (track.usual_size > 0) return size > options_.merge_area_ratio * track.usual_size;
+double MarkerLabeller::DiscAreaPx(double blob_area_px) const {
+  const double radius_px = std::sqrt(std::max(0.0, blob_area_px) / M_PI) - options_.blob_edge_px;
+  return radius_px > 0 ? M_PI * radius_px * radius_px : 0.0;
+}
+
+double MarkerLabeller::BlobAreaPx(double disc_area_px) const {
+  const double radius_px = std::sqrt(std::max(0.0, disc_area_px) / M_PI) + options_.blob_edge_px;
+  return M_PI * radius_px * radius_px;
+}
+
+double MarkerLabeller::ExpectedBlobAreaPx(float size, double depth_m, double focal_px) const {
+  return BlobAreaPx(size * std::pow(focal_px / depth_m, 2));
+}
+
+float MarkerLabeller::SizeOf(double blob_area_px, double depth_m, double focal_px) const {
+  return static_cast<float>(DiscAreaPx(blob_area_px) * std::pow(depth_m / focal_px, 2));
+}
+
+bool MarkerLabeller::LooksMerged(const Track& track, double blob_area_px, double depth_m,
+                                 double focal_px) const {
+  if (track.usual_size > 0)
+    return blob_area_px >
+           options_.merge_area_ratio * ExpectedBlobAreaPx(track.usual_size, depth_m, focal_px);
+  constexpr size_t kProvisionalSamples = 3;
+  if (track.size_samples.size() >= kProvisionalSamples) {  // the median of the first ones
+    std::vector<float> samples = track.size_samples;
+    std::nth_element(samples.begin(), samples.begin() + samples.size() / 2, samples.end());
+    return blob_area_px > options_.merge_area_ratio *
+                              ExpectedBlobAreaPx(samples[samples.size() / 2], depth_m, focal_px);
+  }
   // Not learnt yet: against every marker's usual size, leniently (the set may mix sizes).
-  return usual_size_ > 0 && size > options_.merge_area_ratio_any_marker * usual_size_;
+  return usual_size_ > 0 && blob_area_px > options_.merge_area_ratio_any_marker *
+                                               ExpectedBlobAreaPx(usual_size_, depth_m, focal_px);
 }
 
-float MarkerLabeller::SizeAt(const ViewLabels& view, int point, const Eigen::Vector3d& x_m) const {
-  const double depth = view.camera->PointInCam(x_m).z();
-  const double scale = depth / view.camera->intrinsics.fx;
-  return static_cast<float>(view.view->frame.points[point].area_px * scale * scale);
-}
-
-void MarkerLabeller::LearnSize(Track& track, float size) {
+void MarkerLabeller::LearnSize(Track& track, double blob_area_px, double depth_m, double focal_px) {
   constexpr size_t kSamplesForMedian = 9;
+  constexpr double kLargestLearnt = 1.3;  // blob area / expected: larger ones are not learnt
+  const float size = SizeOf(blob_area_px, depth_m, focal_px);
   if (!(size > 0)) return;
-  if (usual_size_ == 0 || size < 1.3f * usual_size_)
+  const auto small_enough = [&](float usual) {
+    return blob_area_px < kLargestLearnt * ExpectedBlobAreaPx(usual, depth_m, focal_px);
+  };
+  if (usual_size_ == 0 || small_enough(usual_size_))
     usual_size_ = usual_size_ > 0 ? 0.99f * usual_size_ + 0.01f * size : size;
   if (track.usual_size == 0) {
     track.size_samples.push_back(size);
     if (track.size_samples.size() < kSamplesForMedian) return;
-    std::nth_element(track.size_samples.begin(), track.size_samples.begin() + kSamplesForMedian / 2,
-                     track.size_samples.end());
-    track.usual_size = track.size_samples[kSamplesForMedian / 2];
+    // The mean of the middle ones: blob areas come in whole pixels (a 1 px disc is a 4, 5 or 6
+    // px blob as it moves across the pixels), so one median sample could be any of those.
+    std::sort(track.size_samples.begin(), track.size_samples.end());
+    constexpr size_t kTrimmed = 2;
+    double sum = 0;
+    for (size_t i = kTrimmed; i < kSamplesForMedian - kTrimmed; ++i) sum += track.size_samples[i];
+    track.usual_size = static_cast<float>(sum / (kSamplesForMedian - 2 * kTrimmed));
     track.size_samples.clear();
     track.size_samples.shrink_to_fit();
-  } else if (size < 1.3f * track.usual_size) {
+  } else if (small_enough(track.usual_size)) {
     track.usual_size = 0.98f * track.usual_size + 0.02f * size;
   }
 }
@@ -157,11 +189,11 @@ MarkerLabeller::ViewLabels MarkerLabeller::LabelByLiveTracks(View* view, const C
     if (out.marker_taken[c.marker] || out.point_taken[c.point]) continue;
     out.point_taken[c.point] = true;    // claimed: by this marker, or by nobody if merged
     out.marker_taken[c.marker] = true;  // a merged blob hides the marker in this camera
-    const double scale = depth_m[c.marker] / focal_px;
-    const float size = static_cast<float>(points[c.point].area_px * scale * scale);
-    if (merged[c.point] || LooksMerged(tracks_[c.marker], size)) continue;
+    const double area_px = points[c.point].area_px;
+    if (merged[c.point] || LooksMerged(tracks_[c.marker], area_px, depth_m[c.marker], focal_px))
+      continue;
     out.label[c.point] = c.marker;
-    LearnSize(tracks_[c.marker], size);
+    LearnSize(tracks_[c.marker], area_px, depth_m[c.marker], focal_px);
   }
   return out;
 }
@@ -257,7 +289,7 @@ void MarkerLabeller::RecordMergedBlobs(const View& view, const Camera& camera,
       const float size = ExpectedSize(m);
       blob.markers.push_back(static_cast<int>(m));
       blob.size_m2.push_back(tracks_[m].usual_size);
-      const double area_px = size * std::pow(focal_px / depth_m[m], 2);
+      const double area_px = ExpectedBlobAreaPx(size, depth_m[m], focal_px);
       expected_area_px += area_px;
       largest_area_px = std::max(largest_area_px, area_px);
     }
@@ -322,7 +354,10 @@ bool MarkerLabeller::DropMergedLooking(const Track& track, const std::vector<Vie
   const auto second = (*points)[1];
   points->erase(std::remove_if(points->begin(), points->end(),
                                [&](const std::pair<size_t, int>& vp) {
-                                 return LooksMerged(track, SizeAt(views[vp.first], vp.second, x_m));
+                                 const ViewLabels& view = views[vp.first];
+                                 return LooksMerged(
+                                     track, view.view->frame.points[vp.second].area_px,
+                                     view.camera->PointInCam(x_m).z(), view.camera->intrinsics.fx);
                                }),
                 points->end());
   // The pair the point was triangulated from must both stand.

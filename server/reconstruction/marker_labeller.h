@@ -50,7 +50,13 @@ struct MarkerLabellerOptions {
   // (dropout) still counted as merged into the blob 2.3 px away: the noisy demo with 20% dropout
   // lost 604 samples with 1.0, 531 with 0.3 (RMS 3.733 -> 3.707 mm; noise-free 0.487 -> 0.491).
   double merge_margin_px = 0.3;
-  double merge_area_ratio = 1.5;             // blob area / usual area above this: a merged blob
+  double merge_area_ratio = 1.5;  // blob area / usual area above this: a merged blob
+  // A thresholded blob covers every pixel its disc's anti-aliased edge lifts above the threshold:
+  // its area is pi (r + edge)^2, not pi r^2, for a disc of radius r px. The synthetic studio's
+  // lone 25 mm markers (r = 0.8-1.3 px, 7083 blobs) fit edge = 0.46-0.50 px at every r. With
+  // the area taken as pi r^2, a marker learnt near a camera (r = 1.3 px, 9 px blobs) looked
+  // merged far from another (r = 0.8 px, 5 px blobs: 1.47 times the area at that depth).
+  double blob_edge_px = 0.5;
   double merge_area_ratio_any_marker = 2.2;  // before a marker's own size is known
   // A merged blob is kept (MergedBlob) only when larger than this times its largest member's
   // expected area: smaller, one member is hidden in that camera, not merged into it.
@@ -170,7 +176,8 @@ class MarkerLabeller {
     Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
     Eigen::Vector3d velocity_m_per_group = Eigen::Vector3d::Zero();
     uint64_t sequence = 0;  // of the last measurement
-    // Blob area scaled to 1 m depth and unit focal length (m^2): the marker's apparent size.
+    // The marker's disc area scaled to 1 m depth and unit focal length (m^2): its size, the
+    // same in every camera and at every depth (the blob's edge taken off: DiscAreaPx).
     std::vector<float> size_samples;  // the first ones, until the median is taken
     float usual_size = 0;             // 0: not known yet
   };
@@ -271,15 +278,22 @@ class MarkerLabeller {
   float ExpectedSize(size_t m) const {
     return m < tracks_.size() && tracks_[m].usual_size > 0 ? tracks_[m].usual_size : usual_size_;
   }
-  bool LooksMerged(const Track& track, float size) const;
-  // The point's blob area scaled to 1 m depth (see Track::usual_size) if it is the marker at x.
-  float SizeAt(const ViewLabels& view, int point, const Eigen::Vector3d& x_m) const;
+  // A blob of `blob_area_px` at depth_m: more than merge_area_ratio times the marker's blob?
+  bool LooksMerged(const Track& track, double blob_area_px, double depth_m, double focal_px) const;
+  // A thresholded blob reaches past its disc by blob_edge_px: the disc's area from the blob's
+  // and back (pixels^2), a disc's size (Track::usual_size) from a blob at depth_m, and the blob
+  // area a size should give there.
+  double DiscAreaPx(double blob_area_px) const;
+  double BlobAreaPx(double disc_area_px) const;
+  float SizeOf(double blob_area_px, double depth_m, double focal_px) const;
+  double ExpectedBlobAreaPx(float size, double depth_m, double focal_px) const;
   // Removes the points whose blob looks merged; false when one of the first two (the pair the
   // hypothesis was triangulated from) went.
   bool DropMergedLooking(const Track& track, const std::vector<ViewLabels>& views,
                          const Eigen::Vector3d& x_m,
                          std::vector<std::pair<size_t, int>>* points) const;
-  void LearnSize(Track& track, float size);
+  // Learns the size of the marker (and every marker's) from a blob it was given at depth_m.
+  void LearnSize(Track& track, double blob_area_px, double depth_m, double focal_px);
   // The nearest of `candidates[v]` to x's projection within reacquire_inlier_px, for every view
   // v not yet in `points`: the cameras that confirm a hypothesis.
   void AddSupport(const std::vector<ViewLabels>& views,

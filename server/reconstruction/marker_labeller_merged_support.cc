@@ -1,5 +1,5 @@
 // MarkerLabeller::CentresInMergedBlobs (see marker_labeller.h). Units: pixels (distorted),
-// metres; the apparent sizes are m^2 at 1 m depth and unit focal length (Track::usual_size).
+// metres; the sizes are disc areas in m^2 at 1 m depth and unit focal length (Track::usual_size).
 #include <algorithm>
 #include <cmath>
 
@@ -14,7 +14,8 @@ std::vector<Eigen::Vector2d> MarkerLabeller::CentresInMergedBlobs(
   const double focal_px = camera.intrinsics.fx;
   struct Live {
     Eigen::Vector2d pixel;
-    double area_px;  // expected; 0 when no size is known
+    double weight_px;     // its disc's expected area (its share of the centroid); 0: no size known
+    double blob_area_px;  // the expected area of its blob alone
     double depth_m;
   };
   std::vector<Live> live;
@@ -23,7 +24,9 @@ std::vector<Eigen::Vector2d> MarkerLabeller::CentresInMergedBlobs(
     const auto pixel = camera.ProjectToPixel(*live_positions[n]);
     const double depth_m = camera.PointInCam(*live_positions[n]).z();
     if (!pixel || !(depth_m > 0)) continue;
-    live.push_back({*pixel, ExpectedSize(n) * std::pow(focal_px / depth_m, 2), depth_m});
+    const float size = ExpectedSize(n);
+    live.push_back({*pixel, size * std::pow(focal_px / depth_m, 2),
+                    ExpectedBlobAreaPx(size, depth_m, focal_px), depth_m});
   }
   std::vector<Eigen::Vector2d> out;
   const auto& points = view.view->frame.points;
@@ -33,17 +36,18 @@ std::vector<Eigen::Vector2d> MarkerLabeller::CentresInMergedBlobs(
     const double reach_px =
         std::sqrt(std::max(0.0f, points[p].area_px) / M_PI) + options_.merge_margin_px;
     Eigen::Vector2d weighted_sum = Eigen::Vector2d::Zero(), sum = Eigen::Vector2d::Zero();
-    double weights = 0, largest_px = 0, depth_sum_m = 0;
+    double weights = 0, blob_areas_px = 0, largest_px = 0, depth_sum_m = 0;
     int members = 0;
     bool sized = usual_size_ > 0;
     for (const Live& l : live) {
       if ((l.pixel - centroid).norm() > reach_px) continue;
       ++members;
-      sized = sized && l.area_px > 0;
-      weighted_sum += l.area_px * l.pixel;
+      sized = sized && l.weight_px > 0;
+      weighted_sum += l.weight_px * l.pixel;
       sum += l.pixel;
-      weights += l.area_px;
-      largest_px = std::max(largest_px, l.area_px);
+      weights += l.weight_px;
+      blob_areas_px += l.blob_area_px;
+      largest_px = std::max(largest_px, l.blob_area_px);
       depth_sum_m += l.depth_m;
     }
     if (members == 0) continue;
@@ -54,7 +58,8 @@ std::vector<Eigen::Vector2d> MarkerLabeller::CentresInMergedBlobs(
     // m's expected area: every marker's usual size, at its partners' depth.
     const double own_px = usual_size_ * std::pow(focal_px * members / depth_sum_m, 2);
     if (points[p].area_px < options_.merged_min_area_ratio * largest_px) continue;
-    if (points[p].area_px > options_.merge_area_ratio * (weights + own_px)) continue;
+    if (points[p].area_px > options_.merge_area_ratio * (blob_areas_px + BlobAreaPx(own_px)))
+      continue;
     out.push_back((centroid * (weights + own_px) - weighted_sum) / own_px);
   }
   return out;

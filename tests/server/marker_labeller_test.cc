@@ -117,6 +117,49 @@ TEST_F(LabellerTest, MergedBlobIsGivenToNeitherByArea) {
   EXPECT_EQ(frame.markers[1].camera_slots.size(), 3u);
 }
 
+// Blobs as a thresholded 14 mm marker makes them: pi (r + 0.5)^2 px for a disc of radius r px.
+void SetBlobAreas(const std::vector<const Camera*>& cameras,
+                  const std::vector<Eigen::Vector3d>& markers, Group* group) {
+  for (View& view : group->views) {
+    const Camera& camera = *cameras[view.camera_slot];
+    for (auto& p : view.frame.points) {
+      const double r_px =
+          0.007 * camera.intrinsics.fx / camera.PointInCam(markers[p.marker_index]).z();
+      p.area_px = static_cast<float>(M_PI * (r_px + 0.5) * (r_px + 0.5));
+    }
+  }
+}
+
+TEST_F(LabellerTest, AMergedBlobIsToldByItsAreaNearAndFar) {
+  // 1.5 m along +X: 2.5 m from camera 0 (a 1.4 px disc, an 11 px blob), 5.5 m from camera 2
+  // (0.64 px, 4 px). Blob areas do not scale with the square of the distance; taken as if they
+  // did, the size learnt from all four cameras let camera 0's merged blob (1.7 times a lone
+  // one, as two markers 1 px apart make it) pass for a lone one.
+  const auto markers = [](int g) {
+    std::vector<Eigen::Vector3d> at = LabellerTestMarkers(g);
+    for (auto& x : at) x += Eigen::Vector3d(2.0, 0, 0);
+    return at;
+  };
+  for (int g = 0; g < 20; ++g) {
+    Group group = MakeGroup(g, markers(g));
+    SetBlobAreas(pointers_, markers(g), &group);
+    const Frame3D frame = Step(group, 4);
+    if (g < 10) continue;  // sizes learnt
+    for (int m = 0; m < 4; ++m)
+      EXPECT_EQ(frame.markers[m].camera_slots.size(), 4u) << "lone blobs, group " << g;
+  }
+  for (int slot : {0, 2}) {
+    Group group = MakeGroup(20 + slot, markers(20 + slot));
+    SetBlobAreas(pointers_, markers(20 + slot), &group);
+    auto& point = group.views[slot].frame.points[1];
+    point.area_px *= 1.7f;  // marker 1 merged with a neighbour 1 px off, hidden elsewhere
+    const Eigen::Vector2d at(point.x, point.y);
+    const Frame3D frame = Step(group, 4);
+    EXPECT_EQ(LabelOfPointNear(last_labelled_.views[slot], at), protocol::kUnlabeled) << slot;
+    EXPECT_EQ(frame.markers[1].camera_slots.size(), 3u) << slot;
+  }
+}
+
 TEST_F(LabellerTest, LostMarkerIsReacquiredUnderItsNameFromUnlabelledPoints) {
   for (int g = 0; g < 40; ++g) Step(MakeGroup(g, Markers(g)), 4);
   // Marker 3 is hidden for 8 groups, then comes back unlabelled in every camera.

@@ -56,16 +56,16 @@ float MarkerLabeller::SizeOf(double blob_area_px, double depth_m, double focal_p
 }
 
 bool MarkerLabeller::LooksMerged(const Track& track, double blob_area_px, double depth_m,
-                                 double focal_px) const {
+                                 double focal_px, std::optional<double> ratio) const {
+  const double merge_ratio = ratio.value_or(options_.merge_area_ratio);
   if (track.usual_size > 0)
-    return blob_area_px >
-           options_.merge_area_ratio * ExpectedBlobAreaPx(track.usual_size, depth_m, focal_px);
+    return blob_area_px > merge_ratio * ExpectedBlobAreaPx(track.usual_size, depth_m, focal_px);
   constexpr size_t kProvisionalSamples = 3;
   if (track.size_samples.size() >= kProvisionalSamples) {  // the median of the first ones
     std::vector<float> samples = track.size_samples;
     std::nth_element(samples.begin(), samples.begin() + samples.size() / 2, samples.end());
-    return blob_area_px > options_.merge_area_ratio *
-                              ExpectedBlobAreaPx(samples[samples.size() / 2], depth_m, focal_px);
+    return blob_area_px >
+           merge_ratio * ExpectedBlobAreaPx(samples[samples.size() / 2], depth_m, focal_px);
   }
   // Not learnt yet: against every marker's usual size, leniently (the set may mix sizes).
   return usual_size_ > 0 && blob_area_px > options_.merge_area_ratio_any_marker *
@@ -177,9 +177,10 @@ MarkerLabeller::ViewLabels MarkerLabeller::LabelByLiveTracks(View* view, const C
   }
   std::vector<bool> merged(points.size(), false);
   for (size_t p = 0; p < points.size(); ++p)
-    merged[p] = on_blob[p] >= 2 || (points[p].marker_index == protocol::kMerged &&
-                                    (!options_.client_merged_needs_lost_marker ||
-                                     LostMarkerNear(camera, points[p], sequence)));
+    merged[p] =
+        on_blob[p] >= 2 || (points[p].marker_index == protocol::kMerged && on_blob[p] == 1 &&
+                            (!options_.client_merged_needs_lost_marker ||
+                             LostMarkerNear(camera, points[p], sequence)));
   RecordMergedBlobs(*view, camera, merged, predicted, predicts, nearest_point, depth_m, &out);
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
     return std::tie(a.distance_px, a.point, a.marker) < std::tie(b.distance_px, b.point, b.marker);
@@ -352,14 +353,19 @@ bool MarkerLabeller::DropMergedLooking(const Track& track, const std::vector<Vie
                                        std::vector<std::pair<size_t, int>>* points) const {
   const auto first = points->front();
   const auto second = (*points)[1];
-  points->erase(std::remove_if(points->begin(), points->end(),
-                               [&](const std::pair<size_t, int>& vp) {
-                                 const ViewLabels& view = views[vp.first];
-                                 return LooksMerged(
-                                     track, view.view->frame.points[vp.second].area_px,
-                                     view.camera->PointInCam(x_m).z(), view.camera->intrinsics.fx);
-                               }),
-                points->end());
+  points->erase(
+      std::remove_if(points->begin(), points->end(),
+                     [&](const std::pair<size_t, int>& vp) {
+                       const ViewLabels& view = views[vp.first];
+                       const protocol::Point2D& point = view.view->frame.points[vp.second];
+                       // A blob the client saw two of its tracks on must look single.
+                       const double ratio = point.marker_index == protocol::kMerged
+                                                ? options_.merged_min_area_ratio
+                                                : options_.merge_area_ratio;
+                       return LooksMerged(track, point.area_px, view.camera->PointInCam(x_m).z(),
+                                          view.camera->intrinsics.fx, ratio);
+                     }),
+      points->end());
   // The pair the point was triangulated from must both stand.
   const auto kept = [&](const std::pair<size_t, int>& vp) {
     return std::find(points->begin(), points->end(), vp) != points->end();

@@ -109,7 +109,10 @@ struct MarkerLabellerOptions {
   // A blob the client flags merged (two of its 2D tracks on it) that one live marker alone falls
   // on is that marker's, unless a marker not live here could be in it too (never measured, or
   // lost within its reacquisition radius). The client's second track is most often one whose
-  // marker is hidden in that camera and whose search found its neighbour's blob.
+  // marker is hidden in that camera and whose search found its neighbour's blob. One that no
+  // live marker falls on is left to the lost markers' search (Reacquire), which takes it only
+  // when it is no larger than merged_min_area_ratio times the marker's blob: LFHD, lost at the
+  // end of the CMU walk, was apart in cam3 on such a blob (area 4) and in cam2.
   bool client_merged_needs_lost_marker = true;
   // A marker no camera names (the naming camera never sees it apart: LFHD and LBHD lie within
   // 2.5 px of each other in cam0 all through the CMU walk) is named from the marker set's bones
@@ -278,8 +281,10 @@ class MarkerLabeller {
   float ExpectedSize(size_t m) const {
     return m < tracks_.size() && tracks_[m].usual_size > 0 ? tracks_[m].usual_size : usual_size_;
   }
-  // A blob of `blob_area_px` at depth_m: more than merge_area_ratio times the marker's blob?
-  bool LooksMerged(const Track& track, double blob_area_px, double depth_m, double focal_px) const;
+  // A blob of `blob_area_px` at depth_m: more than `ratio` (merge_area_ratio) times the
+  // marker's blob?
+  bool LooksMerged(const Track& track, double blob_area_px, double depth_m, double focal_px,
+                   std::optional<double> ratio = std::nullopt) const;
   // A thresholded blob reaches past its disc by blob_edge_px: the disc's area from the blob's
   // and back (pixels^2), a disc's size (Track::usual_size) from a blob at depth_m, and the blob
   // area a size should give there.

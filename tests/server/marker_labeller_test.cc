@@ -176,6 +176,37 @@ TEST_F(LabellerTest, LostMarkerIsReacquiredUnderItsNameFromUnlabelledPoints) {
   EXPECT_LT((*frame.markers[3].position_m - Markers(48)[3]).norm(), 1e-6);
 }
 
+// Marker 3 hidden for 8 groups, then back in camera 0 as a blob the client flags merged (two
+// of its 2D tracks on it: its own and a neighbour's that lost its blob), of `area_px`, and in
+// camera 1 unlabelled (area 6, the usual); hidden in the others.
+class ClientMergedReacquireTest : public LabellerTest {
+ protected:
+  Frame3D Back(float area_px) {
+    for (int g = 0; g < 40; ++g) Step(MakeGroup(g, Markers(g)), 4);
+    for (int g = 40; g < 48; ++g) {
+      Group group = MakeGroup(g, Markers(g));
+      for (View& v : group.views) v.frame.points.pop_back();
+      Step(group, 4);
+    }
+    Group group = MakeGroup(48, Markers(48));
+    group.views[0].frame.points.back().marker_index = protocol::kMerged;
+    group.views[0].frame.points.back().area_px = area_px;
+    group.views[1].frame.points.back().marker_index = protocol::kUnlabeled;
+    for (size_t v = 2; v < group.views.size(); ++v) group.views[v].frame.points.pop_back();
+    return Step(group, 4);
+  }
+};
+
+TEST_F(ClientMergedReacquireTest, ALoneLookingOneNoLiveMarkerIsOnHelpsFindALostMarker) {
+  const Frame3D frame = Back(6);
+  ASSERT_TRUE(frame.markers[3].position_m);
+  EXPECT_LT((*frame.markers[3].position_m - Markers(48)[3]).norm(), 1e-6);
+}
+
+TEST_F(ClientMergedReacquireTest, OneLargerThanOneMarkerDoesNot) {
+  EXPECT_FALSE(Back(9).markers[3].position_m);  // 1.5 times the usual area: two in it
+}
+
 TEST_F(LabellerTest, TwoViewsWithoutRigidPartnersDoNotReacquire) {
   for (int g = 0; g < 5; ++g) Step(MakeGroup(g, Markers(g)), 4);  // too short to learn rigidity
   for (int g = 5; g < 12; ++g) {

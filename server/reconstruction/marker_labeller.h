@@ -50,12 +50,15 @@ struct MarkerLabellerOptions {
   // (dropout) still counted as merged into the blob 2.3 px away: the noisy demo with 20% dropout
   // lost 604 samples with 1.0, 531 with 0.3 (RMS 3.733 -> 3.707 mm; noise-free 0.487 -> 0.491).
   double merge_margin_px = 0.3;
-  double merge_area_ratio = 1.5;  // blob area / usual area above this: a merged blob
+  double merge_area_ratio = 1.45;  // blob area / the marker's blob above this: a merged blob
   // A thresholded blob covers every pixel its disc's anti-aliased edge lifts above the threshold:
   // its area is pi (r + edge)^2, not pi r^2, for a disc of radius r px. The synthetic studio's
   // lone 25 mm markers (r = 0.8-1.3 px, 7083 blobs) fit edge = 0.46-0.50 px at every r. With
   // the area taken as pi r^2, a marker learnt near a camera (r = 1.3 px, 9 px blobs) looked
   // merged far from another (r = 0.8 px, 5 px blobs: 1.47 times the area at that depth).
+  // With this model, lone blobs there are below 1.38 times their expected area in 99.9% (max
+  // 1.44), and blobs of two markers 1 px apart above 1.42 in 90%: merge_area_ratio 1.45 (1.5
+  // let a merged LMT5 pull it 20 mm in the noise-free demo: RMS 0.512 mm against 0.471).
   double blob_edge_px = 0.5;
   double merge_area_ratio_any_marker = 2.2;  // before a marker's own size is known
   // A merged blob is kept (MergedBlob) only when larger than this times its largest member's

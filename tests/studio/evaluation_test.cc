@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "studio/report.h"
 #include "tests/testing/synthetic_cameras.h"
 
 namespace mocap::studio {
@@ -91,6 +92,13 @@ TEST(EvaluateTake, TwoCamerasApartMakeItObservableApart) {
   EXPECT_EQ(ev.observable_apart, 40);
   EXPECT_EQ(ev.lost_apart, 1);
   EXPECT_EQ(ev.per_marker[1].lost_apart, 1);
+  ASSERT_EQ(ev.lost_samples.size(), 1u);
+  EXPECT_EQ(ev.lost_samples[0].frame, 5);
+  EXPECT_EQ(ev.lost_samples[0].marker, 1);
+  EXPECT_EQ(ev.lost_samples[0].cameras_drawn, (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(ev.lost_samples[0].cameras_apart, (std::vector<int>{1, 3}));
+  EXPECT_EQ(LostSamplesCsv(ev, {"cam0", "cam1", "cam2", "cam3"}),
+            "frame,marker,cameras_drawn,cameras_apart\n5,B,cam0 cam1 cam2 cam3,cam1 cam3\n");
 }
 
 // The truth's B within 10 mm of A (a recording glitch: impossible for 25 mm markers); our A 7 mm

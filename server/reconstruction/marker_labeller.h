@@ -11,8 +11,9 @@
 // predictions fall within the blob's radius (+ `merge_margin_px`) of it, or when its area exceeds
 // `merge_area_ratio` times the area the marker should have at its predicted depth in that camera.
 // That expected area comes from the marker's physical size, learnt from the blobs it was given
-// (area x (depth / focal length)^2 is the same in every camera for a sphere: the median of its
-// first samples, then a slow average of the clean ones). A blob that two or more predictions fell
+// (the disc inside the blob, its area x (depth / focal length)^2, is the same in every camera for
+// a sphere; the blob reaches blob_edge_px past it: the trimmed mean of its first samples, then a
+// slow average of the clean ones). A blob that two or more predictions fell
 // on (and not larger than they are together) is kept as a MergedBlob of them (merged_blobs.h: it
 // still measures where they are together). Markers without a live track keep the client's labels
 // (as initialized by the user or the synthetic truth) on the points no track claimed. After

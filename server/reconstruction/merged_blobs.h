@@ -32,8 +32,8 @@ struct MergedBlob {
   int camera_slot = -1;
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // its centroid, distorted
   std::vector<int> markers;                         // its members (2 or more)
-  // Per member: its apparent size (blob area x (depth / focal length)^2, m^2), 0 if unknown
-  // (then every member weighs the same).
+  // Per member: its size (the area of its disc inside the blob x (depth / focal length)^2, m^2, as
+  // MarkerLabeller learns it), 0 if unknown (then every member weighs the same).
   std::vector<double> size_m2;
 };
 

@@ -63,22 +63,24 @@ nlohmann::json ReadJsonOrNull(const std::string& path) {
 
 int Evaluate(int argc, char** argv) {
   po::options_description options("mocap-studio evaluate options");
-  options.add_options()("truth", po::value<std::string>()->required(),
-                        "the take the cameras rendered")(
-      "result", po::value<std::string>()->required(), "the reconstructed take (TRC/C3D)")(
-      "rig", po::value<std::string>()->required(), "folder of the cameras' YAML files")(
-      "noise", po::value<double>()->default_value(0), "rendered centre noise (px)")(
-      "dropout", po::value<double>()->default_value(0), "rendered dropout probability")(
-      "marker-mm", po::value<double>()->default_value(25), "marker diameter (mm)")(
-      "seed-base", po::value<uint64_t>()->default_value(1), "seed of camera 0 (k: base + k)")(
-      "frames", po::value<int>(), "compare only the take's first N frames (the slice played)")(
-      "stats", po::value<std::string>(), "the server's --stats JSON")(
-      "wall-s", po::value<double>()->default_value(0), "wall time of the run (s)")(
-      "json", po::value<std::string>(), "write the report as JSON here")(
-      "lost-csv", po::value<std::string>(), "list the lost samples here (CSV)")(
-      "max-rms-mm", po::value<double>(), "fail (exit 1) above this RMS error")(
-      "max-lost-fraction", po::value<double>()->default_value(0.05),
-      "fail (exit 1) when more observable samples than this fraction are lost");
+  // clang-format off
+  options.add_options()
+      ("truth", po::value<std::string>()->required(), "the take the cameras rendered")
+      ("result", po::value<std::string>()->required(), "the reconstructed take (TRC/C3D)")
+      ("rig", po::value<std::string>()->required(), "folder of the cameras' YAML files")
+      ("noise", po::value<double>()->default_value(0), "rendered centre noise (px)")
+      ("dropout", po::value<double>()->default_value(0), "rendered dropout probability")
+      ("marker-mm", po::value<double>()->default_value(25), "marker diameter (mm)")
+      ("seed-base", po::value<uint64_t>()->default_value(1), "seed of camera 0 (k: base + k)")
+      ("frames", po::value<int>(), "compare only the take's first N frames (the slice played)")
+      ("stats", po::value<std::string>(), "the server's --stats JSON")
+      ("wall-s", po::value<double>()->default_value(0), "wall time of the run (s)")
+      ("json", po::value<std::string>(), "write the report as JSON here")
+      ("lost-csv", po::value<std::string>(), "list the lost samples here (CSV)")
+      ("max-rms-mm", po::value<double>(), "fail (exit 1) above this RMS error")
+      ("max-lost-fraction", po::value<double>()->default_value(0.05),
+       "fail (exit 1) when more observable samples than this fraction are lost");
+  // clang-format on
   const auto vm = ParseCommandLineOrExit(argc, argv, 2, "mocap-studio evaluate", kUsage, options);
   const char* program = "mocap-studio evaluate";
   auto truth = ReadTakeFile(vm["truth"].as<std::string>());

@@ -50,8 +50,8 @@ Status WriteMarkerSetFile(const std::string& path, const MarkerSet& set);
 // Per marker, the index of its counterpart on the other side of the body, or -1: markers
 // whose names differ only in a left/right prefix or suffix (LANK / RANK, l_ank / r_ank,
 // Ankle_L / Ankle_R, LeftAnkle / RightAnkle), as in the CMU, Vicon Plug-in Gait and OpenSim sets.
-// The body is close enough to mirror-symmetric that a bone's length on one side predicts its
-// length on the other to about a centimetre (the labeller names markers with it).
+// Sets often place markers asymmetrically on purpose (CMU: LFWT-LTHI 347 mm, RFWT-RTHI 213 mm),
+// so a mirrored bone's length only helps choose between two candidates (the labeller's twins).
 std::vector<int> MirrorMarkers(const MarkerSet& set);
 
 // "liu:LFHD" -> "LFHD": a take's label without its subject prefix.

@@ -185,7 +185,7 @@ class MarkerLabeller {
     uint64_t sequence = 0;  // of the last measurement
     // The marker's disc area scaled to 1 m depth and unit focal length (m^2): its size, the
     // same in every camera and at every depth (the blob's edge taken off: DiscAreaPx).
-    std::vector<float> size_samples;  // the first ones, until the median is taken
+    std::vector<float> size_samples;  // the first ones, until their trimmed mean is taken
     float usual_size = 0;             // 0: not known yet
   };
   // One camera's labelling in progress.

@@ -25,7 +25,7 @@ struct Unnamed {
   std::vector<double> mirror_lengths_m;
   bool by_mirror() const { return !mirror_lengths_m.empty(); }
   bool SameCosts(const Unnamed& o) const {
-    return partners_m == o.partners_m && mirror_lengths_m == o.mirror_lengths_m;
+    return partners == o.partners && mirror_lengths_m == o.mirror_lengths_m;
   }
 };
 

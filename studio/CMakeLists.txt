@@ -1,5 +1,5 @@
 # mocap_studio: the synthetic studio's evaluation (ground truth vs reconstruction) and reports.
-add_library(mocap_studio evaluation.cc report.cc studio_command.cc)
+add_library(mocap_studio evaluation.cc marker_pose.cc report.cc studio_command.cc)
 target_link_libraries(mocap_studio PUBLIC mocap_common nlohmann_json::nlohmann_json)
 
 add_executable(mocap-studio main.cpp)

@@ -4,8 +4,11 @@
 #include <iostream>
 
 #include "common/formats/take_reader.h"
+#include "common/markers/marker_set.h"
+#include "common/synth/synthetic_view.h"
 #include "common/util/atomic_file.h"
 #include "common/util/cli.h"
+#include "studio/marker_pose.h"
 #include "studio/report.h"
 
 namespace mocap {
@@ -19,7 +22,9 @@ constexpr const char* kUsage =
     "  evaluate --truth TAKE --result take.trc --rig DIR [--noise PX] [--dropout P]\n"
     "      [--marker-mm MM] [--seed-base N] [--frames N] [--stats server_stats.json] [--wall-s S]\n"
     "      [--json report.json] [--lost-csv lost.csv] [--max-rms-mm X] [--max-lost-fraction F]\n"
-    "      compares a reconstructed take with the ground truth it was rendered from";
+    "      compares a reconstructed take with the ground truth it was rendered from\n"
+    "  pose --take FILE.c3d|FILE.trc --markers SET.yaml --frame N -o OUT.yaml\n"
+    "      writes the marker set with the pose of the take's frame N (0-based, -1: the last)";
 
 int TakeInfo(int argc, char** argv) {
   po::options_description options("mocap-studio take-info options");
@@ -134,12 +139,43 @@ int Evaluate(int argc, char** argv) {
   return exit_code;
 }
 
+int Pose(int argc, char** argv) {
+  po::options_description options("mocap-studio pose options");
+  // clang-format off
+  options.add_options()
+      ("take", po::value<std::string>()->required(), "a labelled take (C3D/TRC)")
+      ("markers", po::value<std::string>()->required(), "the marker set (YAML)")
+      ("frame", po::value<int>()->required(), "the frame of the pose (0-based, -1: the last)")
+      ("output,o", po::value<std::string>()->required(), "the marker set with its pose (YAML)");
+  // clang-format on
+  const auto vm = ParseCommandLineOrExit(argc, argv, 2, "mocap-studio pose", kUsage, options);
+  const char* program = "mocap-studio pose";
+  const auto take = ReadTakeFile(vm["take"].as<std::string>());
+  if (!take) return std::cerr << program << ": " << take.error() << std::endl, 1;
+  const auto set = ReadMarkerSetFile(vm["markers"].as<std::string>());
+  if (!set) return std::cerr << program << ": " << set.error() << std::endl, 1;
+  const auto posed =
+      studio::WithPoseFromTake(*set, TakeToWorldMetres(*take), vm["frame"].as<int>());
+  if (!posed)
+    return std::cerr << program << ": " << vm["take"].as<std::string>() << ": " << posed.error()
+                     << std::endl,
+           1;
+  const Status written = WriteMarkerSetFile(vm["output"].as<std::string>(), *posed);
+  if (!written) return std::cerr << program << ": " << written.error() << std::endl, 1;
+  int in_pose = 0;
+  for (const auto& at : posed->pose_m) in_pose += at.has_value();
+  std::cout << program << ": " << in_pose << " of " << posed->size()
+            << " markers posed, written to " << vm["output"].as<std::string>() << std::endl;
+  return 0;
+}
+
 }  // namespace
 
 int RunStudioCommand(int argc, char** argv) {
   const std::string sub = argc > 1 ? argv[1] : "";
   if (sub == "take-info") return TakeInfo(argc, argv);
   if (sub == "evaluate") return Evaluate(argc, argv);
+  if (sub == "pose") return Pose(argc, argv);
   if (sub == "--help" || sub == "-h") {
     std::cout << kUsage << std::endl;
     return 0;

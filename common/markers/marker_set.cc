@@ -15,6 +15,14 @@ int MarkerSet::IndexOf(const std::string& name) const {
   return -1;
 }
 
+std::optional<double> MarkerSet::PoseDistanceM(int a, int b) const {
+  const auto in_pose = [&](int m) {
+    return m >= 0 && static_cast<size_t>(m) < pose_m.size() && pose_m[m].has_value();
+  };
+  if (!in_pose(a) || !in_pose(b)) return std::nullopt;
+  return (*pose_m[a] - *pose_m[b]).norm();
+}
+
 std::string StripSubjectPrefix(const std::string& label) {
   const auto colon = label.rfind(':');
   std::string name = colon == std::string::npos ? label : label.substr(colon + 1);
@@ -81,10 +89,44 @@ Status ValidateMarkerSet(const MarkerSet& set, const std::string& source) {
   }
   if (set.reference && (*set.reference < 0 || *set.reference >= set.size()))
     return Error{source + ": reference marker index out of range"};
+  if (!set.pose_m.empty() && set.pose_m.size() != set.names.size())
+    return Error{source + ": the pose has " + std::to_string(set.pose_m.size()) + " entries for " +
+                 std::to_string(set.size()) + " markers"};
+  for (size_t m = 0; m < set.pose_m.size(); ++m)
+    if (set.pose_m[m] && !set.pose_m[m]->allFinite())
+      return Error{source + ": pose of marker '" + set.names[m] + "' is not finite"};
   return OkStatus();
 }
 
 namespace {
+
+// `pose_m: [[NAME, x, y, z], ...]` (metres) into set->pose_m; an absent key is no pose.
+Status ParsePose(const cv::FileNode& pose, const std::string& source, MarkerSet* set) {
+  if (pose.empty()) return OkStatus();
+  const std::string key = source + ": key 'pose_m': ";
+  if (!pose.isSeq()) return Error{key + "expected a list of [name, x, y, z]"};
+  if (pose.size() > set->names.size())
+    return Error{key + std::to_string(pose.size()) + " entries for " + std::to_string(set->size()) +
+                 " markers"};
+  set->pose_m.assign(set->names.size(), std::nullopt);
+  for (const cv::FileNode& entry : pose) {
+    if (!entry.isSeq() || entry.size() != 4 || !entry[0].isString())
+      return Error{key + "expected entries [name, x, y, z]"};
+    const std::string name = static_cast<std::string>(entry[0]);
+    const int m = set->IndexOf(name);
+    if (m < 0) return Error{key + "'" + name + "' is not one of the markers"};
+    if (set->pose_m[m]) return Error{key + "'" + name + "' is given twice"};
+    Eigen::Vector3d at;
+    for (int i = 0; i < 3; ++i) {
+      if (!entry[i + 1].isReal() && !entry[i + 1].isInt())
+        return Error{key + "'" + name + "': x, y, z must be numbers"};
+      at[i] = static_cast<double>(entry[i + 1]);
+    }
+    if (!at.allFinite()) return Error{key + "'" + name + "': x, y, z must be finite"};
+    set->pose_m[m] = at;
+  }
+  return OkStatus();
+}
 
 StatusOr<MarkerSet> ParseMarkerSet(const cv::FileStorage& fs, const std::string& source) {
   MarkerSet set;
@@ -119,6 +161,7 @@ StatusOr<MarkerSet> ParseMarkerSet(const cv::FileStorage& fs, const std::string&
     if (index < 0) return Error{source + ": key 'reference': not one of the markers"};
     set.reference = index;
   }
+  if (Status pose = ParsePose(fs["pose_m"], source, &set); !pose) return Error{pose.error()};
   Status valid = ValidateMarkerSet(set, source);
   if (!valid) return Error{valid.error()};
   return set;
@@ -148,6 +191,16 @@ Status WriteMarkerSetFile(const std::string& path, const MarkerSet& set) {
   for (const Bone& b : set.bones) fs << "[" << set.names[b.from] << set.names[b.to] << "]";
   fs << "]";
   if (set.reference) fs << "reference" << set.names[*set.reference];
+  if (!set.pose_m.empty()) {
+    fs << "pose_m"
+       << "[";
+    for (size_t m = 0; m < set.pose_m.size(); ++m) {
+      if (!set.pose_m[m]) continue;
+      fs << "[:" << set.names[m] << set.pose_m[m]->x() << set.pose_m[m]->y() << set.pose_m[m]->z()
+         << "]";
+    }
+    fs << "]";
+  }
   return WriteFileAtomically(path, fs.releaseAndGetString());
 }
 

@@ -1,15 +1,19 @@
 // A marker set: the names of the markers on the actor, the bones between them (pairs of marker
-// indices, drawn by the renderer and used by the motion analyzer), and an optional reference
-// marker (the BVH root). Marker indices are positions in `names`.
+// indices, drawn by the renderer and used by the motion analyzer), an optional reference
+// marker (the BVH root), and an optional pose: where the markers were on the actor in one
+// static pose (metres, any frame: only distances between its markers are used; the labeller
+// knows the bones' lengths from it before any group). Marker indices are positions in `names`.
 //
 // YAML form (OpenCV FileStorage):
 //   markers: [LFHD, RFHD, ...]
 //   bones: [[LFHD, RFHD], ...]        # name pairs
 //   reference: LFHD                   # optional
+//   pose_m: [[LFHD, 0.12, -0.34, 1.71], ...]   # optional; markers may be left out
 // Failure: readers return an Error naming the file and what is wrong (unknown bone end,
-// duplicate name, too many markers).
+// duplicate name, too many markers, a pose entry that is not a marker and three finite numbers).
 #pragma once
 
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,12 +35,17 @@ struct MarkerSet {
   std::vector<std::string> names;
   std::vector<Bone> bones;
   std::optional<int> reference;  // marker index
+  // Empty (no pose), or one entry per marker: its position in the pose (metres), or nullopt.
+  // Kept by the server and its journal; not sent on the wire (docs/protocol.md).
+  std::vector<std::optional<Eigen::Vector3d>> pose_m;
 
   int size() const { return static_cast<int>(names.size()); }
   // Index of `name`, or -1.
   int IndexOf(const std::string& name) const;
+  // The distance between markers a and b in the pose, when both are in it.
+  std::optional<double> PoseDistanceM(int a, int b) const;
   bool operator==(const MarkerSet& o) const {
-    return names == o.names && bones == o.bones && reference == o.reference;
+    return names == o.names && bones == o.bones && reference == o.reference && pose_m == o.pose_m;
   }
 };
 

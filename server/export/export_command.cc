@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "common/formats/motion_analysis.h"
+#include "common/markers/marker_set.h"
 #include "common/util/cli.h"
 #include "server/take/take_folder.h"
 
@@ -19,6 +20,7 @@ ExportSnapshotHook& SnapshotHook() {
 
 po::options_description Options() {
   po::options_description options("mocap-export options");
+  // clang-format off
   options.add_options()
       ("take", po::value<std::string>(), "the take folder (positional)")
       ("trc", po::value<std::string>(), "write an OpenSim TRC file")
@@ -34,6 +36,8 @@ po::options_description Options() {
        "One-Euro filter on the exported positions: MIN_CUTOFF,BETA (Hz, Hz per m/s; e.g. 2,200)")
       ("csv", po::value<std::string>(), "write a CSV file")
       ("calib", po::value<std::string>(), "re-triangulate with this rig (NAME.yaml per camera)")
+      ("markers", po::value<std::string>(),
+       "label again with this marker set (the take's names in its order, e.g. with a pose)")
       ("lowpass", po::value<double>()->default_value(0),
        "zero-phase 2nd-order Butterworth low-pass at HZ (0: off)")
       ("max-gap", po::value<int>(), "fill gaps up to N frames with a cubic spline (off unless given; the issue's default N is 10)")
@@ -42,6 +46,7 @@ po::options_description Options() {
       ("snapshot", po::value<int>(), "render this frame (0-based) to -o F.png (renderer)")
       ("view", po::value<std::string>()->default_value("free"), "snapshot view: free or CAMERA")
       (",o", po::value<std::string>(), "snapshot PNG file");
+  // clang-format on
   return options;
 }
 
@@ -89,6 +94,11 @@ int RunExportCommand(int argc, char** argv) {
   if (!units) return UsageError(kProgram, "--units: expected mm or m");
   options.units = *units;
   if (vm.count("calib")) options.calib_dir = vm["calib"].as<std::string>();
+  if (vm.count("markers")) {
+    auto set = ReadMarkerSetFile(vm["markers"].as<std::string>());
+    if (!set.ok()) return UsageError(kProgram, "--markers: " + set.error());
+    options.marker_set = *set;
+  }
   options.lowpass_hz = vm["lowpass"].as<double>();
   if (options.lowpass_hz < 0) return UsageError(kProgram, "--lowpass must not be negative");
   if (vm.count("max-gap")) {

@@ -57,9 +57,18 @@ class Retriangulator : public take::JournalVisitor {
     }
   }
   void OnMarkerSet(const MarkerSet& set) override {
-    marker_set_ = set;
-    reconstructor_.SetMarkerSet(set);
+    if (replacement_ && replacement_->names != set.names) {
+      if (replacement_error_.empty())
+        replacement_error_ = "--markers: its " + std::to_string(replacement_->size()) +
+                             " marker names are not the take's " + std::to_string(set.size()) +
+                             " in the same order";
+      return;
+    }
+    marker_set_ = replacement_ ? *replacement_ : set;
+    reconstructor_.SetMarkerSet(*marker_set_);
   }
+  void SetReplacementMarkerSet(const std::optional<MarkerSet>& set) { replacement_ = set; }
+  std::string replacement_error_;  // the take's set does not match the replacement
   void OnGroup(const Group& group, const take::GroupEnd& end) override {
     int count = marker_set_ ? marker_set_->size() : 0;
     if (!marker_set_) {
@@ -91,6 +100,7 @@ class Retriangulator : public take::JournalVisitor {
   }
 
   std::optional<MarkerSet> marker_set_;
+  std::optional<MarkerSet> replacement_;  // ExportOptions::marker_set
   int max_label_ = -1;
   int64_t period_ns_ = 0;
   std::vector<TakeFrame> frames_;
@@ -172,10 +182,14 @@ StatusOr<LoadedTake> LoadTake(const std::string& take_dir, const ExportOptions& 
   const size_t size = (*file)->size();
   Retriangulator visitor(std::move(*overrides), &loaded, nullptr);
   visitor.SetProgress(options.progress, size);
+  visitor.SetReplacementMarkerSet(options.marker_set);
   loaded.scan = take::ScanJournal(base, size, &visitor);
   if (!loaded.scan.header_ok) {
     return Error{take::JournalPath(take_dir) + ": " + loaded.scan.dropped->reason};
   }
+  if (!visitor.replacement_error_.empty()) return Error{visitor.replacement_error_};
+  if (options.marker_set && !visitor.marker_set_)
+    return Error{"--markers: the take has no marker set to replace"};
   if (visitor.marker_set_) {
     loaded.marker_set = *visitor.marker_set_;
   } else {

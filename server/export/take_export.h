@@ -34,6 +34,9 @@ namespace mocap {
 struct ExportOptions {
   LengthUnit units = LengthUnit::kMillimetre;
   std::string calib_dir;      // empty: the journal's calibrations
+  // Replaces the journal's marker set (the same names in the same order: the clients' labels
+  // index it), e.g. to label a take again with the set's pose. Empty: the journal's.
+  std::optional<MarkerSet> marker_set;
   double lowpass_hz = 0;      // > 0: zero-phase 2nd-order Butterworth (filters.h)
   int max_gap = 0;            // > 0: fill gaps up to this many frames with a cubic spline
   std::optional<MarkerOneEuroOptions> one_euro;  // the One-Euro filter on every marker (filters.h)

@@ -32,10 +32,11 @@ class GroupReconstructor {
   explicit GroupReconstructor(GroupReconstructorOptions options = {})
       : options_(options), labeller_(options.labeller) {}
 
-  // The marker set's bones and left/right pairs, for the labeller.
+  // The marker set's bones, left/right pairs and pose, for the labeller.
   void SetMarkerSet(const MarkerSet& set) {
     labeller_.SetBones(set.bones);
     labeller_.SetMirrors(MirrorMarkers(set));
+    labeller_.SetPose(set.pose_m);
   }
   // `cameras_by_slot[slot]`: the calibration of that slot (nullptr: unknown), in metres.
   Frame3D Reconstruct(const Group& group, const std::vector<const Camera*>& cameras_by_slot,

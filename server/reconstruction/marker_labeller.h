@@ -130,18 +130,24 @@ struct MarkerLabellerOptions {
   double max_bone_length_m = 0.5;
   double name_by_bones_margin_m = 0.02;
   int name_by_bones_groups = 10;
-  // Two such markers with the same live partners (LTOE and LMT5, both off LHEE, when neither is
-  // named) are the same distance from any orphan on average. Their mirrored bones can tell them
-  // apart (RHEE-RTOE 220 mm, RHEE-RMT5 183 mm in the CMU walk): when every live partner's bone
-  // has a mirror image (SetMirrors; a marker with no counterpart counts as its own) measured in
-  // rigid_min_frames groups and varying no more than bone_max_deviation_m, each twin is costed
-  // by how far the orphan's distances to the partners are from those lengths, with a margin of
-  // name_by_mirror_margin_m, and compared with markers costed the same way. Only twins: the
-  // CMU set places markers asymmetrically on purpose (LFWT-LTHI 347 mm, RFWT-RTHI 213 mm; the
-  // head 131 and 169 mm), so a mirrored length is no measure of one marker on its own; between
-  // twins it only has to say which fits better (the feet's bones differ by 3-18 mm).
+  // The marker set's pose (MarkerSet::pose_m: the actor in one static pose) gives the bones'
+  // lengths before any group: an unnamed marker whose live partners' bones are all in it is
+  // costed by how far the orphan's distances to them are from those lengths (mean absolute
+  // difference), with a margin of name_by_length_margin_m, and compared with markers costed
+  // the same way. Skin markers over joints stretch their bones as the actor moves (LFWT-LTHI
+  // varies by 14 mm in the CMU walk), so a length only says which orphan fits better.
+  bool name_by_pose = true;
+  double name_by_length_margin_m = 0.01;
+  // Without a pose, two such markers with the same live partners (LTOE and LMT5, both off
+  // LHEE, when neither is named) are the same distance from any orphan on average. Their
+  // mirrored bones can tell them apart (RHEE-RTOE 220 mm, RHEE-RMT5 183 mm in the CMU walk):
+  // when every live partner's bone has a mirror image (SetMirrors; a marker with no
+  // counterpart counts as its own) measured in rigid_min_frames groups and varying no more than
+  // bone_max_deviation_m, each twin is costed by those lengths as above. Only twins: the CMU
+  // set places markers asymmetrically on purpose (LFWT-LTHI 347 mm, RFWT-RTHI 213 mm; the head
+  // 131 and 169 mm), so a mirrored length is no measure of one marker on its own; between twins
+  // it only has to say which fits better (the feet's bones differ by 3-18 mm).
   bool name_by_mirror = true;
-  double name_by_mirror_margin_m = 0.01;
 };
 
 class MarkerLabeller {
@@ -159,6 +165,8 @@ class MarkerLabeller {
   void SetBones(const std::vector<Bone>& bones);
   // Per marker, its counterpart on the other side of the body or -1 (MirrorMarkers()).
   void SetMirrors(const std::vector<int>& mirror);
+  // Per marker, where it is in the marker set's pose (MarkerSet::pose_m; empty: no pose).
+  void SetPose(const std::vector<std::optional<Eigen::Vector3d>>& pose_m) { pose_m_ = pose_m; }
   // Drops (makes missing) the triangulated markers that cannot be right: a live track's marker
   // far from its prediction, or a marker at the wrong distance from the markers it moves
   // rigidly with. Returns how many were dropped. Call between triangulation and Update().
@@ -312,6 +320,7 @@ class MarkerLabeller {
   struct Orphan {
     std::vector<std::pair<size_t, int>> points;
     Eigen::Vector3d position_m;
+    double rms_px = 0;  // of all its points
   };
   struct PendingName {  // an orphan a marker has been given in consecutive groups
     Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
@@ -319,6 +328,9 @@ class MarkerLabeller {
     int groups = 0;
   };
   void NameByBones(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
+  // The lengths of the bones from marker m to `partners` in the pose (name_by_pose), or empty
+  // when one is not known.
+  std::vector<double> PoseBoneLengths(size_t m, const std::vector<int>& partners) const;
   // The lengths of the bones mirroring those from marker m to `partners` (name_by_mirror), or
   // empty when one is not known.
   std::vector<double> MirroredBoneLengths(size_t m, const std::vector<int>& partners) const;
@@ -328,6 +340,11 @@ class MarkerLabeller {
       const std::vector<ViewLabels>& views, const std::vector<Eigen::Vector3d>& partners_m) const;
   // The orphans among the candidates: pairs of views triangulated, confirmed by the other
   // views (clean points and merged blobs), at least min_views_to_name cameras, one per 3D point.
+  // Orphans that share a 2D point cannot both be markers (one is a ghost of two markers' blobs
+  // paired across cameras): the best supported (most cameras, then the smallest reprojection
+  // error of all its points) is kept, the others dropped.
+  std::vector<Orphan> ExclusiveOrphans(const std::vector<ViewLabels>& views,
+                                       std::vector<Orphan> orphans) const;
   std::vector<Orphan> FindOrphans(
       const std::vector<ViewLabels>& views, uint64_t sequence,
       const std::vector<std::vector<int>>& candidates,
@@ -340,6 +357,7 @@ class MarkerLabeller {
   std::vector<PairDistance> pair_distances_;  // pair_stride_ x pair_stride_
   std::vector<Bone> bones_;
   std::vector<int> mirror_;                 // per marker (SetMirrors)
+  std::vector<std::optional<Eigen::Vector3d>> pose_m_;  // per marker (SetPose)
   std::vector<MergedBlob> merged_blobs_;    // of the last group
   std::vector<bool> distrusted_;            // of the last Relabel
   std::vector<PendingName> pending_names_;  // per marker

@@ -1,5 +1,6 @@
-// MarkerLabeller::NameByBones, MirroredBoneLengths, OrphanCandidates and FindOrphans (see
-// MarkerLabellerOptions::name_by_bones and name_by_mirror).
+// MarkerLabeller::NameByBones, PoseBoneLengths, MirroredBoneLengths, OrphanCandidates,
+// FindOrphans and ExclusiveOrphans (see MarkerLabellerOptions::name_by_bones, name_by_pose and
+// name_by_mirror).
 // Units: pixels (distorted image), metres; groups are counted by sequence number.
 #include <algorithm>
 #include <cmath>
@@ -17,27 +18,29 @@ namespace {
 constexpr size_t kMaxOrphanCandidatesPerView = 8;
 
 struct Unnamed {
+  // How orphans are costed: by their mean distance to the live partners, or by how far those
+  // distances are from known bone lengths (the pose's, or the mirrored bones').
+  enum class Cost { kDistance, kMirror, kPose };
   int marker;
   std::vector<int> partners;                // its live bone partners
   std::vector<Eigen::Vector3d> partners_m;  // and their predicted positions
-  // Per partner, the length of the mirrored bone (on the other side of the body), for a marker
-  // with a twin when every partner has one (see MarkerLabellerOptions::name_by_mirror).
-  std::vector<double> mirror_lengths_m;
-  bool by_mirror() const { return !mirror_lengths_m.empty(); }
+  Cost cost = Cost::kDistance;
+  std::vector<double> lengths_m;  // per partner, the bone's length (kMirror, kPose)
+  bool by_length() const { return cost != Cost::kDistance; }
   bool SameCosts(const Unnamed& o) const {
-    return partners == o.partners && mirror_lengths_m == o.mirror_lengths_m;
+    return partners == o.partners && cost == o.cost && lengths_m == o.lengths_m;
   }
 };
 
-// By the mirrored bones: the mean difference between the distances from x to the partners and
-// the mirrored bones' lengths. Else the mean distance from x to the partners. Both +inf when a
-// partner is beyond the longest bone.
+// By bone lengths: the mean difference between the distances from x to the partners and the
+// lengths. Else the mean distance from x to the partners. Both +inf when a partner is beyond
+// the longest bone.
 double BoneCost(const Unnamed& u, const Eigen::Vector3d& x, double max_bone_length_m) {
   double sum = 0;
   for (size_t p = 0; p < u.partners_m.size(); ++p) {
     const double d = (x - u.partners_m[p]).norm();
     if (d > max_bone_length_m) return std::numeric_limits<double>::infinity();
-    sum += u.by_mirror() ? std::abs(d - u.mirror_lengths_m[p]) : d;
+    sum += u.by_length() ? std::abs(d - u.lengths_m[p]) : d;
   }
   return sum / static_cast<double>(u.partners_m.size());
 }
@@ -59,6 +62,41 @@ std::optional<size_t> ClearestOrphan(const std::vector<std::vector<double>>& cos
   return best;
 }
 
+// Every unnamed marker's ClearestOrphan, by elimination: a marker that has decided no longer
+// competes for the other orphans, and its orphan is no longer one to choose from (LTOE decided
+// leaves LMT5 the other orphan near LHEE even when LMT5 fits its bone lengths worse than LTOE
+// fits them). An orphan two markers costed in different ways both pick goes to neither.
+std::vector<std::optional<size_t>> PickOrphans(
+    std::vector<std::vector<double>> cost, const std::vector<Unnamed>& unnamed,
+    const std::function<bool(size_t, size_t)>& comparable, double bones_margin_m,
+    double length_margin_m) {
+  constexpr double kTaken = std::numeric_limits<double>::infinity();
+  std::vector<std::optional<size_t>> picks(unnamed.size());
+  std::vector<bool> contested(cost.empty() ? 0 : cost[0].size(), false);
+  for (bool decided_more = true; decided_more;) {
+    decided_more = false;
+    std::vector<std::optional<size_t>> round(unnamed.size());
+    for (size_t i = 0; i < unnamed.size(); ++i) {
+      if (picks[i]) continue;
+      const double margin_m = unnamed[i].by_length() ? length_margin_m : bones_margin_m;
+      round[i] = ClearestOrphan(cost, i, margin_m, comparable);
+      if (round[i] && contested[*round[i]]) round[i].reset();
+    }
+    for (size_t i = 0; i < round.size(); ++i)
+      for (size_t j = i + 1; j < round.size(); ++j)
+        if (round[i] && round[i] == round[j]) contested[*round[i]] = true;
+    for (size_t i = 0; i < round.size(); ++i) {
+      if (!round[i] || contested[*round[i]]) continue;
+      picks[i] = round[i];
+      decided_more = true;
+      for (size_t j = 0; j < cost.size(); ++j)
+        if (j != i) cost[j][*picks[i]] = kTaken;
+      std::fill(cost[i].begin(), cost[i].end(), kTaken);
+    }
+  }
+  return picks;
+}
+
 }  // namespace
 
 void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequence,
@@ -75,21 +113,26 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
     if (std::any_of(views->begin(), views->end(),
                     [&](const ViewLabels& v) { return v.marker_taken[m]; }))
       continue;
-    Unnamed u{m, {}, {}, {}};
+    Unnamed u{m, {}, {}};
     u.partners_m = LiveBonePartners(m, sequence, &u.partners);
     if (u.partners_m.empty()) {
       pending_names_[m].groups = 0;
       continue;
     }
+    u.lengths_m = PoseBoneLengths(m, u.partners);
+    if (!u.lengths_m.empty()) u.cost = Unnamed::Cost::kPose;
     unnamed.push_back(std::move(u));
   }
   // Twins (the same live partners) are costed by their mirrored bones when both have them.
   if (options_.name_by_mirror) {
     for (Unnamed& u : unnamed) {
+      if (u.by_length()) continue;
       const bool twin = std::any_of(unnamed.begin(), unnamed.end(), [&](const Unnamed& other) {
         return &other != &u && other.partners == u.partners;
       });
-      if (twin) u.mirror_lengths_m = MirroredBoneLengths(u.marker, u.partners);
+      if (!twin) continue;
+      u.lengths_m = MirroredBoneLengths(u.marker, u.partners);
+      if (!u.lengths_m.empty()) u.cost = Unnamed::Cost::kMirror;
     }
   }
   // Two unnamed markers with the same live partners and no mirrored bones to tell them apart
@@ -111,18 +154,10 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
     for (size_t o = 0; o < orphans.size(); ++o)
       cost[i][o] = BoneCost(unnamed[i], orphans[o].position_m, options_.max_bone_length_m);
   const auto comparable = [&](size_t i, size_t j) {
-    return unnamed[i].by_mirror() == unnamed[j].by_mirror();
+    return unnamed[i].by_length() == unnamed[j].by_length();
   };
-  std::vector<std::optional<size_t>> picks(unnamed.size());
-  for (size_t i = 0; i < unnamed.size(); ++i) {
-    const double margin_m =
-        unnamed[i].by_mirror() ? options_.name_by_mirror_margin_m : options_.name_by_bones_margin_m;
-    picks[i] = ClearestOrphan(cost, i, margin_m, comparable);
-  }
-  // An orphan picked by markers costed both ways is given to neither.
-  for (size_t i = 0; i < picks.size(); ++i)
-    for (size_t j = i + 1; j < picks.size(); ++j)
-      if (picks[i] && picks[i] == picks[j]) picks[i].reset(), picks[j].reset();
+  const std::vector<std::optional<size_t>> picks = PickOrphans(
+      cost, unnamed, comparable, options_.name_by_bones_margin_m, options_.name_by_length_margin_m);
   for (size_t i = 0; i < unnamed.size(); ++i) {
     PendingName& pending = pending_names_[unnamed[i].marker];
     const auto best = picks[i];
@@ -149,6 +184,19 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
     }
     pending.groups = 0;
   }
+}
+
+std::vector<double> MarkerLabeller::PoseBoneLengths(size_t m,
+                                                    const std::vector<int>& partners) const {
+  if (!options_.name_by_pose) return {};
+  const auto posed = [&](size_t i) { return i < pose_m_.size() && pose_m_[i].has_value(); };
+  if (!posed(m)) return {};
+  std::vector<double> lengths_m;
+  for (const int p : partners) {
+    if (!posed(static_cast<size_t>(p))) return {};
+    lengths_m.push_back((*pose_m_[m] - *pose_m_[p]).norm());
+  }
+  return lengths_m;
 }
 
 std::vector<double> MarkerLabeller::MirroredBoneLengths(size_t m,
@@ -252,7 +300,33 @@ std::vector<MarkerLabeller::Orphan> MarkerLabeller::FindOrphans(
       }
     }
   }
-  return orphans;
+  return ExclusiveOrphans(views, std::move(orphans));
+}
+
+std::vector<MarkerLabeller::Orphan> MarkerLabeller::ExclusiveOrphans(
+    const std::vector<ViewLabels>& views, std::vector<Orphan> orphans) const {
+  for (Orphan& orphan : orphans) {
+    std::vector<Observation> observations;
+    for (const auto& [v, p] : orphan.points)
+      observations.push_back({views[v].camera, PixelOf(views[v], p)});
+    const auto fit = TriangulateDlt(observations);
+    orphan.rms_px = fit ? fit->rms_reprojection_error_px : std::numeric_limits<double>::infinity();
+  }
+  std::sort(orphans.begin(), orphans.end(), [](const Orphan& a, const Orphan& b) {
+    if (a.points.size() != b.points.size()) return a.points.size() > b.points.size();
+    return a.rms_px < b.rms_px;
+  });
+  std::vector<Orphan> kept;
+  std::vector<std::pair<size_t, int>> used;
+  for (Orphan& orphan : orphans) {
+    const auto shared = std::count_if(
+        orphan.points.begin(), orphan.points.end(),
+        [&](const auto& vp) { return std::find(used.begin(), used.end(), vp) != used.end(); });
+    if (shared >= 2) continue;
+    used.insert(used.end(), orphan.points.begin(), orphan.points.end());
+    kept.push_back(std::move(orphan));
+  }
+  return kept;
 }
 
 }  // namespace mocap

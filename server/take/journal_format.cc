@@ -1,5 +1,6 @@
 #include "server/take/journal_format.h"
 
+#include <algorithm>
 #include <boost/crc.hpp>
 #include <sstream>
 
@@ -50,6 +51,7 @@ const char* RecordTypeName(RecordType type) {
     case RecordType::kView: return "View";
     case RecordType::kGroupEnd: return "GroupEnd";
     case RecordType::kTakeEnd: return "TakeEnd";
+    case RecordType::kMarkerPose: return "MarkerPose";
   }
   return "unknown";
 }
@@ -87,6 +89,18 @@ bool AppendMarkerSet(const MarkerSet& set, std::vector<uint8_t>* out) {
   const size_t start = BeginRecord(RecordType::kMarkerSet, out);
   if (!PutWireFrame(protocol::MarkerSetMessage{set}, start, out)) return false;
   EndRecord(start, out);
+  if (set.pose_m.empty()) return true;
+  const size_t pose_start = BeginRecord(RecordType::kMarkerPose, out);
+  ByteWriter w(out);
+  const auto posed = std::count_if(set.pose_m.begin(), set.pose_m.end(),
+                                   [](const auto& at) { return at.has_value(); });
+  w.Put(static_cast<uint16_t>(posed));
+  for (size_t m = 0; m < set.pose_m.size(); ++m) {
+    if (!set.pose_m[m]) continue;
+    w.Put(static_cast<uint16_t>(m));
+    for (int i = 0; i < 3; ++i) w.Put((*set.pose_m[m])[i]);
+  }
+  EndRecord(pose_start, out);
   return true;
 }
 

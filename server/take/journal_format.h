@@ -44,6 +44,9 @@ enum class RecordType : uint8_t {
   kView = 4,       // i32 slot, i64 capture_server_t_ns, i64 arrival_t_ns, wire Frame2D frame
   kGroupEnd = 5,   // GroupEnd: the View records since the previous GroupEnd form one group
   kTakeEnd = 6,    // TakeEnd
+  // The pose of the MarkerSet record just before it (MarkerSet::pose_m, not on the wire):
+  // u16 count, count x (u16 marker index, f64 x, y, z metres).
+  kMarkerPose = 7,
 };
 const char* RecordTypeName(RecordType type);
 

@@ -48,9 +48,11 @@ class Scanner {
       case RecordType::kMarkerSet: {
         protocol::MarkerSetMessage m;
         if (!GetWireFrame(p, n, 0, &m, error)) return false;
+        marker_set_ = m.marker_set;
         if (visitor_) visitor_->OnMarkerSet(m.marker_set);
         return true;
       }
+      case RecordType::kMarkerPose: return ApplyMarkerPose(r, error);
       case RecordType::kView: return ApplyView(r, p, n, error);
       case RecordType::kGroupEnd: return ApplyGroupEnd(r, error);
       case RecordType::kTakeEnd: return ApplyTakeEnd(r, error);
@@ -98,6 +100,42 @@ class Scanner {
     camera.camera_m = calibration.camera;
     camera.first_group = scan_->groups;
     if (visitor_) visitor_->OnCamera(camera);
+    return true;
+  }
+  // The pose belongs to the MarkerSet record before it: the set is given again, with its pose.
+  bool ApplyMarkerPose(ByteReader& r, std::string* error) {
+    if (!marker_set_) {
+      *error = "MarkerPose record without a MarkerSet record before it";
+      return false;
+    }
+    uint16_t count = 0;
+    r.Get(&count);
+    constexpr size_t kEntryBytes = 2 + 3 * 8;
+    if (!r.ok() || count > marker_set_->names.size() ||
+        size_t{count} * kEntryBytes != r.remaining()) {
+      *error = "MarkerPose: " + std::to_string(count) + " entries for " +
+               std::to_string(marker_set_->size()) + " markers in " +
+               std::to_string(r.remaining()) + " bytes";
+      return false;
+    }
+    MarkerSet set = *marker_set_;
+    set.pose_m.assign(set.names.size(), std::nullopt);
+    for (int i = 0; i < count; ++i) {
+      uint16_t m = 0;
+      Eigen::Vector3d at;
+      r.Get(&m);
+      r.Get(&at.x());
+      r.Get(&at.y());
+      r.Get(&at.z());
+      if (m >= set.names.size() || set.pose_m[m] || !at.allFinite()) {
+        *error = "MarkerPose: entry " + std::to_string(i) + " (marker " + std::to_string(m) +
+                 ") is out of range, repeated or not finite";
+        return false;
+      }
+      set.pose_m[m] = at;
+    }
+    if (!Exact(r, error)) return false;
+    if (visitor_) visitor_->OnMarkerSet(set);
     return true;
   }
   bool ApplyView(ByteReader& r, const uint8_t* p, size_t n, std::string* error) {
@@ -152,6 +190,7 @@ class Scanner {
   }
 
   JournalVisitor* visitor_;
+  std::optional<MarkerSet> marker_set_;  // of the last MarkerSet record
   JournalScan* scan_;
   Group pending_;
 };

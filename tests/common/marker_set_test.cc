@@ -28,6 +28,7 @@ TEST(MarkerSet, RoundTrip) {
   set.names = {"A", "B", "C"};
   set.bones = {{0, 1}, {1, 2}};
   set.reference = 0;
+  set.pose_m = {Eigen::Vector3d(0.125, -1.5, 1.0625), std::nullopt, Eigen::Vector3d(2, 0, -0.25)};
   const std::string path = ::testing::TempDir() + "/markers_roundtrip.yaml";
   ASSERT_TRUE(WriteMarkerSetFile(path, set));
   const auto back = ReadMarkerSetFile(path);
@@ -44,6 +45,33 @@ TEST(MarkerSetBadInput, Errors) {
   EXPECT_FALSE(ReadMarkerSetFromString("bones: []\n", "none.yaml"));
   EXPECT_FALSE(ReadMarkerSetFromString("markers: [A]\nreference: Q\n", "r.yaml"));
   EXPECT_FALSE(ReadMarkerSetFromString("::: [[[", "junk.yaml"));
+}
+
+TEST(MarkerSet, ReadsAPoseOfSomeMarkers) {
+  const auto set = ReadMarkerSetFromString(
+      "markers: [A, B, C]\npose_m: [[C, 1, 2.5, -3], [A, 0.5, 0, 0]]\n", "posed.yaml");
+  ASSERT_TRUE(set) << set.error();
+  ASSERT_EQ(set->pose_m.size(), 3u);
+  EXPECT_EQ(set->pose_m[2], Eigen::Vector3d(1, 2.5, -3));
+  EXPECT_FALSE(set->pose_m[1]);
+  EXPECT_DOUBLE_EQ(*set->PoseDistanceM(0, 2), (Eigen::Vector3d(0.5, -2.5, 3)).norm());
+  EXPECT_FALSE(set->PoseDistanceM(0, 1));
+  EXPECT_FALSE(set->PoseDistanceM(0, 7));
+}
+
+TEST(MarkerSetBadInput, PoseErrorsNameTheEntry) {
+  const auto error = [](const std::string& pose) {
+    const auto set = ReadMarkerSetFromString("markers: [A, B]\npose_m: " + pose + "\n", "p.yaml");
+    return set ? std::string("(read)") : set.error();
+  };
+  EXPECT_NE(error("[[Q, 1, 2, 3]]").find("'Q' is not one of the markers"), std::string::npos);
+  EXPECT_NE(error("[[A, 1, 2, 3], [A, 1, 2, 3]]").find("'A' is given twice"), std::string::npos);
+  EXPECT_NE(error("[[A, 1, x, 3]]").find("'A': x, y, z must be numbers"), std::string::npos);
+  EXPECT_NE(error("[[A, 1, 2]]").find("[name, x, y, z]"), std::string::npos);
+  EXPECT_NE(error("{A: 1}").find("key 'pose_m'"), std::string::npos);
+  EXPECT_NE(error("[[A, 1, 2, 3], [B, 1, 2, 3], [A, 1, 2, 3]]").find("3 entries for 2"),
+            std::string::npos);
+  EXPECT_NE(error("[[A, 1, 2, .inf]]").find("finite"), std::string::npos);
 }
 
 TEST(MarkerSet, StripSubjectPrefix) {

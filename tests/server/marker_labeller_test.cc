@@ -437,6 +437,57 @@ TEST_F(MirrorNamingTest, WithoutMirrorsTheTwinsAreNeverNamed) {
   }
 }
 
+// The marker set's pose (MarkerSet::pose_m) gives the left foot's bone lengths from the start.
+class PoseNamingTest : public MirrorNamingTest {
+ protected:
+  // The left heel, toe and metatarsal of group 0, the metatarsal moved along its bone to
+  // `mt5_length_m` from the heel (the foot in the pose need not be the foot in the take).
+  void SetLeftFootPose(double mt5_length_m) {
+    const auto markers = Feet(0, {-0.07, 0.16, -0.06});
+    std::vector<std::optional<Eigen::Vector3d>> pose_m(markers.size());
+    pose_m[1] = markers[1];
+    pose_m[6] = markers[6];
+    pose_m[7] = markers[1] + (markers[7] - markers[1]).normalized() * mt5_length_m;
+    labeller_.SetPose(pose_m);
+  }
+  // The group at which both left markers were first named (-1: never), checking them after.
+  int NamedAt(int groups) {
+    int named_at = -1;
+    for (int g = 0; g < groups; ++g) {
+      const auto markers = Feet(g, {-0.07, 0.16, -0.06});
+      const Frame3D frame = StepLeftUnnamed(g, markers);
+      if (named_at < 0 && frame.markers[6].position_m && frame.markers[7].position_m) named_at = g;
+      if (named_at < 0) continue;
+      for (int m : {6, 7}) {
+        EXPECT_TRUE(frame.markers[m].position_m) << m << " group " << g;
+        if (frame.markers[m].position_m)
+          EXPECT_LT((*frame.markers[m].position_m - markers[m]).norm(), 1e-6) << m << " g " << g;
+      }
+    }
+    return named_at;
+  }
+};
+
+TEST_F(PoseNamingTest, TwinsAreNamedByThePoseBeforeAnyBoneIsMeasured) {
+  SetLeftFootPose(0.184);  // as in the take (toe 220 mm, metatarsal 184 mm)
+  // Their partner (the heel) live from group 1, then GroupsToName() decisions: no mirrored
+  // bone has to be learnt first (rigid_min_frames groups).
+  EXPECT_EQ(NamedAt(40), GroupsToName());
+}
+
+TEST_F(PoseNamingTest, AMarkerThatFitsItsPoseBadlyTakesTheOrphanLeftOver) {
+  // The pose's metatarsal is 16 mm farther from the heel than in the take: the metatarsal's
+  // own orphan (16 mm off) fits it barely better than the toe's (20 mm off), so it cannot
+  // decide alone; the toe, which fits its own exactly, decides first and leaves it the other.
+  SetLeftFootPose(0.200);
+  EXPECT_EQ(NamedAt(40), GroupsToName());
+}
+
+TEST_F(PoseNamingTest, NoPoseOfTheTwinsNoName) {
+  labeller_.SetPose({});
+  EXPECT_EQ(NamedAt(40), -1);
+}
+
 TEST_F(BoneNamingTest, AnOrphanBeyondTheLongestBoneIsNotNamed) {
   labeller_.SetBones({{1, 4}});
   const std::vector<std::pair<int, Eigen::Vector3d>> extra = {{1, {0.0, 0.6, 0.0}}};

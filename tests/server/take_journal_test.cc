@@ -30,6 +30,15 @@ View MakeView(int slot, uint64_t sequence, int points) {
   return v;
 }
 
+// Three markers, A and C in the pose.
+MarkerSet PosedSet() {
+  MarkerSet set;
+  set.names = {"A", "B", "C"};
+  set.bones = {{0, 1}};
+  set.pose_m = {Eigen::Vector3d(0.1, -0.2, 1.5), std::nullopt, Eigen::Vector3d(-0.3, 0.4, 0.05)};
+  return set;
+}
+
 Built BuildJournal(int groups) {
   Built b;
   AppendJournalHeader(&b.bytes);
@@ -41,10 +50,12 @@ Built BuildJournal(int groups) {
     EXPECT_TRUE(AppendCamera(slot, "cam" + std::to_string(slot), cam, &b.bytes));
     mark();
   }
-  MarkerSet set;
-  set.names = {"A", "B", "C"};
-  set.bones = {{0, 1}};
-  EXPECT_TRUE(AppendMarkerSet(set, &b.bytes));
+  const size_t set_start = b.bytes.size();
+  EXPECT_TRUE(AppendMarkerSet(PosedSet(), &b.bytes));
+  // Two records: the MarkerSet (type u8, length u32, payload, CRC u32), then its MarkerPose.
+  const uint32_t set_payload = b.bytes[set_start + 1] | b.bytes[set_start + 2] << 8 |
+                               b.bytes[set_start + 3] << 16 | b.bytes[set_start + 4] << 24;
+  b.boundaries.push_back(set_start + 9 + set_payload);
   mark();
   for (int g = 0; g < groups; ++g) {
     for (int slot = 0; slot < 2; ++slot) {
@@ -91,7 +102,7 @@ TEST(TakeJournal, RoundTrip) {
   EXPECT_EQ(r.cameras[1].name, "cam1");
   EXPECT_NEAR((r.cameras[1].camera_m.CenterInWorld() - Eigen::Vector3d(2, -4, 2)).norm(), 0, 1e-12);
   ASSERT_TRUE(r.set);
-  EXPECT_EQ(r.set->names, (std::vector<std::string>{"A", "B", "C"}));
+  EXPECT_EQ(*r.set, PosedSet());  // the pose too (its own record)
   ASSERT_EQ(r.groups.size(), 3u);
   const Group& g = r.groups[2];
   EXPECT_EQ(g.sequence, 2u);
@@ -144,6 +155,18 @@ TEST(TakeJournal, FlippedBitStopsAtItsRecord) {
     EXPECT_EQ(scan.good_bytes, record_start);
     EXPECT_EQ(r.groups.size(), Count(b.group_ends, record_start)) << "byte " << pos;
   }
+}
+
+TEST(TakeJournal, APoseWithoutAMarkerSetIsNamed) {
+  Built b = BuildJournal(1);
+  // Drop the MarkerSet record (boundaries: header, Info, 2 Cameras, MarkerSet, MarkerPose).
+  b.bytes.erase(b.bytes.begin() + b.boundaries[3], b.bytes.begin() + b.boundaries[4]);
+  Recorder r;
+  const JournalScan scan = ScanJournal(b.bytes.data(), b.bytes.size(), &r);
+  ASSERT_TRUE(scan.dropped);
+  EXPECT_EQ(scan.dropped->offset, b.boundaries[3]);
+  EXPECT_NE(scan.dropped->reason.find("MarkerPose"), std::string::npos) << scan.dropped->reason;
+  EXPECT_FALSE(r.set);
 }
 
 TEST(TakeJournal, NotAJournal) {

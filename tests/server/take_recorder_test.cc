@@ -214,6 +214,34 @@ TEST(TakeExport, CalibFolderReplacesTheJournalledCameras) {
   EXPECT_LT(good_error, 1e-3);
 }
 
+TEST(TakeExport, MarkersReplaceTheJournalledSetWhenTheNamesMatch) {
+  TempDir dir;
+  const std::vector<Camera> cameras = {RingCamera(0), RingCamera(1), RingCamera(2)};
+  std::string take_dir;
+  {
+    TakeRecorder recorder(Options(dir));
+    recorder.Start();
+    Feed(recorder, cameras, 0);
+    recorder.StartTake();
+    for (int g = 0; g < 4; ++g) recorder.OnGroup(MakeGroup(g, cameras), 10'000'000);
+    recorder.Shutdown();
+    take_dir = recorder.finished_takes().at(0).dir;
+  }
+  ExportOptions options;
+  options.marker_set = MarkerSet{{"A", "B", "C"}, {{0, 2}}, 1, {}};
+  options.marker_set->pose_m = {Eigen::Vector3d(0, 0, 1), std::nullopt, Eigen::Vector3d(0, 0, 0)};
+  auto relabelled = LoadTake(take_dir, options);
+  ASSERT_TRUE(relabelled.ok()) << relabelled.error();
+  EXPECT_EQ(relabelled->marker_set, *options.marker_set);
+  EXPECT_EQ(relabelled->take.frame_count(), 4);
+
+  options.marker_set->names = {"A", "C", "B"};  // the clients' labels index the take's order
+  auto refused = LoadTake(take_dir, options);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().find("--markers"), std::string::npos) << refused.error();
+  EXPECT_NE(refused.error().find("same order"), std::string::npos) << refused.error();
+}
+
 TEST(TakeExport, NotATakeFolderIsAClearError) {
   TempDir dir;
   fs::create_directories(dir.path);

@@ -126,10 +126,15 @@ struct MarkerLabellerOptions {
   // any other orphan is and than the orphan is to any other unnamed marker's partners, both by
   // name_by_bones_margin_m, in name_by_bones_groups decisions in a row (a gap of up to
   // max_coast_groups groups without a decision is allowed; the orphan must not jump).
+  // Orphans that share two 2D points are ghosts but one (ExclusiveOrphans), and a marker that
+  // has decided leaves the others its orphan (elimination). With those, on 4 recorded auto-label
+  // runs of the CMU walk: 10 groups lost 145-237 samples seen apart, 6 groups 121-201, 4
+  // groups 101-178 (noise-free RMS 0.52-0.57 mm against 0.50-0.52), and 3 groups swapped LTOE
+  // and LMT5 for 60 frames (costed by their mirrored bones, the weakest test). 6 keeps a margin.
   bool name_by_bones = true;
   double max_bone_length_m = 0.5;
   double name_by_bones_margin_m = 0.02;
-  int name_by_bones_groups = 10;
+  int name_by_bones_groups = 6;
   // The marker set's pose (MarkerSet::pose_m: the actor in one static pose) gives the bones'
   // lengths before any group: an unnamed marker whose live partners' bones are all in it is
   // costed by how far the orphan's distances to them are from those lengths (mean absolute

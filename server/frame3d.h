@@ -19,6 +19,15 @@ struct Marker3D {
   std::vector<int> camera_slots;  // the server's camera slots whose views were used
 };
 
+// A marker's position in an earlier group, known only now: the labeller named it after
+// following its unlabelled points over several groups (marker_labeller.h, name_by_bones), and
+// those points were its own. Recorded takes fill them in on export; live output cannot go back.
+struct EarlierMeasurement {
+  uint64_t sequence = 0;  // of the earlier group
+  int marker = 0;
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+};
+
 struct Frame3D {
   // seq sync: the group's sequence number; time sync: the sequence of the group's first view.
   uint64_t sequence = 0;
@@ -27,6 +36,7 @@ struct Frame3D {
   int64_t available_t_ns = 0;    // when this result was ready (server clock)
   int views = 0;                 // cameras that contributed a view
   std::vector<Marker3D> markers;  // indexed like the marker set
+  std::vector<EarlierMeasurement> earlier;  // named in this group, measured before it
 
   int triangulated() const {
     int n = 0;

@@ -85,8 +85,21 @@ class Retriangulator : public take::JournalVisitor {
       if (frame.markers[m].position_m) row.positions_m[m] = *frame.markers[m].position_m;
     }
     frames_.push_back(std::move(row));
+    FillInEarlier(frame.earlier);
     if (end.frame_period_ns > 0) period_ns_ = end.frame_period_ns;
     if (on_group_) on_group_(frames_.size());
+  }
+  // Markers named late (Frame3D::earlier) get their measurements of the groups before.
+  void FillInEarlier(const std::vector<EarlierMeasurement>& earlier) {
+    for (const EarlierMeasurement& e : earlier) {
+      auto row = std::find_if(frames_.rbegin(), frames_.rend(),
+                              [&](const TakeFrame& f) { return f.sequence == e.sequence; });
+      if (row == frames_.rend() || e.marker < 0 ||
+          static_cast<size_t>(e.marker) >= row->positions_m.size())
+        continue;
+      Eigen::Vector3d& at = row->positions_m[e.marker];
+      if (!std::isfinite(at.x())) at = e.position_m;
+    }
   }
   void OnProgress(uint64_t offset) override {
     if (progress_ && size_ > 0) progress_(static_cast<double>(offset) / static_cast<double>(size_));

@@ -35,6 +35,7 @@ Frame3D GroupReconstructor::Reconstruct(const Group& group,
     labeller_.Validate(&frame);
   }
   labeller_.Update(frame);
+  frame.earlier = labeller_.earlier();
   return frame;
 }
 

@@ -21,6 +21,13 @@ void MarkerLabeller::Relabel(Group* group, const std::vector<const Camera*>& cam
   distrusted_ = distrusted;
   distrusted_.resize(tracks_.size(), false);
   merged_blobs_.clear();
+  earlier_.clear();
+  if (relabelled_sequence_ == group->sequence) {
+    pending_names_ = pending_at_group_start_;
+  } else {
+    pending_at_group_start_ = pending_names_;
+    relabelled_sequence_ = group->sequence;
+  }
   std::vector<ViewLabels> views;
   for (View& view : group->views) {
     const int slot = view.camera_slot;
@@ -436,6 +443,7 @@ int MarkerLabeller::Validate(Frame3D* frame) const {
 
 void MarkerLabeller::Update(const Frame3D& frame) {
   if (tracks_.size() < frame.markers.size()) tracks_.resize(frame.markers.size());
+  UpdateTypicalRms(frame);
   std::vector<size_t> started;
   for (size_t m = 0; m < frame.markers.size(); ++m) {
     const Marker3D& marker = frame.markers[m];
@@ -495,6 +503,19 @@ void MarkerLabeller::MarkBones() {
     pair_distances_[PairIndex(from, to)].bone = true;
     pair_distances_[PairIndex(to, from)].bone = true;
   }
+}
+
+void MarkerLabeller::UpdateTypicalRms(const Frame3D& frame) {
+  constexpr size_t kViews = 3;
+  std::vector<double> rms_px;
+  for (const Marker3D& marker : frame.markers)
+    if (marker.position_m && marker.camera_slots.size() >= kViews)
+      rms_px.push_back(marker.rms_reprojection_px);
+  if (rms_px.empty()) return;
+  std::nth_element(rms_px.begin(), rms_px.begin() + rms_px.size() / 2, rms_px.end());
+  const double median_px = rms_px[rms_px.size() / 2];
+  typical_rms_px_ = typical_known_ ? 0.95 * typical_rms_px_ + 0.05 * median_px : median_px;
+  typical_known_ = true;
 }
 
 void MarkerLabeller::UpdatePairDistances(const Frame3D& frame) {

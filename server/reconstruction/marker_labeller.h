@@ -135,6 +135,14 @@ struct MarkerLabellerOptions {
   double max_bone_length_m = 0.5;
   double name_by_bones_margin_m = 0.02;
   int name_by_bones_groups = 6;
+  // The orphans a marker so named was given in the groups before are its earlier measurements
+  // (earlier(): exports fill them in) when clean: seen apart by min_views_to_name cameras, with
+  // a reprojection error within earlier_max_rms_ratio times the typical marker's (a running
+  // median of the groups' markers seen by 3 or more cameras). Orphans of two markers merged in
+  // most cameras (LTOE and LMT5 after the CMU walk's glitch) are 7-17 mm off at 0.3-0.8 px,
+  // where clean ones are 0.02-0.04 px noise-free; below earlier_min_rms_px any orphan is clean.
+  double earlier_max_rms_ratio = 3;
+  double earlier_min_rms_px = 0.1;
   // The marker set's pose (MarkerSet::pose_m: the actor in one static pose) gives the bones'
   // lengths before any group: an unnamed marker whose live partners' bones are all in it is
   // costed by how far the orphan's distances to them are from those lengths (mean absolute
@@ -178,6 +186,9 @@ class MarkerLabeller {
   int Validate(Frame3D* frame) const;
   // Takes the group's triangulated markers as the tracks' new measurements.
   void Update(const Frame3D& frame);
+  // The earlier positions of the markers the last Relabel() named from their bones (the
+  // orphans it followed before deciding), oldest first.
+  const std::vector<EarlierMeasurement>& earlier() const { return earlier_; }
   // The merged blobs of the last Relabel() whose members are all live tracks (merged_blobs.h).
   const std::vector<MergedBlob>& merged_blobs() const { return merged_blobs_; }
   // Where every live track is expected in group `sequence` (nullopt: no live track).
@@ -264,6 +275,8 @@ class MarkerLabeller {
       const Track& track, const Eigen::Vector3d& x,
       const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
   size_t PairIndex(size_t a, size_t b) const;
+  // The running median reprojection error of markers seen by 3+ cameras (typical_rms_px_).
+  void UpdateTypicalRms(const Frame3D& frame);
   void UpdatePairDistances(const Frame3D& frame);
   void MarkBones();
   int RigidViolations(const Frame3D& frame, size_t m, int* checked) const;
@@ -331,6 +344,8 @@ class MarkerLabeller {
     Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
     uint64_t sequence = 0;
     int groups = 0;
+    bool clean = false;  // the last orphan may be given as an earlier measurement
+    std::vector<EarlierMeasurement> chain;  // the clean orphans of those groups but the last
   };
   void NameByBones(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
   // The lengths of the bones from marker m to `partners` in the pose (name_by_pose), or empty
@@ -366,6 +381,12 @@ class MarkerLabeller {
   std::vector<MergedBlob> merged_blobs_;    // of the last group
   std::vector<bool> distrusted_;            // of the last Relabel
   std::vector<PendingName> pending_names_;  // per marker
+  // A group labelled again (after Validate) starts from the names pending before its first pass.
+  std::vector<PendingName> pending_at_group_start_;
+  std::optional<uint64_t> relabelled_sequence_;
+  std::vector<EarlierMeasurement> earlier_;  // of the last Relabel
+  double typical_rms_px_ = 0;  // of a marker seen by 3+ cameras (Update)
+  bool typical_known_ = false;
 };
 
 }  // namespace mocap

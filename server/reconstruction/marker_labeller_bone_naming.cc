@@ -167,9 +167,15 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
     const bool continues =
         pending.groups > 0 && gap <= options_.max_coast_groups &&
         (orphan.position_m - pending.position_m).norm() <= options_.max_jump_m * gap;
+    if (!continues) pending.chain.clear();
+    if (continues && pending.clean)
+      pending.chain.push_back({pending.sequence, unnamed[i].marker, pending.position_m});
     pending.groups = continues ? pending.groups + 1 : 1;
     pending.position_m = orphan.position_m;
     pending.sequence = sequence;
+    pending.clean = static_cast<int>(orphan.points.size()) >= options_.min_views_to_name &&
+                    orphan.rms_px <= std::max(options_.earlier_max_rms_ratio * typical_rms_px_,
+                                              options_.earlier_min_rms_px);
     if (pending.groups < options_.name_by_bones_groups) continue;
     const int m = unnamed[i].marker;
     const auto taken = [&](const std::pair<size_t, int>& vp) {
@@ -182,7 +188,9 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
       view.point_taken[p] = true;
       view.marker_taken[m] = true;
     }
+    earlier_.insert(earlier_.end(), pending.chain.begin(), pending.chain.end());
     pending.groups = 0;
+    pending.chain.clear();
   }
 }
 

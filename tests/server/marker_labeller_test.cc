@@ -348,6 +348,28 @@ TEST_F(BoneNamingTest, AMarkerNoCameraNamesIsNamedFromItsBoneAfterConsecutiveGro
   EXPECT_EQ(named_at, GroupsToName());
 }
 
+TEST_F(BoneNamingTest, AMarkerNamedFromItsBoneGivesTheOrphansItFollowedAsEarlierMeasurements) {
+  labeller_.SetBones({{1, 4}});
+  const std::vector<std::pair<int, Eigen::Vector3d>> extra = {{1, {0.02, 0.12, 0.06}}};
+  std::vector<std::vector<Eigen::Vector3d>> truth;
+  for (int g = 0; g <= GroupsToName(); ++g) {
+    truth.push_back(WithUnnamed(g, extra));
+    StepUnnamed(g, truth.back());
+    if (g < GroupsToName()) EXPECT_TRUE(labeller_.earlier().empty()) << "group " << g;
+  }
+  // Named at GroupsToName(): decided in groups 1 .. GroupsToName() (its partner is live from
+  // group 1), so groups 1 .. GroupsToName() - 1 were its own points before it had its name.
+  const std::vector<EarlierMeasurement>& earlier = labeller_.earlier();
+  ASSERT_EQ(static_cast<int>(earlier.size()), GroupsToName() - 1);
+  for (int k = 0; k < GroupsToName() - 1; ++k) {
+    EXPECT_EQ(earlier[k].sequence, static_cast<uint64_t>(k + 1));
+    EXPECT_EQ(earlier[k].marker, 4);
+    EXPECT_LT((earlier[k].position_m - truth[k + 1][4]).norm(), 1e-6) << k;
+  }
+  StepUnnamed(GroupsToName() + 1, WithUnnamed(GroupsToName() + 1, extra));
+  EXPECT_TRUE(labeller_.earlier().empty());  // given once
+}
+
 TEST_F(BoneNamingTest, TwoUnnamedMarkersTakeTheOrphansNearTheirOwnPartners) {
   // Marker 1 is at +0.1 X and marker 2 at -0.1 X: 4 hangs off 1 and 5 off 2, 8 cm each.
   labeller_.SetBones({{1, 4}, {2, 5}});

@@ -52,9 +52,9 @@ Group MakeGroup(uint64_t sequence, const std::vector<Camera>& cameras, int skip_
 }
 
 struct TempDir {
-  fs::path path = fs::temp_directory_path() /
-                  ("mocap_take_" + std::to_string(getpid()) + "_" +
-                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::path path =
+      fs::temp_directory_path() / ("mocap_take_" + std::to_string(getpid()) + "_" +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
   TempDir() { fs::remove_all(path); }
   ~TempDir() { fs::remove_all(path); }
 };
@@ -69,7 +69,8 @@ TakeRecorderOptions Options(const TempDir& dir) {
 }
 
 void Feed(TakeRecorder& recorder, const std::vector<Camera>& cameras, int groups) {
-  for (int slot = 0; slot < 3; ++slot) recorder.OnCamera(slot, "cam" + std::to_string(slot), cameras[slot]);
+  for (int slot = 0; slot < 3; ++slot)
+    recorder.OnCamera(slot, "cam" + std::to_string(slot), cameras[slot]);
   MarkerSet set;
   set.names = {"A", "B", "C"};
   set.reference = 1;
@@ -190,7 +191,8 @@ TEST(TakeExport, CalibFolderReplacesTheJournalledCameras) {
   {
     TakeRecorder recorder(Options(dir));
     recorder.Start();
-    for (int slot = 0; slot < 3; ++slot) recorder.OnCamera(slot, "cam" + std::to_string(slot), wrong[slot]);
+    for (int slot = 0; slot < 3; ++slot)
+      recorder.OnCamera(slot, "cam" + std::to_string(slot), wrong[slot]);
     recorder.StartTake();
     for (int g = 0; g < 4; ++g) recorder.OnGroup(MakeGroup(g, truth), 10'000'000);
     recorder.Shutdown();
@@ -240,6 +242,46 @@ TEST(TakeExport, MarkersReplaceTheJournalledSetWhenTheNamesMatch) {
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.error().find("--markers"), std::string::npos) << refused.error();
   EXPECT_NE(refused.error().find("same order"), std::string::npos) << refused.error();
+}
+
+Eigen::Vector3d CloseToA(uint64_t sequence) {
+  return PointAt(0, sequence) + Eigen::Vector3d(0.1, 0.15, 0.1);
+}
+
+TEST(TakeExport, AMarkerNamedLateFromItsBonesIsFilledInFromTheGroupsBefore) {
+  TempDir dir;
+  const std::vector<Camera> cameras = {RingCamera(0), RingCamera(1), RingCamera(2)};
+  std::string take_dir;
+  {
+    TakeRecorder recorder(Options(dir));
+    recorder.Start();
+    for (int slot = 0; slot < 3; ++slot)
+      recorder.OnCamera(slot, "cam" + std::to_string(slot), cameras[slot]);
+    recorder.OnMarkerSet(MarkerSet{{"A", "B", "C"}, {{0, 2}}, std::nullopt, {}});
+    recorder.StartTake();
+    for (int g = 0; g < 12; ++g) {  // C, 20 cm from A, named by no camera
+      Group group = MakeGroup(g, cameras);
+      for (int slot = 0; slot < 3; ++slot) {
+        auto& c = group.views[slot].frame.points[2];
+        const auto px = cameras[slot].ProjectToPixel(CloseToA(g));
+        c = {protocol::kUnlabeled, px->x(), px->y(), c.area_px};
+      }
+      recorder.OnGroup(group, 10'000'000);
+    }
+    recorder.Shutdown();
+    take_dir = recorder.finished_takes().at(0).dir;
+  }
+  auto loaded = LoadTake(take_dir, {});
+  ASSERT_TRUE(loaded.ok()) << loaded.error();
+  ASSERT_EQ(loaded->take.frame_count(), 12);
+  // Group 0 has no live partner to name it by; from group 1 on C is there, the groups before
+  // its name was decided included.
+  EXPECT_FALSE(loaded->take.IsVisible(0, 2));
+  for (int f = 1; f < 12; ++f) {
+    EXPECT_TRUE(loaded->take.IsVisible(f, 2)) << f;
+    if (!loaded->take.IsVisible(f, 2)) continue;
+    EXPECT_LT((loaded->take.positions[f][2] - CloseToA(f) * 1000).norm(), 1e-3) << f;
+  }
 }
 
 TEST(TakeExport, NotATakeFolderIsAClearError) {

@@ -36,7 +36,8 @@ struct Frame3D {
   int64_t available_t_ns = 0;    // when this result was ready (server clock)
   int views = 0;                 // cameras that contributed a view
   std::vector<Marker3D> markers;  // indexed like the marker set
-  std::vector<EarlierMeasurement> earlier;  // named in this group, measured before it
+  // Markers named in this group, measured in groups before it.
+  std::vector<EarlierMeasurement> earlier;
 
   int triangulated() const {
     int n = 0;

@@ -377,7 +377,8 @@ class MarkerLabeller {
   std::vector<PairDistance> pair_distances_;  // pair_stride_ x pair_stride_
   std::vector<Bone> bones_;
   std::vector<int> mirror_;                 // per marker (SetMirrors)
-  std::vector<std::optional<Eigen::Vector3d>> pose_m_;  // per marker (SetPose)
+  // Per marker (SetPose).
+  std::vector<std::optional<Eigen::Vector3d>> pose_m_;
   std::vector<MergedBlob> merged_blobs_;    // of the last group
   std::vector<bool> distrusted_;            // of the last Relabel
   std::vector<PendingName> pending_names_;  // per marker

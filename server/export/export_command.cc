@@ -36,6 +36,9 @@ po::options_description Options() {
        "One-Euro filter on the exported positions: MIN_CUTOFF,BETA (Hz, Hz per m/s; e.g. 2,200)")
       ("csv", po::value<std::string>(), "write a CSV file")
       ("calib", po::value<std::string>(), "re-triangulate with this rig (NAME.yaml per camera)")
+      ("single-pass", po::bool_switch(),
+       "label in one pass, exactly as live (default: twice, the second pass knowing from the "
+       "first frame what the first learnt)")
       ("markers", po::value<std::string>(),
        "label again with this marker set (the take's names in its order, e.g. with a pose)")
       ("lowpass", po::value<double>()->default_value(0),
@@ -94,6 +97,7 @@ int RunExportCommand(int argc, char** argv) {
   if (!units) return UsageError(kProgram, "--units: expected mm or m");
   options.units = *units;
   if (vm.count("calib")) options.calib_dir = vm["calib"].as<std::string>();
+  options.two_pass = !vm["single-pass"].as<bool>();
   if (vm.count("markers")) {
     auto set = ReadMarkerSetFile(vm["markers"].as<std::string>());
     if (!set.ok()) return UsageError(kProgram, "--markers: " + set.error());

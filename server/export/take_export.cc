@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "common/camera/camera_io.h"
 #include "common/formats/bvh_writer.h"
@@ -68,6 +69,7 @@ class Retriangulator : public take::JournalVisitor {
     reconstructor_.SetMarkerSet(*marker_set_);
   }
   void SetReplacementMarkerSet(const std::optional<MarkerSet>& set) { replacement_ = set; }
+  void PrimeFrom(const Retriangulator& first_pass) { reconstructor_.PrimeFrom(first_pass.reconstructor_); }
   std::string replacement_error_;  // the take's set does not match the replacement
   void OnGroup(const Group& group, const take::GroupEnd& end) override {
     int count = marker_set_ ? marker_set_->size() : 0;
@@ -193,9 +195,23 @@ StatusOr<LoadedTake> LoadTake(const std::string& take_dir, const ExportOptions& 
   loaded.dir = take_dir;
   const uint8_t* base = (*file)->data();
   const size_t size = (*file)->size();
+  const auto progress_from = [&](double start, double share) -> std::function<void(double)> {
+    if (!options.progress) return nullptr;
+    return [&options, start, share](double f) { options.progress(start + share * f); };
+  };
+  std::optional<LoadedTake> first_pass_out;
+  std::optional<Retriangulator> first_pass;
+  if (options.two_pass) {
+    first_pass_out.emplace();
+    first_pass.emplace(*overrides, &*first_pass_out, nullptr);
+    first_pass->SetProgress(progress_from(0, 0.5), size);
+    first_pass->SetReplacementMarkerSet(options.marker_set);
+    take::ScanJournal(base, size, &*first_pass);
+  }
   Retriangulator visitor(std::move(*overrides), &loaded, nullptr);
-  visitor.SetProgress(options.progress, size);
+  visitor.SetProgress(options.two_pass ? progress_from(0.5, 0.5) : options.progress, size);
   visitor.SetReplacementMarkerSet(options.marker_set);
+  if (first_pass) visitor.PrimeFrom(*first_pass);
   loaded.scan = take::ScanJournal(base, size, &visitor);
   if (!loaded.scan.header_ok) {
     return Error{take::JournalPath(take_dir) + ": " + loaded.scan.dropped->reason};

@@ -37,6 +37,9 @@ struct ExportOptions {
   // Replaces the journal's marker set (the same names in the same order: the clients' labels
   // index it), e.g. to label a take again with the set's pose. Empty: the journal's.
   std::optional<MarkerSet> marker_set;
+  // Label the take twice: the second pass starts knowing what the first learnt over the whole
+  // take (MarkerLabeller::PrimeFrom). false: one pass, exactly as live.
+  bool two_pass = true;
   double lowpass_hz = 0;      // > 0: zero-phase 2nd-order Butterworth (filters.h)
   int max_gap = 0;            // > 0: fill gaps up to this many frames with a cubic spline
   std::optional<MarkerOneEuroOptions> one_euro;  // the One-Euro filter on every marker (filters.h)

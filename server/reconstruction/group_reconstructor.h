@@ -38,6 +38,8 @@ class GroupReconstructor {
     labeller_.SetMirrors(MirrorMarkers(set));
     labeller_.SetPose(set.pose_m);
   }
+  // Starts knowing what a first pass over the same take learnt (MarkerLabeller::PrimeFrom).
+  void PrimeFrom(const GroupReconstructor& first_pass) { labeller_.PrimeFrom(first_pass.labeller_); }
   // `cameras_by_slot[slot]`: the calibration of that slot (nullptr: unknown), in metres.
   Frame3D Reconstruct(const Group& group, const std::vector<const Camera*>& cameras_by_slot,
                       int marker_count);

@@ -494,6 +494,17 @@ void MarkerLabeller::SetBones(const std::vector<Bone>& bones) {
   MarkBones();
 }
 
+void MarkerLabeller::PrimeFrom(const MarkerLabeller& learnt) {
+  pair_stride_ = learnt.pair_stride_;
+  pair_distances_ = learnt.pair_distances_;
+  MarkBones();
+  usual_size_ = learnt.usual_size_;
+  tracks_.assign(learnt.tracks_.size(), Track{});
+  for (size_t m = 0; m < tracks_.size(); ++m) tracks_[m].usual_size = learnt.tracks_[m].usual_size;
+  typical_rms_px_ = learnt.typical_rms_px_;
+  typical_known_ = learnt.typical_known_;
+}
+
 void MarkerLabeller::SetMirrors(const std::vector<int>& mirror) { mirror_ = mirror; }
 
 void MarkerLabeller::MarkBones() {

@@ -176,6 +176,10 @@ class MarkerLabeller {
                const std::vector<bool>& distrusted = {});
   // The marker set's bones (marker index pairs): rigid-ish pairs known before any group.
   void SetBones(const std::vector<Bone>& bones);
+  // Starts knowing what `learnt` (a first pass over the same take) learnt about the actor: the
+  // distances between the markers that move together (mirrored bones included) and every
+  // marker's size. No track: every marker starts unplaced, as at the start of a take.
+  void PrimeFrom(const MarkerLabeller& learnt);
   // Per marker, its counterpart on the other side of the body or -1 (MirrorMarkers()).
   void SetMirrors(const std::vector<int>& mirror);
   // Per marker, where it is in the marker set's pose (MarkerSet::pose_m; empty: no pose).

@@ -440,6 +440,31 @@ TEST_F(MirrorNamingTest, TwinsOffOneMarkerAreNamedByTheLengthsOfTheirMirroredBon
   EXPECT_EQ(named_at, MarkerLabellerOptions{}.rigid_min_frames + GroupsToName() - 1);
 }
 
+TEST_F(MirrorNamingTest, PrimedByAFirstPassTheTwinsAreNamedWithoutWaitingForTheMirroredBones) {
+  labeller_.SetMirrors({-1, 2, 1, -1, 6, 7, 4, 5});
+  const Eigen::Vector3d right_mt5(-0.07, 0.16, -0.06);
+  for (int g = 0; g < 60; ++g) StepLeftUnnamed(g, Feet(g, right_mt5));  // the first pass
+  MarkerLabeller first_pass = labeller_;
+  labeller_ = MarkerLabeller{};
+  labeller_.SetBones({{2, 4}, {2, 5}, {4, 5}, {1, 6}, {1, 7}, {6, 7}});
+  labeller_.SetMirrors({-1, 2, 1, -1, 6, 7, 4, 5});
+  labeller_.PrimeFrom(first_pass);
+  int named_at = -1;
+  for (int g = 0; g < 40 && named_at < 0; ++g) {
+    const auto markers = Feet(g, right_mt5);
+    const Frame3D frame = StepLeftUnnamed(g, markers);
+    if (!frame.markers[6].position_m) continue;
+    named_at = g;
+    for (int m : {6, 7}) {
+      ASSERT_TRUE(frame.markers[m].position_m) << m;
+      EXPECT_LT((*frame.markers[m].position_m - markers[m]).norm(), 1e-6) << m;
+    }
+  }
+  // The right foot's bones known from group 0: their partner live from group 1, then
+  // GroupsToName() decisions (not rigid_min_frames + GroupsToName() - 1 as in one pass).
+  EXPECT_EQ(named_at, GroupsToName());
+}
+
 TEST_F(MirrorNamingTest, TwinsWhoseMirroredBonesAreAlikeAreNeverNamed) {
   labeller_.SetMirrors({-1, 2, 1, -1, 6, 7, 4, 5});
   // The right metatarsal as far from its heel as the toe (220 mm): no length tells them apart.

@@ -284,6 +284,34 @@ TEST(TakeExport, AMarkerNamedLateFromItsBonesIsFilledInFromTheGroupsBefore) {
   }
 }
 
+TEST(TakeExport, TwoPassesAgreeWithOneOnAPlainTake) {
+  TempDir dir;
+  const std::vector<Camera> cameras = {RingCamera(0), RingCamera(1), RingCamera(2)};
+  std::string take_dir;
+  {
+    TakeRecorder recorder(Options(dir));
+    recorder.Start();
+    Feed(recorder, cameras, 0);
+    recorder.StartTake();
+    for (int g = 0; g < 20; ++g)
+      recorder.OnGroup(MakeGroup(g, cameras, g == 3 ? 2 : -1), 10'000'000);
+    recorder.Shutdown();
+    take_dir = recorder.finished_takes().at(0).dir;
+  }
+  ExportOptions options;
+  auto two = LoadTake(take_dir, options);
+  options.two_pass = false;
+  auto one = LoadTake(take_dir, options);
+  ASSERT_TRUE(two.ok() && one.ok());
+  ASSERT_EQ(two->take.frame_count(), 20);
+  for (int f = 0; f < 20; ++f)
+    for (int m = 0; m < 3; ++m) {
+      ASSERT_EQ(two->take.IsVisible(f, m), one->take.IsVisible(f, m)) << f << " " << m;
+      if (two->take.IsVisible(f, m))
+        EXPECT_LT((two->take.positions[f][m] - one->take.positions[f][m]).norm(), 1e-9);
+    }
+}
+
 TEST(TakeExport, NotATakeFolderIsAClearError) {
   TempDir dir;
   fs::create_directories(dir.path);

@@ -149,7 +149,11 @@ struct MarkerLabellerOptions {
   // difference), with a margin of name_by_length_margin_m, and compared with markers costed
   // the same way. Skin markers over joints stretch their bones as the actor moves (LFWT-LTHI
   // varies by 14 mm in the CMU walk), so a length only says which orphan fits better.
-  bool name_by_pose = true;
+  // Off: in 1 of 2 replays of the CMU walk with 0.2 px noise and 20% dropout (auto-label, the
+  // pose of the take's last frame), LTOE and LMT5 were swapped for 30 frames from frame 14
+  // (RMS 13.1 mm): the heel's prediction is noisy, the toe and metatarsal 56 mm apart, and a
+  // name's orphans may switch from one to the other within the 50 mm a group allows.
+  bool name_by_pose = false;
   double name_by_length_margin_m = 0.01;
   // Without a pose, two such markers with the same live partners (LTOE and LMT5, both off
   // LHEE, when neither is named) are the same distance from any orphan on average. Their

@@ -489,7 +489,11 @@ class PoseNamingTest : public MirrorNamingTest {
  protected:
   // The left heel, toe and metatarsal of group 0, the metatarsal moved along its bone to
   // `mt5_length_m` from the heel (the foot in the pose need not be the foot in the take).
-  void SetLeftFootPose(double mt5_length_m) {
+  void SetLeftFootPose(double mt5_length_m, bool name_by_pose = true) {
+    MarkerLabellerOptions options;
+    options.name_by_pose = name_by_pose;
+    labeller_ = MarkerLabeller(options);
+    labeller_.SetBones({{2, 4}, {2, 5}, {4, 5}, {1, 6}, {1, 7}, {6, 7}});
     const auto markers = Feet(0, {-0.07, 0.16, -0.06});
     std::vector<std::optional<Eigen::Vector3d>> pose_m(markers.size());
     pose_m[1] = markers[1];
@@ -531,7 +535,13 @@ TEST_F(PoseNamingTest, AMarkerThatFitsItsPoseBadlyTakesTheOrphanLeftOver) {
 }
 
 TEST_F(PoseNamingTest, NoPoseOfTheTwinsNoName) {
+  SetLeftFootPose(0.184);
   labeller_.SetPose({});
+  EXPECT_EQ(NamedAt(40), -1);
+}
+
+TEST_F(PoseNamingTest, ThePoseIsNotUsedUnlessAskedFor) {
+  SetLeftFootPose(0.184, /*name_by_pose=*/MarkerLabellerOptions{}.name_by_pose);
   EXPECT_EQ(NamedAt(40), -1);
 }
 

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "common/camera/camera_io.h"
 #include "common/formats/c3d_reader.h"
@@ -216,19 +217,26 @@ TEST(TakeExport, CalibFolderReplacesTheJournalledCameras) {
   EXPECT_LT(good_error, 1e-3);
 }
 
+// Records one take of `groups` groups (make_group(g)) with the ring cameras and `set`; returns
+// its folder.
+std::string RecordTake(const TempDir& dir, const std::vector<Camera>& cameras, const MarkerSet& set,
+                       int groups, const std::function<Group(int)>& make_group) {
+  TakeRecorder recorder(Options(dir));
+  recorder.Start();
+  for (int slot = 0; slot < 3; ++slot)
+    recorder.OnCamera(slot, "cam" + std::to_string(slot), cameras[slot]);
+  recorder.OnMarkerSet(set);
+  recorder.StartTake();
+  for (int g = 0; g < groups; ++g) recorder.OnGroup(make_group(g), 10'000'000);
+  recorder.Shutdown();
+  return recorder.finished_takes().at(0).dir;
+}
+
 TEST(TakeExport, MarkersReplaceTheJournalledSetWhenTheNamesMatch) {
   TempDir dir;
   const std::vector<Camera> cameras = {RingCamera(0), RingCamera(1), RingCamera(2)};
-  std::string take_dir;
-  {
-    TakeRecorder recorder(Options(dir));
-    recorder.Start();
-    Feed(recorder, cameras, 0);
-    recorder.StartTake();
-    for (int g = 0; g < 4; ++g) recorder.OnGroup(MakeGroup(g, cameras), 10'000'000);
-    recorder.Shutdown();
-    take_dir = recorder.finished_takes().at(0).dir;
-  }
+  const std::string take_dir = RecordTake(dir, cameras, MarkerSet{{"A", "B", "C"}, {}, 1, {}}, 4,
+                                          [&](int g) { return MakeGroup(g, cameras); });
   ExportOptions options;
   options.marker_set = MarkerSet{{"A", "B", "C"}, {{0, 2}}, 1, {}};
   options.marker_set->pose_m = {Eigen::Vector3d(0, 0, 1), std::nullopt, Eigen::Vector3d(0, 0, 0)};
@@ -251,26 +259,17 @@ Eigen::Vector3d CloseToA(uint64_t sequence) {
 TEST(TakeExport, AMarkerNamedLateFromItsBonesIsFilledInFromTheGroupsBefore) {
   TempDir dir;
   const std::vector<Camera> cameras = {RingCamera(0), RingCamera(1), RingCamera(2)};
-  std::string take_dir;
-  {
-    TakeRecorder recorder(Options(dir));
-    recorder.Start();
-    for (int slot = 0; slot < 3; ++slot)
-      recorder.OnCamera(slot, "cam" + std::to_string(slot), cameras[slot]);
-    recorder.OnMarkerSet(MarkerSet{{"A", "B", "C"}, {{0, 2}}, std::nullopt, {}});
-    recorder.StartTake();
-    for (int g = 0; g < 12; ++g) {  // C, 20 cm from A, named by no camera
-      Group group = MakeGroup(g, cameras);
-      for (int slot = 0; slot < 3; ++slot) {
-        auto& c = group.views[slot].frame.points[2];
-        const auto px = cameras[slot].ProjectToPixel(CloseToA(g));
-        c = {protocol::kUnlabeled, px->x(), px->y(), c.area_px};
-      }
-      recorder.OnGroup(group, 10'000'000);
+  const auto c_unnamed = [&](int g) {  // C, 20 cm from A, named by no camera
+    Group group = MakeGroup(g, cameras);
+    for (int slot = 0; slot < 3; ++slot) {
+      auto& c = group.views[slot].frame.points[2];
+      const auto px = cameras[slot].ProjectToPixel(CloseToA(g));
+      c = {protocol::kUnlabeled, px->x(), px->y(), c.area_px};
     }
-    recorder.Shutdown();
-    take_dir = recorder.finished_takes().at(0).dir;
-  }
+    return group;
+  };
+  const std::string take_dir = RecordTake(
+      dir, cameras, MarkerSet{{"A", "B", "C"}, {{0, 2}}, std::nullopt, {}}, 12, c_unnamed);
   auto loaded = LoadTake(take_dir, {});
   ASSERT_TRUE(loaded.ok()) << loaded.error();
   ASSERT_EQ(loaded->take.frame_count(), 12);
@@ -287,17 +286,9 @@ TEST(TakeExport, AMarkerNamedLateFromItsBonesIsFilledInFromTheGroupsBefore) {
 TEST(TakeExport, TwoPassesAgreeWithOneOnAPlainTake) {
   TempDir dir;
   const std::vector<Camera> cameras = {RingCamera(0), RingCamera(1), RingCamera(2)};
-  std::string take_dir;
-  {
-    TakeRecorder recorder(Options(dir));
-    recorder.Start();
-    Feed(recorder, cameras, 0);
-    recorder.StartTake();
-    for (int g = 0; g < 20; ++g)
-      recorder.OnGroup(MakeGroup(g, cameras, g == 3 ? 2 : -1), 10'000'000);
-    recorder.Shutdown();
-    take_dir = recorder.finished_takes().at(0).dir;
-  }
+  const std::string take_dir =
+      RecordTake(dir, cameras, MarkerSet{{"A", "B", "C"}, {}, 1, {}}, 20,
+                 [&](int g) { return MakeGroup(g, cameras, g == 3 ? 2 : -1); });
   ExportOptions options;
   auto two = LoadTake(take_dir, options);
   options.two_pass = false;

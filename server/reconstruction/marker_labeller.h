@@ -368,9 +368,9 @@ class MarkerLabeller {
       const std::vector<ViewLabels>& views, const std::vector<Eigen::Vector3d>& partners_m) const;
   // The orphans among the candidates: pairs of views triangulated, confirmed by the other
   // views (clean points and merged blobs), at least min_views_to_name cameras, one per 3D point.
-  // Orphans that share a 2D point cannot both be markers (one is a ghost of two markers' blobs
-  // paired across cameras): the best supported (most cameras, then the smallest reprojection
-  // error of all its points) is kept, the others dropped.
+  // An orphan that shares two or more 2D points with a better supported one (more cameras,
+  // then a smaller reprojection error of all its points) is dropped: a ghost of two markers'
+  // blobs paired across cameras. One shared point is allowed: two markers merged in one camera.
   std::vector<Orphan> ExclusiveOrphans(const std::vector<ViewLabels>& views,
                                        std::vector<Orphan> orphans) const;
   std::vector<Orphan> FindOrphans(

@@ -320,7 +320,7 @@ std::vector<MarkerLabeller::Orphan> MarkerLabeller::ExclusiveOrphans(
     const auto fit = TriangulateDlt(observations);
     orphan.rms_px = fit ? fit->rms_reprojection_error_px : std::numeric_limits<double>::infinity();
   }
-  std::sort(orphans.begin(), orphans.end(), [](const Orphan& a, const Orphan& b) {
+  std::stable_sort(orphans.begin(), orphans.end(), [](const Orphan& a, const Orphan& b) {
     if (a.points.size() != b.points.size()) return a.points.size() > b.points.size();
     return a.rms_px < b.rms_px;
   });

@@ -355,7 +355,9 @@ TEST_F(BoneNamingTest, AMarkerNamedFromItsBoneGivesTheOrphansItFollowedAsEarlier
   for (int g = 0; g <= GroupsToName(); ++g) {
     truth.push_back(WithUnnamed(g, extra));
     StepUnnamed(g, truth.back());
-    if (g < GroupsToName()) EXPECT_TRUE(labeller_.earlier().empty()) << "group " << g;
+    if (g < GroupsToName()) {
+      EXPECT_TRUE(labeller_.earlier().empty()) << "group " << g;
+    }
   }
   // Named at GroupsToName(): decided in groups 1 .. GroupsToName() (its partner is live from
   // group 1), so groups 1 .. GroupsToName() - 1 were its own points before it had its name.
@@ -511,8 +513,9 @@ class PoseNamingTest : public MirrorNamingTest {
       if (named_at < 0) continue;
       for (int m : {6, 7}) {
         EXPECT_TRUE(frame.markers[m].position_m) << m << " group " << g;
-        if (frame.markers[m].position_m)
+        if (frame.markers[m].position_m) {
           EXPECT_LT((*frame.markers[m].position_m - markers[m]).norm(), 1e-6) << m << " g " << g;
+        }
       }
     }
     return named_at;

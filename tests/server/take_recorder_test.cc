@@ -298,8 +298,9 @@ TEST(TakeExport, TwoPassesAgreeWithOneOnAPlainTake) {
   for (int f = 0; f < 20; ++f)
     for (int m = 0; m < 3; ++m) {
       ASSERT_EQ(two->take.IsVisible(f, m), one->take.IsVisible(f, m)) << f << " " << m;
-      if (two->take.IsVisible(f, m))
+      if (two->take.IsVisible(f, m)) {
         EXPECT_LT((two->take.positions[f][m] - one->take.positions[f][m]).norm(), 1e-9);
+      }
     }
 }
 

@@ -1,7 +1,6 @@
 #include "server/mocap_server.h"
 
 #include <boost/asio.hpp>
-#include <algorithm>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -28,8 +27,7 @@ class MocapServer::Impl : public SessionHost {
       marker_set_ = options_.marker_set;
       marker_set_owner_ = "the server (--markers)";
       pipeline_.Push(Pipeline::MarkerSetDefined{*marker_set_});
-      const auto posed = std::count_if(marker_set_->pose_m.begin(), marker_set_->pose_m.end(),
-                                       [](const auto& at) { return at.has_value(); });
+      const int posed = marker_set_->PosedCount();
       Log("marker set of " + std::to_string(marker_set_->size()) + " markers from --markers" +
           (posed > 0 ? ", " + std::to_string(posed) + " of them in its pose" : ""));
     }

@@ -162,9 +162,7 @@ int Pose(int argc, char** argv) {
            1;
   const Status written = WriteMarkerSetFile(vm["output"].as<std::string>(), *posed);
   if (!written) return std::cerr << program << ": " << written.error() << std::endl, 1;
-  int in_pose = 0;
-  for (const auto& at : posed->pose_m) in_pose += at.has_value();
-  std::cout << program << ": " << in_pose << " of " << posed->size()
+  std::cout << program << ": " << posed->PosedCount() << " of " << posed->size()
             << " markers posed, written to " << vm["output"].as<std::string>() << std::endl;
   return 0;
 }

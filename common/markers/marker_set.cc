@@ -1,5 +1,6 @@
 #include "common/markers/marker_set.h"
 
+#include <algorithm>
 #include <opencv2/core.hpp>
 #include <set>
 #include <utility>
@@ -15,12 +16,22 @@ int MarkerSet::IndexOf(const std::string& name) const {
   return -1;
 }
 
-std::optional<double> MarkerSet::PoseDistanceM(int a, int b) const {
+std::optional<double> PoseDistanceM(const std::vector<std::optional<Eigen::Vector3d>>& pose_m,
+                                    int a, int b) {
   const auto in_pose = [&](int m) {
     return m >= 0 && static_cast<size_t>(m) < pose_m.size() && pose_m[m].has_value();
   };
   if (!in_pose(a) || !in_pose(b)) return std::nullopt;
   return (*pose_m[a] - *pose_m[b]).norm();
+}
+
+std::optional<double> MarkerSet::PoseDistanceM(int a, int b) const {
+  return mocap::PoseDistanceM(pose_m, a, b);
+}
+
+int MarkerSet::PosedCount() const {
+  return static_cast<int>(std::count_if(pose_m.begin(), pose_m.end(),
+                                        [](const auto& at) { return at.has_value(); }));
 }
 
 std::string StripSubjectPrefix(const std::string& label) {

@@ -44,10 +44,16 @@ struct MarkerSet {
   int IndexOf(const std::string& name) const;
   // The distance between markers a and b in the pose, when both are in it.
   std::optional<double> PoseDistanceM(int a, int b) const;
+  // How many markers the pose places.
+  int PosedCount() const;
   bool operator==(const MarkerSet& o) const {
     return names == o.names && bones == o.bones && reference == o.reference && pose_m == o.pose_m;
   }
 };
+
+// The distance between markers a and b of a pose (MarkerSet::pose_m), when both are in it.
+std::optional<double> PoseDistanceM(const std::vector<std::optional<Eigen::Vector3d>>& pose_m,
+                                    int a, int b);
 
 // Checks limits and consistency (unique non-empty names, bone ends in range, no self bones).
 Status ValidateMarkerSet(const MarkerSet& set, const std::string& source_name);

@@ -69,6 +69,7 @@ class Retriangulator : public take::JournalVisitor {
     reconstructor_.SetMarkerSet(*marker_set_);
   }
   void SetReplacementMarkerSet(const std::optional<MarkerSet>& set) { replacement_ = set; }
+  void SetLearnOnly() { learn_only_ = true; }
   void PrimeFrom(const Retriangulator& first_pass) { reconstructor_.PrimeFrom(first_pass.reconstructor_); }
   std::string replacement_error_;  // the take's set does not match the replacement
   void OnGroup(const Group& group, const take::GroupEnd& end) override {
@@ -81,6 +82,7 @@ class Retriangulator : public take::JournalVisitor {
     }
     // As live (the journal keeps the clients' raw labels).
     Frame3D frame = reconstructor_.Reconstruct(group, pointers_, count);
+    if (learn_only_) return;  // a first pass keeps what the labeller learnt, not the rows
     TakeFrame row{frame.sequence, frame.t_ns, {}};
     row.positions_m.assign(frame.markers.size(), MarkerTake::Missing());
     for (size_t m = 0; m < frame.markers.size(); ++m) {
@@ -116,6 +118,7 @@ class Retriangulator : public take::JournalVisitor {
 
   std::optional<MarkerSet> marker_set_;
   std::optional<MarkerSet> replacement_;  // ExportOptions::marker_set
+  bool learn_only_ = false;               // SetLearnOnly
   int max_label_ = -1;
   int64_t period_ns_ = 0;
   std::vector<TakeFrame> frames_;
@@ -206,6 +209,7 @@ StatusOr<LoadedTake> LoadTake(const std::string& take_dir, const ExportOptions& 
     first_pass.emplace(*overrides, &*first_pass_out, nullptr);
     first_pass->SetProgress(progress_from(0, 0.5), size);
     first_pass->SetReplacementMarkerSet(options.marker_set);
+    first_pass->SetLearnOnly();
     take::ScanJournal(base, size, &*first_pass);
   }
   Retriangulator visitor(std::move(*overrides), &loaded, nullptr);

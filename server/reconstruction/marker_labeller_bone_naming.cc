@@ -197,12 +197,11 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
 std::vector<double> MarkerLabeller::PoseBoneLengths(size_t m,
                                                     const std::vector<int>& partners) const {
   if (!options_.name_by_pose) return {};
-  const auto posed = [&](size_t i) { return i < pose_m_.size() && pose_m_[i].has_value(); };
-  if (!posed(m)) return {};
   std::vector<double> lengths_m;
   for (const int p : partners) {
-    if (!posed(static_cast<size_t>(p))) return {};
-    lengths_m.push_back((*pose_m_[m] - *pose_m_[p]).norm());
+    const auto length_m = PoseDistanceM(pose_m_, static_cast<int>(m), p);
+    if (!length_m) return {};
+    lengths_m.push_back(*length_m);
   }
   return lengths_m;
 }

@@ -1,6 +1,5 @@
 #include "server/take/journal_format.h"
 
-#include <algorithm>
 #include <boost/crc.hpp>
 #include <sstream>
 
@@ -92,9 +91,7 @@ bool AppendMarkerSet(const MarkerSet& set, std::vector<uint8_t>* out) {
   if (set.pose_m.empty()) return true;
   const size_t pose_start = BeginRecord(RecordType::kMarkerPose, out);
   ByteWriter w(out);
-  const auto posed = std::count_if(set.pose_m.begin(), set.pose_m.end(),
-                                   [](const auto& at) { return at.has_value(); });
-  w.Put(static_cast<uint16_t>(posed));
+  w.Put(static_cast<uint16_t>(set.PosedCount()));
   for (size_t m = 0; m < set.pose_m.size(); ++m) {
     if (!set.pose_m[m]) continue;
     w.Put(static_cast<uint16_t>(m));

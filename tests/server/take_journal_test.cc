@@ -2,6 +2,7 @@
 // with every complete record before the damage delivered and the drop reported.
 #include <gtest/gtest.h>
 
+#include <boost/crc.hpp>
 #include <random>
 
 #include "server/take/journal_format.h"
@@ -167,6 +168,43 @@ TEST(TakeJournal, APoseWithoutAMarkerSetIsNamed) {
   EXPECT_EQ(scan.dropped->offset, b.boundaries[3]);
   EXPECT_NE(scan.dropped->reason.find("MarkerPose"), std::string::npos) << scan.dropped->reason;
   EXPECT_FALSE(r.set);
+}
+
+// A record as the journal writes it (type u8, length u32, payload, CRC-32 of those), so that
+// the payload's own checks are what stops it.
+void AppendRawRecord(RecordType type, const std::vector<uint8_t>& payload,
+                     std::vector<uint8_t>* out) {
+  const size_t start = out->size();
+  out->push_back(static_cast<uint8_t>(type));
+  for (int i = 0; i < 4; ++i) out->push_back(static_cast<uint8_t>(payload.size() >> (8 * i)));
+  out->insert(out->end(), payload.begin(), payload.end());
+  boost::crc_32_type crc;
+  crc.process_bytes(out->data() + start, out->size() - start);
+  for (int i = 0; i < 4; ++i) out->push_back(static_cast<uint8_t>(crc.checksum() >> (8 * i)));
+}
+
+TEST(TakeJournal, AMalformedPoseIsNamedAndNothingAfterItIsRead) {
+  // One entry (u16 count 1) for marker 9 of a 3-marker set; then the same entry count with one
+  // entry's bytes missing.
+  std::vector<uint8_t> out_of_range = {1, 0, 9, 0};
+  out_of_range.resize(out_of_range.size() + 24, 0);
+  std::vector<uint8_t> short_entry = {1, 0, 0, 0};
+  short_entry.resize(short_entry.size() + 16, 0);
+  for (const auto& [payload, reason] :
+       {std::pair{out_of_range, std::string("entry 0 (marker 9)")},
+        std::pair{short_entry, std::string("1 entries for 3 markers in 18 bytes")}}) {
+    Built b = BuildJournal(1);
+    // Replace the MarkerPose record (boundaries: header, Info, 2 Cameras, MarkerSet, MarkerPose).
+    std::vector<uint8_t> bytes(b.bytes.begin(), b.bytes.begin() + b.boundaries[4]);
+    AppendRawRecord(RecordType::kMarkerPose, payload, &bytes);
+    Recorder r;
+    const JournalScan scan = ScanJournal(bytes.data(), bytes.size(), &r);
+    ASSERT_TRUE(scan.dropped);
+    EXPECT_EQ(scan.dropped->offset, b.boundaries[4]);
+    EXPECT_NE(scan.dropped->reason.find(reason), std::string::npos) << scan.dropped->reason;
+    ASSERT_TRUE(r.set);
+    EXPECT_TRUE(r.set->pose_m.empty());  // the set without its bad pose
+  }
 }
 
 TEST(TakeJournal, NotAJournal) {

@@ -3,7 +3,7 @@
 add_executable(mocap-bench-tracker tracker_bench.cc)
 target_link_libraries(mocap-bench-tracker PRIVATE mocap_client benchmark::benchmark)
 # mocap-bench-protocol: codec throughput and loopback Frame2D -> 3D latency (engineer A).
-add_executable(mocap-bench-protocol protocol_bench.cc)
+add_executable(mocap-bench-protocol protocol_bench.cc handoff_chain.cc)
 target_include_directories(mocap-bench-protocol PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(mocap-bench-protocol PRIVATE mocap_server mocap_client benchmark::benchmark)
 # mocap-bench-load: the load generator of scripts/load (not a Google Benchmark: a real-protocol

@@ -4,11 +4,18 @@
 //   in-process MocapServer (seq sync); counters latency_p50_ms / latency_p99_ms are the server's
 //   figure (3D available minus the capture time of the group's last-arriving view; capture is
 //   stamped just before SendFrame, so this is "Frame2D sent -> 3D point available").
+//   floor_p50_ms / floor_p99_ms: bench/handoff_chain.h, the same threads and hand-offs with no
+//   mocap work, fed at 120 Hz half a period after each of our groups in the same run, so both
+//   see the same machine (on a shared VM the cost of a wake-up changes several-fold from one
+//   minute to the next); p99_over_floor is ours divided by it.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <thread>
 
+#include "bench/handoff_chain.h"
 #include "client/net/server_link.h"
 #include "common/protocol/codec.h"
 #include "server/mocap_server.h"
@@ -51,6 +58,7 @@ BENCHMARK(BM_DecodeFrame2D)->Arg(41)->Arg(4096);
 void BM_LoopbackLatency(benchmark::State& state) {
   constexpr int kClients = 4, kMarkers = 41,
                 kFrames = 1200;  // 10 s at 120 Hz: 12 samples above p99
+  constexpr std::chrono::nanoseconds kPeriod(1'000'000'000 / 120);
   std::vector<Camera> cams;
   for (int i = 0; i < kClients; ++i) {
     const double a = 2 * M_PI * i / kClients;
@@ -58,8 +66,9 @@ void BM_LoopbackLatency(benchmark::State& state) {
   }
   std::vector<Eigen::Vector3d> points;
   for (int m = 0; m < kMarkers; ++m) points.push_back({0.02 * m - 0.4, 0.01 * m, 0.5 + 0.02 * m});
-  double p50 = 0, p99 = 0, groups = 0;
+  double p50 = 0, p99 = 0, groups = 0, floor_p50 = 0, floor_p99 = 0;
   for (auto _ : state) {
+    bench::HandOffChain floor(kClients, protocol::Encode(MakeFrame(kMarkers)).size());
     ServerOptions options;
     options.bind_address = "127.0.0.1";
     options.port = 0;
@@ -80,7 +89,7 @@ void BM_LoopbackLatency(benchmark::State& state) {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // connect + TimeSync
     auto next = std::chrono::steady_clock::now();
     for (int k = 0; k < kFrames; ++k) {
-      next += std::chrono::nanoseconds(1'000'000'000 / 120);
+      next += kPeriod;
       std::this_thread::sleep_until(next);
       for (int i = 0; i < kClients; ++i) {
         protocol::Frame2D f;
@@ -93,6 +102,8 @@ void BM_LoopbackLatency(benchmark::State& state) {
         f.capture_t_ns = std::chrono::steady_clock::now().time_since_epoch().count();
         links[i]->SendFrame(std::move(f));
       }
+      std::this_thread::sleep_until(next + kPeriod / 2);
+      floor.SendGroup(k);
     }
     for (auto& l : links) l->FinishStream(kFrames, std::chrono::seconds(2));
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -102,10 +113,24 @@ void BM_LoopbackLatency(benchmark::State& state) {
     p50 = stats["latency_p50_ms"].get<double>();
     p99 = stats["latency_p99_ms"].get<double>();
     groups = stats["groups_triangulated"].get<double>();
+    std::vector<int64_t> floor_ns = floor.Latencies();
+    std::sort(floor_ns.begin(), floor_ns.end());
+    if (floor_ns.empty()) {
+      state.SkipWithError("the hand-off chain delivered nothing");
+      continue;
+    }
+    const auto rank = [&](double p) {
+      return std::lround(p * static_cast<double>(floor_ns.size() - 1));
+    };
+    floor_p50 = floor_ns[rank(0.50)] * 1e-6;  // ranks as in the server's stats
+    floor_p99 = floor_ns[rank(0.99)] * 1e-6;
   }
   state.counters["latency_p50_ms"] = p50;
   state.counters["latency_p99_ms"] = p99;
   state.counters["groups_triangulated"] = groups;
+  state.counters["floor_p50_ms"] = floor_p50;
+  state.counters["floor_p99_ms"] = floor_p99;
+  state.counters["p99_over_floor"] = floor_p99 > 0 ? p99 / floor_p99 : 0;
 }
 BENCHMARK(BM_LoopbackLatency)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 

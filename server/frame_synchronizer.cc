@@ -140,12 +140,20 @@ bool FrameSynchronizer::IsComplete(const Group& group) const {
   return true;
 }
 
+bool FrameSynchronizer::IsReady(const Group& group, int64_t now_ns) const {
+  return now_ns - group.created_t_ns >= options_.group_timeout_ns || IsComplete(group);
+}
+
+bool FrameSynchronizer::AnyReady(int64_t now_ns) const {
+  return std::any_of(groups_.begin(), groups_.end(),
+                     [&](const auto& entry) { return IsReady(entry.second, now_ns); });
+}
+
 std::vector<Group> FrameSynchronizer::TakeReady(int64_t now_ns) {
   // The newest ready group releases every older one with it (groups leave in order).
   auto last_ready = groups_.end();
   for (auto it = groups_.begin(); it != groups_.end(); ++it) {
-    const bool timed_out = now_ns - it->second.created_t_ns >= options_.group_timeout_ns;
-    if (timed_out || IsComplete(it->second)) last_ready = it;
+    if (IsReady(it->second, now_ns)) last_ready = it;
   }
   std::vector<Group> ready;
   if (last_ready == groups_.end()) return ready;

@@ -17,7 +17,7 @@
 // a restarted source cannot be re-aligned with the others frame for frame, so it joins them "now".
 // A return whose numbering still fits (a client that carried on counting) is not shifted.
 //
-// Units: ns (server steady clock). Threading: bound to one thread (the server's pipeline).
+// Units: ns (server steady clock). Threading: not thread-safe; the pipeline guards it with its mutex.
 // Pure logic: no clock of its own, the caller passes `now_ns`.
 #pragma once
 
@@ -61,6 +61,8 @@ class FrameSynchronizer {
   void RemoveCamera(int slot);  // ended or disconnected: no longer waited for
   // Returns false (and counts it) when the view is late or a duplicate.
   bool Add(View view, int64_t now_ns);
+  // Whether TakeReady(now_ns) would return a group.
+  bool AnyReady(int64_t now_ns) const;
   // Every group ready at `now_ns`, in order.
   std::vector<Group> TakeReady(int64_t now_ns);
   // Every open group, in order (at shutdown).
@@ -86,6 +88,7 @@ class FrameSynchronizer {
   };
   int64_t HalfPeriod() const { return frame_period_ns() / 2; }
   bool IsComplete(const Group& group) const;
+  bool IsReady(const Group& group, int64_t now_ns) const;  // complete or timed out
   // The group key of a view in seq mode, with its camera's offset (chosen here after a return).
   int64_t SequenceKey(const View& view);
   std::map<int64_t, Group>::iterator FindOrCreate(const View& view, bool* late);

@@ -43,19 +43,39 @@ void Pipeline::Stop() {
 }
 
 bool Pipeline::Push(Event event) {
-  const bool is_frame = std::holds_alternative<FrameArrived>(event);
+  if (auto* frame = std::get_if<FrameArrived>(&event)) return PushFrame(std::move(*frame));
   {
     std::lock_guard<std::mutex> lock(mu_);
-    if (is_frame) {
-      if (queued_frames_ >= options_.queue_capacity) {
-        stats_.OnDroppedFrame();
-        return false;
-      }
-      ++queued_frames_;
-    }
+    if (auto* joined = std::get_if<CameraJoined>(&event)) sync_.AddCamera(joined->slot);
+    if (auto* left = std::get_if<CameraLeft>(&event)) sync_.RemoveCamera(left->slot);
     queue_.push_back(std::move(event));
   }
   cv_.notify_one();
+  return true;
+}
+
+bool Pipeline::PushFrame(FrameArrived frame) {
+  View view;
+  view.camera_slot = frame.slot;
+  view.capture_server_t_ns = frame.frame.capture_t_ns + frame.clock_offset_ns;
+  view.arrival_t_ns = frame.arrival_t_ns;
+  view.frame = std::move(frame.frame);
+  const int64_t capture_server_t_ns = view.capture_server_t_ns;
+  bool added = false, wake = false;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (pending_views_ >= options_.queue_capacity) {
+      stats_.OnDroppedFrame();
+      return false;
+    }
+    const int64_t now_ns = SteadyNowNs();
+    added = sync_.Add(std::move(view), now_ns);
+    if (added) ++pending_views_;
+    wake = added && sync_.AnyReady(now_ns);
+  }
+  if (wake) cv_.notify_one();
+  stats_.OnFrame(frame.slot, capture_server_t_ns, frame.clock_offset_ns);
+  if (!added) stats_.OnLateFrame();
   return true;
 }
 
@@ -74,30 +94,28 @@ double Pipeline::FrameRateHz() const {
 
 void Pipeline::Run() {
   std::deque<Event> batch;
+  std::vector<Group> groups;
   while (true) {
     bool stopping = false;
     {
       std::unique_lock<std::mutex> lock(mu_);
-      const auto deadline = sync_.NextDeadline();
-      auto ready = [this] { return stop_ || !queue_.empty(); };
-      if (deadline) {
-        const auto wake = std::chrono::steady_clock::time_point(std::chrono::nanoseconds(*deadline));
-        cv_.wait_until(lock, wake, ready);
-      } else {
-        cv_.wait(lock, ready);
-      }
+      // A group created after this point times out no earlier than now + its timeout, so a
+      // wake-up at that bound at the latest means a new group never has to wake the worker.
+      const int64_t now_ns = SteadyNowNs();
+      int64_t wake_ns = now_ns + options_.sync.group_timeout_ns;
+      if (const auto deadline = sync_.NextDeadline()) wake_ns = std::min(wake_ns, *deadline);
+      cv_.wait_until(lock, std::chrono::steady_clock::time_point(std::chrono::nanoseconds(wake_ns)),
+                     [&] { return stop_ || !queue_.empty() || sync_.AnyReady(SteadyNowNs()); });
       batch.swap(queue_);
-      queued_frames_ = 0;
       stopping = stop_;
+      groups = stopping ? sync_.TakeAll() : sync_.TakeReady(SteadyNowNs());
+      for (const Group& group : groups) pending_views_ -= group.views.size();
+      period_ns_ = sync_.frame_period_ns();
     }
     for (Event& event : batch) Handle(event);
     batch.clear();
-    for (const Group& group : sync_.TakeReady(SteadyNowNs())) Process(group);
-    period_ns_ = sync_.frame_period_ns();
-    if (stopping) {
-      for (const Group& group : sync_.TakeAll()) Process(group);
-      return;
-    }
+    for (const Group& group : groups) Process(group);
+    if (stopping) return;
   }
 }
 
@@ -110,29 +128,22 @@ void Pipeline::Handle(Event& event) {
     }
     cameras_[slot] = std::make_unique<Camera>(joined->camera_m);
     camera_ptrs_[slot] = cameras_[slot].get();
-    sync_.AddCamera(joined->slot);
     if (options_.recorder) options_.recorder->OnCamera(joined->slot, joined->name, joined->camera_m);
     stats_.OnCameraJoined(joined->slot, joined->name);
-  } else if (auto* left = std::get_if<CameraLeft>(&event)) {
-    sync_.RemoveCamera(left->slot);
-    stats_.OnCameraLeft(left->slot);
+  } else if (std::get_if<CameraLeft>(&event)) {
+    // The synchronizer stopped waiting for it in Push; the stats follow in order here.
+    stats_.OnCameraLeft(std::get<CameraLeft>(event).slot);
   } else if (auto* set = std::get_if<MarkerSetDefined>(&event)) {
     marker_set_ = std::move(set->marker_set);
     reconstructor_.SetMarkerSet(*marker_set_);
     if (options_.recorder) options_.recorder->OnMarkerSet(*marker_set_);
-  } else if (auto* frame = std::get_if<FrameArrived>(&event)) {
-    View view;
-    view.camera_slot = frame->slot;
-    view.capture_server_t_ns = frame->frame.capture_t_ns + frame->clock_offset_ns;
-    view.arrival_t_ns = frame->arrival_t_ns;
-    for (const auto& p : frame->frame.points) max_label_seen_ = std::max(max_label_seen_, p.marker_index);
-    view.frame = std::move(frame->frame);
-    stats_.OnFrame(frame->slot, view.capture_server_t_ns, frame->clock_offset_ns);
-    if (!sync_.Add(std::move(view), SteadyNowNs())) stats_.OnLateFrame();
   }
 }
 
 void Pipeline::Process(const Group& group) {
+  for (const View& view : group.views) {
+    for (const auto& p : view.frame.points) max_label_seen_ = std::max(max_label_seen_, p.marker_index);
+  }
   const int marker_count = marker_set_ ? marker_set_->size() : max_label_seen_ + 1;
   Frame3D frame = reconstructor_.Reconstruct(group, camera_ptrs_, marker_count);
   if (live_filter_) live_filter_->Apply(&frame, MeanCaptureTimeNs(group));  // labeller saw raw
@@ -143,7 +154,7 @@ void Pipeline::Process(const Group& group) {
     latest_ = shared;
   }
   stats_.OnGroup(*shared);
-  if (options_.recorder) options_.recorder->OnGroup(group, sync_.frame_period_ns());
+  if (options_.recorder) options_.recorder->OnGroup(group, period_ns_.load());
   if (callback_) callback_(*shared);
 }
 

@@ -7,9 +7,12 @@
 // labeller works on the raw positions and the recorder journals the raw 2D groups, so the
 // journal and the exports stay raw.
 //
-// Queue: frames beyond `queue_capacity` are dropped and counted (a session never blocks);
-// camera and marker-set events are never dropped. Latency: a frame costs one thread hand-off
-// (network thread -> worker); a group is triangulated the moment its last view arrives.
+// Frames go into the synchronizer on the pushing (network) thread, under the pipeline's mutex; the
+// worker is woken only when a group is ready (its last view arrived) or for a camera or
+// marker-set event, so a group costs one thread hand-off (network thread -> worker), not one per
+// view, and is triangulated the moment its last view arrives. Timeouts are the worker's own
+// timed wait. Views waiting beyond `queue_capacity` are dropped and counted (a session never
+// blocks); camera and marker-set events are never dropped.
 // Units: cameras in metres; times in ns on the server's steady clock.
 // Threading: Push*, LatestFrame, stats() and the accessors are thread-safe; Stop() drains the
 // queue, releases every open group and joins the worker.
@@ -39,7 +42,7 @@ namespace mocap {
 
 struct PipelineOptions {
   SyncOptions sync;
-  size_t queue_capacity = 8192;  // frames
+  size_t queue_capacity = 8192;  // views waiting in the synchronizer
   TakeRecorder* recorder = nullptr;  // not owned; fed cameras, marker set and every group
   std::optional<MarkerOneEuroOptions> live_filter;  // filters the published frames (not the journal)
 };
@@ -85,6 +88,7 @@ class Pipeline {
   double FrameRateHz() const;
 
  private:
+  bool PushFrame(FrameArrived frame);
   void Run();
   void Handle(Event& event);
   void Process(const Group& group);
@@ -92,13 +96,13 @@ class Pipeline {
   const PipelineOptions options_;
   mutable std::mutex mu_;
   std::condition_variable cv_;
-  std::deque<Event> queue_;
-  size_t queued_frames_ = 0;
+  std::deque<Event> queue_;  // camera and marker-set events
+  FrameSynchronizer sync_;   // guarded by mu_
+  size_t pending_views_ = 0;  // in sync_, not yet taken by the worker
   bool stop_ = false;
   std::thread worker_;
 
   // Worker thread only (and after Stop).
-  FrameSynchronizer sync_;
   std::vector<std::unique_ptr<Camera>> cameras_;  // by slot
   std::vector<const Camera*> camera_ptrs_;
   std::optional<MarkerSet> marker_set_;

@@ -1,5 +1,6 @@
 # Tests of server/ (see tests/CMakeLists.txt for mocap_add_test).
 mocap_add_test(server frame_synchronizer SOURCES frame_synchronizer_test.cc LIBS mocap_server)
+mocap_add_test(server pipeline SOURCES pipeline_test.cc LIBS mocap_server)
 mocap_add_test(server group_reconstructor SOURCES group_reconstructor_test.cc LIBS mocap_server)
 mocap_add_test(server merged_blobs SOURCES merged_blobs_test.cc LIBS mocap_server)
 mocap_add_test(server loopback SOURCES loopback_test.cc LIBS mocap_server mocap_client)

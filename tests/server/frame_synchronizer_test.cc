@@ -20,8 +20,10 @@ TEST(FrameSynchronizer, SeqGroupIsReadyWhenEveryCameraReported) {
   sync.AddCamera(0);
   sync.AddCamera(1);
   EXPECT_TRUE(sync.Add(MakeView(0, 5, 0), 0));
+  EXPECT_FALSE(sync.AnyReady(1));
   EXPECT_TRUE(sync.TakeReady(1).empty());
   EXPECT_TRUE(sync.Add(MakeView(1, 5, 3), 2));
+  EXPECT_TRUE(sync.AnyReady(2));
   const auto ready = sync.TakeReady(2);
   ASSERT_EQ(ready.size(), 1u);
   EXPECT_EQ(ready[0].sequence, 5u);
@@ -47,8 +49,10 @@ TEST(FrameSynchronizer, TimeoutReleasesAndLateFramesAreCounted) {
   sync.AddCamera(0);
   sync.AddCamera(1);
   sync.Add(MakeView(0, 1, 0), 0);
+  EXPECT_FALSE(sync.AnyReady(99 * kMs));
   EXPECT_TRUE(sync.TakeReady(99 * kMs).empty());
   ASSERT_EQ(sync.NextDeadline().value_or(-1), 100 * kMs);
+  EXPECT_TRUE(sync.AnyReady(100 * kMs));
   EXPECT_EQ(sync.TakeReady(100 * kMs).size(), 1u);
   EXPECT_FALSE(sync.Add(MakeView(1, 1, 0), 101 * kMs));
   EXPECT_EQ(sync.late_frames(), 1u);

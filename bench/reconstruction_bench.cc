@@ -5,6 +5,9 @@
 //   BM_TriangulateRobust/N:   the same through TriangulateRobust (all views agree: no search).
 //   BM_ReconstructGroup/N:    GroupReconstructor::Reconstruct on a whole group of N views x 50
 //                             markers, tracks live (steady state); items = groups.
+//   BM_ReconstructAfterGap/N: the same for the first group after 60 groups no camera sent (a
+//                             network stall): every track is lost and searched for again
+//                             (MarkerLabeller::Reacquire); compare with BM_ReconstructGroup/N.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -107,6 +110,30 @@ void BM_ReconstructGroup(benchmark::State& state) {
   state.counters["markers_per_group"] = frames ? static_cast<double>(triangulated) / frames : 0;
 }
 BENCHMARK(BM_ReconstructGroup)->Arg(5)->Arg(16)->Unit(benchmark::kMicrosecond);
+
+void BM_ReconstructAfterGap(benchmark::State& state) {
+  const std::vector<Camera> cams = Ring(static_cast<int>(state.range(0)));
+  std::vector<const Camera*> by_slot;
+  for (const Camera& c : cams) by_slot.push_back(&c);
+  const std::vector<Eigen::Vector3d> layout = MarkerLayout();
+  constexpr uint64_t kWarmUp = 24, kGap = 60;
+  GroupReconstructor warmed;
+  for (uint64_t k = 0; k < kWarmUp; ++k)
+    warmed.Reconstruct(MakeGroup(cams, layout, k), by_slot, kMarkers);
+  const Group after_gap = MakeGroup(cams, layout, kWarmUp + kGap);
+  size_t triangulated = 0, frames = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    GroupReconstructor reconstructor = warmed;
+    state.ResumeTiming();
+    const Frame3D frame = reconstructor.Reconstruct(after_gap, by_slot, kMarkers);
+    for (const auto& marker : frame.markers) triangulated += marker.position_m.has_value();
+    ++frames;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["markers_per_group"] = frames ? static_cast<double>(triangulated) / frames : 0;
+}
+BENCHMARK(BM_ReconstructAfterGap)->Arg(5)->Arg(16)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace mocap

@@ -38,6 +38,7 @@
 #include "server/frame3d.h"
 #include "server/frame_synchronizer.h"
 #include "server/reconstruction/merged_blobs.h"
+#include "server/reconstruction/pair_triangulations.h"
 
 namespace mocap {
 
@@ -274,7 +275,8 @@ class MarkerLabeller {
   void Reacquire(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
   std::optional<Reacquisition> BestReacquisition(
       const std::vector<ViewLabels>& views, const Track& track, uint64_t sequence,
-      const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
+      const std::vector<std::optional<Eigen::Vector3d>>& live_positions,
+      PairTriangulations* pairs) const;
   // nullopt: (m, n) not known to move rigidly; else whether `distance_m` fits their distance.
   std::optional<bool> PairFits(size_t m, size_t n, double distance_m) const;
   // nullopt: x is on a live marker or breaks a rigid distance; else how many rigid partners

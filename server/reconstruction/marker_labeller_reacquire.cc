@@ -24,6 +24,9 @@ void MarkerLabeller::Reacquire(std::vector<ViewLabels>* views, uint64_t sequence
   // points removed, and the others are searched again, until none is left.
   // A marker's hypothesis is searched again only when one of its points was taken; otherwise
   // it is only re-checked against the markers accepted since (cheap).
+  std::vector<PairTriangulations::ViewPoints> view_points;
+  for (const ViewLabels& view : *views) view_points.push_back({view.camera, &view.view->frame.points});
+  PairTriangulations pairs(std::move(view_points), options_.reacquire_inlier_px);
   std::vector<bool> done(marker_count, false);
   std::vector<std::optional<Reacquisition>> cached(marker_count);
   std::vector<bool> stale(marker_count, true);
@@ -32,14 +35,14 @@ void MarkerLabeller::Reacquire(std::vector<ViewLabels>* views, uint64_t sequence
     for (int m : lost) {
       if (done[m]) continue;
       if (stale[m]) {
-        cached[m] = BestReacquisition(*views, tracks_[m], sequence, live_positions);
+        cached[m] = BestReacquisition(*views, tracks_[m], sequence, live_positions, &pairs);
         stale[m] = false;
       } else if (cached[m]) {
         const auto support = RigidSupport(tracks_[m], cached[m]->position_m, live_positions);
         if (support) cached[m]->rigid_support = *support;
         if (!support || !Plausible(*cached[m])) stale[m] = true;
         if (stale[m]) {
-          cached[m] = BestReacquisition(*views, tracks_[m], sequence, live_positions);
+          cached[m] = BestReacquisition(*views, tracks_[m], sequence, live_positions, &pairs);
           stale[m] = false;
         }
       }
@@ -86,7 +89,8 @@ bool MarkerLabeller::Reacquisition::Better(const Reacquisition& other) const {
 
 std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
     const std::vector<ViewLabels>& views, const Track& track, uint64_t sequence,
-    const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const {
+    const std::vector<std::optional<Eigen::Vector3d>>& live_positions,
+    PairTriangulations* pairs) const {
   // Where the marker can be: near the segment from its last position to where its last velocity
   // would have carried it (it kept moving, or it stopped), within a radius growing with time.
   const double since = static_cast<double>(sequence - track.sequence);
@@ -131,17 +135,15 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
   }
   if (cameras_with_points < 2) return std::nullopt;
   const std::vector<size_t> pair_views = PairViews(near);
-  auto pixel_of = [&](size_t v, int p) { return PixelOf(views[v], p); };
   std::optional<Reacquisition> best;
   for (size_t i = 0; i < pair_views.size(); ++i) {
     for (size_t j = i + 1; j < pair_views.size(); ++j) {
       const size_t a = pair_views[i], b = pair_views[j];
       for (int pa : near[a]) {
         for (int pb : near[b]) {
-          const auto pair = TriangulateDlt(
-              {{views[a].camera, pixel_of(a, pa)}, {views[b].camera, pixel_of(b, pb)}});
-          if (!pair || pair->rms_reprojection_error_px > options_.reacquire_inlier_px) continue;
-          const Eigen::Vector3d& x = pair->point_in_world;
+          const auto pair = pairs->Get(a, pa, b, pb);  // within reacquire_inlier_px
+          if (!pair) continue;
+          const Eigen::Vector3d& x = *pair;
           const double distance = distance_to_path(x);
           if (distance > radius_m) continue;
           const auto rigid_support = RigidSupport(track, x, live_positions);

@@ -143,10 +143,16 @@ Evaluation EvaluateTake(const MarkerTake& truth_in, const MarkerTake& result_in,
       const double e = (p - truth.positions[f][m]).norm();
       ours.Add(e);
       per_marker[m].Add(e);
-      const bool nearer_another = NearestTruthMarker(truth, f, p) != m;
+      const int nearest = NearestTruthMarker(truth, f, p);
+      const bool nearer_another = nearest != m;
       if (nearer_another && !was_nearer_another[m]) ++ev.nearest_truth_swaps;
       was_nearer_another[m] = nearer_another;
-      const bool mislabelled = nearer_another && e > marker_radius_m;
+      // Two solid markers cannot be closer than a diameter: there the recorded truth itself is
+      // wrong and the two are one blob in every camera, so which is which cannot be judged.
+      const bool indistinct =
+          nearer_another &&
+          (truth.positions[f][nearest] - truth.positions[f][m]).norm() < 2 * marker_radius_m;
+      const bool mislabelled = nearer_another && e > marker_radius_m && !indistinct;
       ev.mislabelled_samples += mislabelled;
       if (mislabelled && !was_mislabelled[m]) ++ev.identity_swaps;
       was_mislabelled[m] = mislabelled;

@@ -15,9 +15,11 @@
 // Identity swaps: a result sample is mislabelled when another true marker is closer to it than
 // its own and it is farther than one marker radius from its own (a sample on its own marker is
 // that marker, even where the recorded truth has another marker within a radius of it, as
-// CMU 07_01's LTOE glitching to 10 mm of LMT5: physically impossible for solid markers); a
-// swap is the onset of a run of mislabelled samples of one marker. The strict count (nearest
-// truth only, whatever the distance) is reported beside it.
+// CMU 07_01's LTOE glitching to 10 mm of LMT5: physically impossible for solid markers), nor
+// when that other true marker is within one marker diameter of its own (the recorded truth has
+// two solid markers overlapping: the same glitch, where the two are one blob in every camera and
+// which is which cannot be seen); a swap is the onset of a run of mislabelled samples of one
+// marker. The strict count (nearest truth only, whatever the distance) is reported beside it.
 #pragma once
 
 #include <string>

@@ -103,16 +103,30 @@ TEST(EvaluateTake, TwoCamerasApartMakeItObservableApart) {
 
 // The truth's B within 10 mm of A (a recording glitch: impossible for 25 mm markers); our A 7 mm
 // from its truth, 3 mm from B's: nearer B's, but on its own marker: not a swap (strictly, one).
+// Our A 20 mm off, past B: its truth overlaps B's, so which is which cannot be judged: not a
+// swap either (strictly, one more).
 TEST(EvaluateTake, ASampleOnItsOwnMarkerIsNotASwap) {
   const MarkerTake truth = TruthWithBAt({10, 0, 0});
   MarkerTake result = truth;
   result.first_frame = 1;
   result.positions[4][0].x() += 7.0;
-  result.positions[8][0].x() += 20.0;  // 20 mm off, past B: a swap
+  result.positions[8][0].x() += 20.0;
+  const Evaluation ev = EvaluateTake(truth, result, Rig(), {});
+  EXPECT_EQ(ev.identity_swaps, 0);
+  EXPECT_EQ(ev.mislabelled_samples, 0);
+  EXPECT_EQ(ev.nearest_truth_swaps, 2);
+}
+
+// B 40 mm from A (apart: more than the 25 mm diameter); our A 30 mm off, 10 mm from B: a swap.
+TEST(EvaluateTake, ASampleOnAnotherMarkerApartIsASwap) {
+  const MarkerTake truth = TruthWithBAt({40, 0, 0});
+  MarkerTake result = truth;
+  result.first_frame = 1;
+  result.positions[8][0].x() += 30.0;
   const Evaluation ev = EvaluateTake(truth, result, Rig(), {});
   EXPECT_EQ(ev.identity_swaps, 1);
   EXPECT_EQ(ev.mislabelled_samples, 1);
-  EXPECT_EQ(ev.nearest_truth_swaps, 2);
+  EXPECT_EQ(ev.nearest_truth_swaps, 1);
 }
 
 TEST(EvaluateTake, ResultInMetresWithOffsetFrameNumbers) {

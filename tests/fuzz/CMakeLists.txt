@@ -30,9 +30,12 @@ endforeach()
 
 # In ordinary builds, replay the real files we ship through the C3D and TRC targets.
 if(NOT MOCAP_BUILD_FUZZ)
+  # And the small seeds (seeds/README.md): 3 frames of the CMU walk, as our writers write them.
   add_test(NAME fuzz/c3d_replay COMMAND fuzz_c3d ${PROJECT_SOURCE_DIR}/data/takes/07_01.c3d
-    ${PROJECT_SOURCE_DIR}/data/takes/Eb015pi.c3d ${PROJECT_SOURCE_DIR}/data/takes/Eb015pr.c3d)
-  add_test(NAME fuzz/trc_replay COMMAND fuzz_trc ${PROJECT_SOURCE_DIR}/data/takes/markers_walk.trc)
+    ${PROJECT_SOURCE_DIR}/data/takes/Eb015pi.c3d ${PROJECT_SOURCE_DIR}/data/takes/Eb015pr.c3d
+    ${CMAKE_CURRENT_SOURCE_DIR}/seeds/c3d)
+  add_test(NAME fuzz/trc_replay COMMAND fuzz_trc ${PROJECT_SOURCE_DIR}/data/takes/markers_walk.trc
+    ${CMAKE_CURRENT_SOURCE_DIR}/seeds/trc)
   # Inputs that once crashed a target (scripts/fuzz found them), kept as regressions.
   add_test(NAME fuzz/camera_yaml_regressions COMMAND fuzz_camera_yaml
     ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_length_error.yaml

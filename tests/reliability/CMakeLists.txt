@@ -12,6 +12,10 @@ endforeach()
 # RUN_SERIAL: they time real processes (a restarted client back in the solution within 1 s:
 # about 300 ms on the idle machine, 250 ms of it the client's start-up linking OpenCV's 260
 # shared libraries; 1077 ms once beside the other tests and a build, 2026-12-16).
+# Network trouble without netem (a delaying proxy in the test), in-process: 4 s, label `fault`.
+mocap_add_test(reliability network_trouble SOURCES network_trouble_test.cc
+  LIBS mocap_server mocap_client LABELS fault)
+set_tests_properties(reliability/network_trouble PROPERTIES RUN_SERIAL TRUE)
 set_tests_properties(reliability/client_kill reliability/slow_clients reliability/server_restart
   PROPERTIES
   LABELS "fault;slow_under_tsan"

@@ -10,15 +10,14 @@
 //   minute to the next); p99_over_floor is ours divided by it.
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <thread>
 
 #include "bench/handoff_chain.h"
 #include "client/net/server_link.h"
 #include "common/protocol/codec.h"
 #include "server/mocap_server.h"
+#include "server/server_stats.h"
 #include "tests/testing/synthetic_cameras.h"
 
 namespace mocap {
@@ -113,17 +112,14 @@ void BM_LoopbackLatency(benchmark::State& state) {
     p50 = stats["latency_p50_ms"].get<double>();
     p99 = stats["latency_p99_ms"].get<double>();
     groups = stats["groups_triangulated"].get<double>();
-    std::vector<int64_t> floor_ns = floor.Latencies();
-    std::sort(floor_ns.begin(), floor_ns.end());
-    if (floor_ns.empty()) {
+    std::vector<float> floor_ms;
+    for (const int64_t ns : floor.Latencies()) floor_ms.push_back(static_cast<float>(ns * 1e-6));
+    if (floor_ms.empty()) {
       state.SkipWithError("the hand-off chain delivered nothing");
       continue;
     }
-    const auto rank = [&](double p) {
-      return std::lround(p * static_cast<double>(floor_ns.size() - 1));
-    };
-    floor_p50 = floor_ns[rank(0.50)] * 1e-6;  // ranks as in the server's stats
-    floor_p99 = floor_ns[rank(0.99)] * 1e-6;
+    floor_p50 = Percentile(&floor_ms, 50);  // ranked as the server's stats rank ours
+    floor_p99 = Percentile(&floor_ms, 99);
   }
   state.counters["latency_p50_ms"] = p50;
   state.counters["latency_p99_ms"] = p99;

@@ -15,6 +15,19 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& t) {
   return s;
 }
 
+// The Sampson distance of normalized points xa, xb under `essential_b_from_a`, times focal_px.
+double SampsonPx(const Eigen::Matrix3d& essential_b_from_a, double focal_px,
+                 const Eigen::Vector2d& xa, const Eigen::Vector2d& xb) {
+  const Eigen::Vector3d ha = xa.homogeneous(), hb = xb.homogeneous();
+  const Eigen::Vector3d line_in_b = essential_b_from_a * ha;
+  const Eigen::Vector3d line_in_a = essential_b_from_a.transpose() * hb;
+  const double algebraic = hb.dot(line_in_b);
+  const double gradient_sq = line_in_b.head<2>().squaredNorm() + line_in_a.head<2>().squaredNorm();
+  if (gradient_sq <= 0)
+    return 0;  // degenerate (a camera centre on the other's ray): let DLT decide
+  return std::abs(algebraic) / std::sqrt(gradient_sq) * focal_px;
+}
+
 }  // namespace
 
 PairTriangulations::PairTriangulations(std::vector<ViewPoints> views, double max_rms_px)
@@ -55,18 +68,6 @@ PairTriangulations::Pair& PairTriangulations::PairOf(size_t a, size_t b) {
   return pair;
 }
 
-double PairTriangulations::SampsonPx(const Pair& pair, const Eigen::Vector2d& xa,
-                                     const Eigen::Vector2d& xb) const {
-  const Eigen::Vector3d ha = xa.homogeneous(), hb = xb.homogeneous();
-  const Eigen::Vector3d line_in_b = pair.essential_b_from_a * ha;
-  const Eigen::Vector3d line_in_a = pair.essential_b_from_a.transpose() * hb;
-  const double algebraic = hb.dot(line_in_b);
-  const double gradient_sq = line_in_b.head<2>().squaredNorm() + line_in_a.head<2>().squaredNorm();
-  if (gradient_sq <= 0)
-    return 0;  // degenerate (a camera centre on the other's ray): let DLT decide
-  return std::abs(algebraic) / std::sqrt(gradient_sq) * pair.focal_px;
-}
-
 std::optional<Eigen::Vector3d> PairTriangulations::Get(size_t a, int pa, size_t b, int pb) {
   if (a > b) {
     std::swap(a, b);
@@ -80,7 +81,9 @@ std::optional<Eigen::Vector3d> PairTriangulations::Get(size_t a, int pa, size_t 
     entry.state = State::kRejected;
     const auto& xa = Normalized(a, pa);
     const auto& xb = Normalized(b, pb);
-    if (xa && xb && SampsonPx(pair, *xa, *xb) <= kEpipolarMargin * std::sqrt(2.0) * max_rms_px_) {
+    if (xa && xb &&
+        SampsonPx(pair.essential_b_from_a, pair.focal_px, *xa, *xb) <=
+            kEpipolarMargin * std::sqrt(2.0) * max_rms_px_) {
       const auto& A = (*views_[a].points)[pa];
       const auto& B = (*views_[b].points)[pb];
       ++dlt_count_;

@@ -5,11 +5,10 @@
 // of two cameras for every lost marker: the lost markers' candidates overlap, and most pairs are
 // two different markers. Here a pair is first tested against the two cameras' epipolar
 // geometry: its Sampson distance (the first-order distance of the pair to the nearest pair that
-// fits the geometry exactly, in pixels of the camera with the smaller focal length) is at least
-// sqrt(2) times the smallest rms reprojection error any triangulation of the pair can have (to
-// first order), so
-// a pair beyond kEpipolarMargin x sqrt(2) x max_rms_px is rejected without a DLT. The margin
-// covers the first-order approximation and lens distortion (the test is made on undistorted
+// fits the geometry exactly, in pixels of the camera with the smaller focal length) is, to first
+// order, sqrt(2) times the smallest rms reprojection error any triangulation of the pair
+// can have, so a pair beyond kEpipolarMargin x sqrt(2) x max_rms_px is rejected without a DLT. The
+// margin covers the first-order approximation and lens distortion (the test is made on undistorted
 // normalized coordinates). The others are triangulated (TriangulateDlt) and kept if their rms
 // reprojection error is within max_rms_px.
 //
@@ -60,7 +59,6 @@ class PairTriangulations {
   };
   const std::optional<Eigen::Vector2d>& Normalized(size_t v, int p);
   Pair& PairOf(size_t a, size_t b);
-  double SampsonPx(const Pair& pair, const Eigen::Vector2d& xa, const Eigen::Vector2d& xb) const;
 
   std::vector<ViewPoints> views_;
   double max_rms_px_;

@@ -23,6 +23,7 @@ add_library(mocap_server
   take/journal_scan.cc
   take/take_folder.cc
   export/export_command.cc
+  export/backward_fill.cc
   export/filters.cc
   export/take_export.cc
 )

@@ -38,7 +38,9 @@ po::options_description Options() {
       ("calib", po::value<std::string>(), "re-triangulate with this rig (NAME.yaml per camera)")
       ("single-pass", po::bool_switch(),
        "label in one pass, exactly as live (default: twice, the second pass knowing from the "
-       "first frame what the first learnt)")
+       "first frame what the first learnt, then once backwards to fill the gaps it can)")
+      ("forward-only", po::bool_switch(),
+       "no backward pass: the second forward pass's labels only")
       ("markers", po::value<std::string>(),
        "label again with this marker set (the take's names in its order, e.g. with a pose)")
       ("lowpass", po::value<double>()->default_value(0),
@@ -98,6 +100,7 @@ int RunExportCommand(int argc, char** argv) {
   options.units = *units;
   if (vm.count("calib")) options.calib_dir = vm["calib"].as<std::string>();
   options.two_pass = !vm["single-pass"].as<bool>();
+  options.backward_pass = !vm["forward-only"].as<bool>();
   if (vm.count("markers")) {
     auto set = ReadMarkerSetFile(vm["markers"].as<std::string>());
     if (!set.ok()) return UsageError(kProgram, "--markers: " + set.error());
@@ -127,7 +130,7 @@ int RunExportCommand(int argc, char** argv) {
     const int tenth = static_cast<int>(fraction * 10);
     if (tenth <= shown) return;
     shown = tenth;
-    std::cerr << kProgram << ": " << tenth * 10 << "% of the journal read" << std::endl;
+    std::cerr << kProgram << ": " << tenth * 10 << "% of the labelling done" << std::endl;
   };
   auto loaded = LoadTake(dir, options);
   if (!loaded.ok()) return Fail(loaded.error());
@@ -136,6 +139,10 @@ int RunExportCommand(int argc, char** argv) {
             << " Hz; journal: " << loaded->scan.Describe() << std::endl;
   for (const std::string& name : loaded->recalibrated) {
     std::cerr << kProgram << ": camera " << name << " re-calibrated from --calib" << std::endl;
+  }
+  if (options.two_pass && options.backward_pass) {
+    std::cerr << kProgram << ": the backward pass measured " << loaded->backward_samples
+              << " samples missing forwards" << std::endl;
   }
   if (options.max_gap > 0) {
     std::cerr << kProgram << ": filled " << loaded->filled_samples << " samples" << std::endl;

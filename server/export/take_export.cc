@@ -16,6 +16,7 @@
 #include "common/formats/motion_analysis.h"
 #include "common/formats/trc_writer.h"
 #include "common/util/atomic_file.h"
+#include "server/export/backward_fill.h"
 #include "server/export/filters.h"
 #include "server/reconstruction/group_reconstructor.h"
 #include "server/take/journal_file.h"
@@ -47,6 +48,7 @@ class Retriangulator : public take::JournalVisitor {
       pointers_.resize(slot + 1, nullptr);
       out_->camera_names.resize(slot + 1);
     }
+    if (!learn_only_) camera_events_.push_back(c);
     auto it = overrides_.find(c.name);
     cameras_[slot] = std::make_unique<Camera>(it != overrides_.end() ? it->second : c.camera_m);
     pointers_[slot] = cameras_[slot].get();
@@ -70,7 +72,7 @@ class Retriangulator : public take::JournalVisitor {
   }
   void SetReplacementMarkerSet(const std::optional<MarkerSet>& set) { replacement_ = set; }
   void SetLearnOnly() { learn_only_ = true; }
-  void PrimeFrom(const Retriangulator& first_pass) { reconstructor_.PrimeFrom(first_pass.reconstructor_); }
+  void PrimeFrom(const Retriangulator& learnt) { reconstructor_.PrimeFrom(learnt.reconstructor_); }
   std::string replacement_error_;  // the take's set does not match the replacement
   void OnGroup(const Group& group, const take::GroupEnd& end) override {
     int count = marker_set_ ? marker_set_->size() : 0;
@@ -92,6 +94,9 @@ class Retriangulator : public take::JournalVisitor {
     FillInEarlier(frame.earlier);
     if (end.frame_period_ns > 0) period_ns_ = end.frame_period_ns;
     if (on_group_) on_group_(frames_.size());
+  }
+  void OnGroupRecords(uint64_t begin, uint64_t end) override {
+    if (!learn_only_) group_records_.emplace_back(begin, end);
   }
   // Markers named late (Frame3D::earlier) get their measurements of the groups before.
   void FillInEarlier(const std::vector<EarlierMeasurement>& earlier) {
@@ -122,6 +127,10 @@ class Retriangulator : public take::JournalVisitor {
   int max_label_ = -1;
   int64_t period_ns_ = 0;
   std::vector<TakeFrame> frames_;
+  // Per row of frames_: its records in the journal (OnGroupRecords).
+  std::vector<std::pair<uint64_t, uint64_t>> group_records_;
+  // The Camera records in order; first_group counts the groups before each.
+  std::vector<take::JournalCamera> camera_events_;
 
  private:
   std::map<std::string, Camera> overrides_;
@@ -133,6 +142,84 @@ class Retriangulator : public take::JournalVisitor {
   size_t size_ = 0;
   GroupReconstructor reconstructor_;
 };
+
+// One group read again from the journal.
+struct GroupReader : take::JournalVisitor {
+  void OnGroup(const Group& g, const take::GroupEnd& e) override {
+    group = g;
+    end = e;
+  }
+  std::optional<Group> group;
+  take::GroupEnd end;
+};
+
+// The rows of `forward`'s groups labelled from the last group to the first, time reversed
+// (sequence numbers mirrored), by a labeller that starts knowing what `forward` learnt over the
+// take; rows in forward order, each of `markers` markers.
+StatusOr<PassRows> LabelBackwards(const uint8_t* base, size_t size, const Retriangulator& forward,
+                                  const std::map<std::string, Camera>& overrides, size_t markers,
+                                  const std::function<void(double)>& progress) {
+  LoadedTake scratch;
+  Retriangulator backward(overrides, &scratch, nullptr);
+  if (forward.marker_set_) backward.OnMarkerSet(*forward.marker_set_);
+  backward.PrimeFrom(forward);
+  uint64_t last_sequence = 0;
+  for (const TakeFrame& f : forward.frames_) last_sequence = std::max(last_sequence, f.sequence);
+  const auto& records = forward.group_records_;
+  const auto& cameras = forward.camera_events_;
+  std::vector<size_t> slot_event;  // per slot: the camera event in use + 1 (0: none)
+  for (size_t k = records.size(); k-- > 0;) {
+    // The cameras as they were when group k was recorded: the last event of each slot before it.
+    std::vector<size_t> wanted(slot_event.size(), 0);
+    for (size_t e = 0; e < cameras.size() && cameras[e].first_group <= k; ++e) {
+      const size_t slot = static_cast<size_t>(cameras[e].slot);
+      if (wanted.size() <= slot) wanted.resize(slot + 1, 0);
+      wanted[slot] = e + 1;
+    }
+    slot_event.resize(std::max(slot_event.size(), wanted.size()), 0);
+    for (size_t slot = 0; slot < wanted.size(); ++slot) {
+      if (wanted[slot] != 0 && wanted[slot] != slot_event[slot]) {
+        backward.OnCamera(cameras[wanted[slot] - 1]);
+        slot_event[slot] = wanted[slot];
+      }
+    }
+    GroupReader reader;
+    const take::JournalScan scan =
+        take::ScanJournalRecords(base, size, records[k].first, records[k].second, &reader);
+    if (!reader.group) {
+      return Error{"backward pass: group " + std::to_string(k) + " at byte " +
+                   std::to_string(records[k].first) + " could not be read again" +
+                   (scan.dropped ? ": " + scan.dropped->reason : std::string())};
+    }
+    reader.group->sequence = last_sequence - reader.group->sequence;
+    backward.OnGroup(*reader.group, reader.end);
+    if (progress && k % 256 == 0) progress(1.0 - static_cast<double>(k) / records.size());
+  }
+  PassRows rows(backward.frames_.size());
+  for (size_t k = 0; k < rows.size(); ++k) {
+    rows[k] = std::move(backward.frames_[rows.size() - 1 - k].positions_m);
+    rows[k].resize(markers, MarkerTake::Missing());
+  }
+  return rows;
+}
+
+// The forward rows' gaps filled from the backward pass (backward_fill.h); the samples taken.
+StatusOr<int> FillFromBackward(const uint8_t* base, size_t size, Retriangulator* forward,
+                               const std::map<std::string, Camera>& overrides, size_t markers,
+                               const std::function<void(double)>& progress) {
+  auto backward = LabelBackwards(base, size, *forward, overrides, markers, progress);
+  if (!backward.ok()) return Error{backward.error()};
+  PassRows rows(forward->frames_.size());
+  for (size_t k = 0; k < rows.size(); ++k) {
+    rows[k] = forward->frames_[k].positions_m;
+    rows[k].resize(markers, MarkerTake::Missing());
+  }
+  std::vector<std::vector<bool>> taken;
+  auto count = FillFromBackwardPass(&rows, *backward, &taken);
+  if (!count.ok()) return Error{count.error()};
+  for (size_t k = 0; k < rows.size(); ++k) forward->frames_[k].positions_m = std::move(rows[k]);
+  return *count;
+}
 
 double RateHz(int64_t period_ns) {
   if (period_ns <= 0) return 0;
@@ -202,18 +289,22 @@ StatusOr<LoadedTake> LoadTake(const std::string& take_dir, const ExportOptions& 
     if (!options.progress) return nullptr;
     return [&options, start, share](double f) { options.progress(start + share * f); };
   };
+  // Shares of the progress: the first pass, the second, the backward one.
+  const bool backward = options.two_pass && options.backward_pass;
+  const double first_share = options.two_pass ? (backward ? 1.0 / 3 : 0.5) : 0;
+  const double backward_share = backward ? 1.0 / 3 : 0;
   std::optional<LoadedTake> first_pass_out;
   std::optional<Retriangulator> first_pass;
   if (options.two_pass) {
     first_pass_out.emplace();
     first_pass.emplace(*overrides, &*first_pass_out, nullptr);
-    first_pass->SetProgress(progress_from(0, 0.5), size);
+    first_pass->SetProgress(progress_from(0, first_share), size);
     first_pass->SetReplacementMarkerSet(options.marker_set);
     first_pass->SetLearnOnly();
     take::ScanJournal(base, size, &*first_pass);
   }
-  Retriangulator visitor(std::move(*overrides), &loaded, nullptr);
-  visitor.SetProgress(options.two_pass ? progress_from(0.5, 0.5) : options.progress, size);
+  Retriangulator visitor(*overrides, &loaded, nullptr);
+  visitor.SetProgress(progress_from(first_share, 1 - first_share - backward_share), size);
   visitor.SetReplacementMarkerSet(options.marker_set);
   if (first_pass) visitor.PrimeFrom(*first_pass);
   loaded.scan = take::ScanJournal(base, size, &visitor);
@@ -227,6 +318,12 @@ StatusOr<LoadedTake> LoadTake(const std::string& take_dir, const ExportOptions& 
     loaded.marker_set = *visitor.marker_set_;
   } else {
     for (int i = 0; i <= visitor.max_label_; ++i) loaded.marker_set.names.push_back("M" + std::to_string(i));
+  }
+  if (backward) {
+    auto taken = FillFromBackward(base, size, &visitor, *overrides, loaded.marker_set.names.size(),
+                                  progress_from(1 - backward_share, backward_share));
+    if (!taken.ok()) return Error{take::JournalPath(take_dir) + ": " + taken.error()};
+    loaded.backward_samples = *taken;
   }
   const int64_t period = loaded.info.configured_period_ns > 0 ? loaded.info.configured_period_ns
                                                               : visitor.period_ns_;
@@ -301,6 +398,7 @@ Status WriteTakeState(const LoadedTake& loaded, const std::string& state) {
   json["sync"] = loaded.info.sync_mode == SyncMode::kSequence ? "seq" : "time";
   json["cameras"] = loaded.camera_names;
   json["groups"] = loaded.scan.groups;
+  json["backward_pass_samples"] = loaded.backward_samples;
   json["journal_records"] = loaded.scan.records;
   json["journal_good_bytes"] = loaded.scan.good_bytes;
   json["journal_finished"] = loaded.scan.finished;

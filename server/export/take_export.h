@@ -10,7 +10,9 @@
 // Units and frames: world frame of the calibrations (Z up); positions in `options.units`.
 // --calib DIR: every camera whose name has DIR/NAME.yaml uses that calibration instead of the
 // journalled one (a better calibration, same 2D data).
-// Filters, each only when asked, in this order: gap filling (--max-gap), One-Euro (--one-euro),
+// Labelling: twice forwards (the second pass primed by the first), then once backwards to fill
+// the forward result's gaps (backward_fill.h); every position is a triangulation of its group's
+// own 2D points. Filters, each only when asked, in this order: gap filling (--max-gap), One-Euro (--one-euro),
 // Butterworth (--lowpass); the journal is never changed (filters.h).
 // Motion analysis (motion_analysis.h): when the marker set has bones, WriteTakeExports also
 // writes take_motion.csv and take_motion_stats.csv.
@@ -40,10 +42,13 @@ struct ExportOptions {
   // Label the take twice: the second pass starts knowing what the first learnt over the whole
   // take (MarkerLabeller::PrimeFrom). false: one pass, exactly as live.
   bool two_pass = true;
+  // Then label it once more from the last group to the first, and fill the forward result's
+  // gaps where the backward track joins it (backward_fill.h). Off with single-pass labelling.
+  bool backward_pass = true;
   double lowpass_hz = 0;      // > 0: zero-phase 2nd-order Butterworth (filters.h)
   int max_gap = 0;            // > 0: fill gaps up to this many frames with a cubic spline
   std::optional<MarkerOneEuroOptions> one_euro;  // the One-Euro filter on every marker (filters.h)
-  // Called now and then with the fraction of the journal read (0..1).
+  // Called now and then with the fraction of the labelling done, all passes (0..1).
   std::function<void(double)> progress;
 };
 
@@ -57,6 +62,7 @@ struct LoadedTake {
   MarkerTake take;                        // after the optional filters
   std::vector<std::vector<bool>> filled;  // [frame][marker]: filled by --max-gap
   int filled_samples = 0;
+  int backward_samples = 0;  // measurements the backward pass added (ExportOptions::backward_pass)
 };
 
 StatusOr<LoadedTake> LoadTake(const std::string& take_dir, const ExportOptions& options);

@@ -98,6 +98,9 @@ class JournalVisitor {
   virtual void OnMarkerSet(const MarkerSet&) {}
   // A complete group: its views (slots, server times, 2D points) and its GroupEnd record.
   virtual void OnGroup(const Group&, const GroupEnd&) {}
+  // Right after OnGroup: the byte range [begin, end) of the group's records (its View records
+  // and its GroupEnd), which ScanJournalRecords reads again on its own.
+  virtual void OnGroupRecords(uint64_t /*begin*/, uint64_t /*end*/) {}
   virtual void OnTakeEnd(const TakeEnd&) {}
   // Called about every kProgressBytes of good records, with the offset reached.
   virtual void OnProgress(uint64_t) {}
@@ -124,5 +127,10 @@ struct JournalScan {
 // Scans data[0, size): checks the header, then delivers every good record to `visitor` in order,
 // stopping at the first truncated or corrupted one. Pure: no I/O.
 JournalScan ScanJournal(const uint8_t* data, size_t size, JournalVisitor* visitor);
+// Reads the records in data[begin, end) as ScanJournal does (no header: begin must be where a
+// record starts, e.g. a range OnGroupRecords gave), e.g. one group again, out of order. A
+// range outside the data, or one that does not end on a record's end, is dropped with a reason.
+JournalScan ScanJournalRecords(const uint8_t* data, size_t size, uint64_t begin, uint64_t end,
+                               JournalVisitor* visitor);
 
 }  // namespace mocap::take

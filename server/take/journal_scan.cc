@@ -40,8 +40,13 @@ class Scanner {
   Scanner(JournalVisitor* visitor, JournalScan* scan) : visitor_(visitor), scan_(scan) {}
 
   // Parses one record payload and applies it; false with a reason when it is malformed.
-  bool Apply(RecordType type, const uint8_t* p, size_t n, std::string* error) {
+  // The record is data[begin, end) of the journal.
+  bool Apply(RecordType type, const uint8_t* p, size_t n, uint64_t begin, uint64_t end,
+             std::string* error) {
     ByteReader r(p, n);
+    if (pending_.views.empty() && (type == RecordType::kView || type == RecordType::kGroupEnd))
+      group_begin_ = begin;
+    record_end_ = end;
     switch (type) {
       case RecordType::kInfo: return ApplyInfo(r, error);
       case RecordType::kCamera: return ApplyCamera(r, p, n, error);
@@ -173,7 +178,10 @@ class Scanner {
     pending_.key = end.key;
     pending_.sequence = end.sequence;
     ++scan_->groups;
-    if (visitor_) visitor_->OnGroup(pending_, end);
+    if (visitor_) {
+      visitor_->OnGroup(pending_, end);
+      visitor_->OnGroupRecords(group_begin_, record_end_);
+    }
     pending_.views.clear();
     return true;
   }
@@ -193,6 +201,8 @@ class Scanner {
   std::optional<MarkerSet> marker_set_;  // of the last MarkerSet record
   JournalScan* scan_;
   Group pending_;
+  uint64_t group_begin_ = 0;  // where the pending group's first record starts
+  uint64_t record_end_ = 0;   // of the record being applied
 };
 
 uint32_t ReadU32(const uint8_t* p) {
@@ -224,17 +234,13 @@ bool CheckHeader(const uint8_t* data, size_t size, JournalScan* scan) {
   return true;
 }
 
-}  // namespace
-
-JournalScan ScanJournal(const uint8_t* data, size_t size, JournalVisitor* visitor) {
-  JournalScan scan;
-  if (!CheckHeader(data, size, &scan)) return scan;
-  Scanner scanner(visitor, &scan);
-  size_t pos = kJournalHeaderBytes;
-  while (pos < size) {
-    const size_t left = size - pos;
+// Applies the records of data[pos, end) in order, up to the first bad one.
+void ScanRecords(const uint8_t* data, size_t end, size_t pos, JournalVisitor* visitor,
+                 Scanner* scanner, JournalScan* scan) {
+  while (pos < end) {
+    const size_t left = end - pos;
     if (left < 5) {
-      Drop(&scan, pos, size, "truncated record header (" + std::to_string(left) + " bytes)");
+      Drop(scan, pos, end, "truncated record header (" + std::to_string(left) + " bytes)");
       break;
     }
     const uint8_t raw_type = data[pos];
@@ -242,32 +248,60 @@ JournalScan ScanJournal(const uint8_t* data, size_t size, JournalVisitor* visito
     const RecordType type = static_cast<RecordType>(raw_type);
     const std::string name = std::string(RecordTypeName(type)) + " record";
     if (length > kMaxRecordPayloadBytes) {
-      Drop(&scan, pos, size, name + ": payload length " + std::to_string(length) +
-                                 " exceeds the limit of " + std::to_string(kMaxRecordPayloadBytes));
+      Drop(scan, pos, end, name + ": payload length " + std::to_string(length) +
+                               " exceeds the limit of " + std::to_string(kMaxRecordPayloadBytes));
       break;
     }
     if (left - 5 < size_t{length} + 4) {
-      Drop(&scan, pos, size, "truncated " + name + " (" + std::to_string(length) +
-                                 "-byte payload, " + std::to_string(left) + " bytes left)");
+      Drop(scan, pos, end, "truncated " + name + " (" + std::to_string(length) +
+                               "-byte payload, " + std::to_string(left) + " bytes left)");
       break;
     }
     boost::crc_32_type crc;
     crc.process_bytes(data + pos, 5 + size_t{length});
     if (crc.checksum() != ReadU32(data + pos + 5 + length)) {
-      Drop(&scan, pos, size, name + ": CRC mismatch (corrupted)");
+      Drop(scan, pos, end, name + ": CRC mismatch (corrupted)");
       break;
     }
+    const size_t next = pos + kRecordOverheadBytes + length;
     std::string error;
-    if (!scanner.Apply(type, data + pos + 5, length, &error)) {
-      Drop(&scan, pos, size, "bad " + name + ": " + error);
+    if (!scanner->Apply(type, data + pos + 5, length, pos, next, &error)) {
+      Drop(scan, pos, end, "bad " + name + ": " + error);
       break;
     }
-    ++scan.records;
-    pos += kRecordOverheadBytes + length;
-    if (visitor && pos / kProgressBytes != scan.good_bytes / kProgressBytes) visitor->OnProgress(pos);
-    scan.good_bytes = pos;
+    ++scan->records;
+    if (visitor && next / kProgressBytes != scan->good_bytes / kProgressBytes) {
+      visitor->OnProgress(next);
+    }
+    pos = next;
+    scan->good_bytes = pos;
   }
-  scan.incomplete_views = scanner.pending_views();
+  scan->incomplete_views = scanner->pending_views();
+}
+
+}  // namespace
+
+JournalScan ScanJournal(const uint8_t* data, size_t size, JournalVisitor* visitor) {
+  JournalScan scan;
+  if (!CheckHeader(data, size, &scan)) return scan;
+  Scanner scanner(visitor, &scan);
+  ScanRecords(data, size, kJournalHeaderBytes, visitor, &scanner, &scan);
+  return scan;
+}
+
+JournalScan ScanJournalRecords(const uint8_t* data, size_t size, uint64_t begin, uint64_t end,
+                               JournalVisitor* visitor) {
+  JournalScan scan;
+  if (begin < kJournalHeaderBytes || begin > end || end > size) {
+    Drop(&scan, std::min<uint64_t>(begin, size), size,
+         "record range [" + std::to_string(begin) + ", " + std::to_string(end) +
+             ") is not inside the journal's records (" + std::to_string(size) + " bytes)");
+    return scan;
+  }
+  scan.header_ok = true;
+  scan.good_bytes = begin;
+  Scanner scanner(visitor, &scan);
+  ScanRecords(data, end, begin, visitor, &scanner, &scan);
   return scan;
 }
 

@@ -13,6 +13,7 @@ mocap_add_test(server take_recorder SOURCES take_recorder_test.cc LIBS mocap_ser
 mocap_add_test(server take_kill SOURCES take_kill_test.cc LIBS mocap_server)
 add_dependencies(test_server_take_kill mocap-server)
 mocap_add_test(server export_filters SOURCES export_filters_test.cc LIBS mocap_server)
+mocap_add_test(server backward_fill SOURCES backward_fill_test.cc LIBS mocap_server)
 mocap_add_test(server export_cli SOURCES export_cli_test.cc LIBS mocap_server)
 add_dependencies(test_server_export_cli mocap-export)
 mocap_add_test(server take_control SOURCES take_control_test.cc LIBS mocap_server)

@@ -80,7 +80,11 @@ struct Recorder : JournalVisitor {
   void OnCamera(const JournalCamera& c) override { cameras.push_back(c); }
   void OnMarkerSet(const MarkerSet& s) override { set = s; }
   void OnGroup(const Group& g, const GroupEnd&) override { groups.push_back(g); }
+  void OnGroupRecords(uint64_t begin, uint64_t end_offset) override {
+    ranges.emplace_back(begin, end_offset);
+  }
   void OnTakeEnd(const TakeEnd& e) override { end = e; }
+  std::vector<std::pair<uint64_t, uint64_t>> ranges;  // OnGroupRecords
 };
 
 size_t Count(const std::vector<size_t>& offsets, size_t limit) {
@@ -116,6 +120,43 @@ TEST(TakeJournal, RoundTrip) {
   EXPECT_EQ(g.views[1].frame.points[2].x, expected.frame.points[2].x);
   ASSERT_TRUE(r.end);
   EXPECT_EQ(r.end->groups, 3u);
+}
+
+// Each group's records are read again on their own, out of order (the export's backward pass).
+TEST(TakeJournal, GroupRecordsReadAgainOutOfOrder) {
+  const Built b = BuildJournal(3);
+  Recorder all;
+  ScanJournal(b.bytes.data(), b.bytes.size(), &all);
+  ASSERT_EQ(all.ranges.size(), 3u);
+  for (size_t g = 0; g < 3; ++g) {
+    EXPECT_EQ(all.ranges[g].second, b.group_ends[g]) << "group " << g;
+    EXPECT_EQ(all.ranges[g].first, g == 0 ? b.boundaries[5] : b.group_ends[g - 1]) << "group " << g;
+  }
+  for (size_t g = 3; g-- > 0;) {
+    Recorder one;
+    const JournalScan scan = ScanJournalRecords(b.bytes.data(), b.bytes.size(),
+                                                all.ranges[g].first, all.ranges[g].second, &one);
+    EXPECT_FALSE(scan.dropped) << scan.Describe();
+    ASSERT_EQ(one.groups.size(), 1u);
+    EXPECT_EQ(one.groups[0].sequence, g);
+    ASSERT_EQ(one.groups[0].views.size(), 2u);
+    EXPECT_EQ(one.groups[0].views[1].frame.points[2].x, all.groups[g].views[1].frame.points[2].x);
+    EXPECT_EQ(one.ranges, (std::vector<std::pair<uint64_t, uint64_t>>{all.ranges[g]}));
+  }
+  // A range that is not the journal's records, or that cuts a record: dropped, with a reason.
+  Recorder none;
+  const JournalScan outside = ScanJournalRecords(b.bytes.data(), b.bytes.size(), 4,
+                                                 all.ranges[0].second, &none);
+  ASSERT_TRUE(outside.dropped);
+  EXPECT_NE(outside.dropped->reason.find("not inside"), std::string::npos);
+  const JournalScan past = ScanJournalRecords(b.bytes.data(), b.bytes.size(), all.ranges[2].first,
+                                              b.bytes.size() + 1, &none);
+  ASSERT_TRUE(past.dropped);
+  const JournalScan cut = ScanJournalRecords(b.bytes.data(), b.bytes.size(), all.ranges[1].first,
+                                             all.ranges[1].second - 1, &none);
+  ASSERT_TRUE(cut.dropped);
+  EXPECT_NE(cut.dropped->reason.find("truncated"), std::string::npos) << cut.dropped->reason;
+  EXPECT_TRUE(none.groups.empty());
 }
 
 TEST(TakeJournal, CutAtEveryByte) {

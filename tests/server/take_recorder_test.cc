@@ -270,7 +270,9 @@ TEST(TakeExport, AMarkerNamedLateFromItsBonesIsFilledInFromTheGroupsBefore) {
   };
   const std::string take_dir = RecordTake(
       dir, cameras, MarkerSet{{"A", "B", "C"}, {{0, 2}}, std::nullopt, {}}, 12, c_unnamed);
-  auto loaded = LoadTake(take_dir, {});
+  ExportOptions forward_only;
+  forward_only.backward_pass = false;
+  auto loaded = LoadTake(take_dir, forward_only);
   ASSERT_TRUE(loaded.ok()) << loaded.error();
   ASSERT_EQ(loaded->take.frame_count(), 12);
   // Group 0 has no live partner to name it by; from group 1 on C is there, the groups before
@@ -281,6 +283,12 @@ TEST(TakeExport, AMarkerNamedLateFromItsBonesIsFilledInFromTheGroupsBefore) {
     if (!loaded->take.IsVisible(f, 2)) continue;
     EXPECT_LT((loaded->take.positions[f][2] - CloseToA(f) * 1000).norm(), 1e-3) << f;
   }
+  // Backwards, C is followed from group 1 into group 0.
+  auto both = LoadTake(take_dir, {});
+  ASSERT_TRUE(both.ok()) << both.error();
+  EXPECT_EQ(both->backward_samples, 1);
+  ASSERT_TRUE(both->take.IsVisible(0, 2));
+  EXPECT_LT((both->take.positions[0][2] - CloseToA(0) * 1000).norm(), 1e-3);
 }
 
 TEST(TakeExport, TwoPassesAgreeWithOneOnAPlainTake) {
@@ -302,6 +310,39 @@ TEST(TakeExport, TwoPassesAgreeWithOneOnAPlainTake) {
         EXPECT_LT((two->take.positions[f][m] - one->take.positions[f][m]).norm(), 1e-9);
       }
     }
+}
+
+// C is named by cam0 alone (the others send it unlabelled) and hidden from cam2 for the first
+// 10 groups: forwards it needs 3 cameras to be named, so it starts at group 10; the backward
+// pass follows it from there to group 0 in the 2 cameras that see it.
+TEST(TakeExport, TheBackwardPassFollowsAMarkerBackIntoTheGroupsBeforeItWasFound) {
+  TempDir dir;
+  const std::vector<Camera> cameras = {RingCamera(0), RingCamera(1), RingCamera(2)};
+  const auto c_late = [&](int g) {
+    Group group = MakeGroup(g, cameras);
+    for (int slot = 1; slot < 3; ++slot) group.views[slot].frame.points[2].marker_index = protocol::kUnlabeled;
+    if (g < 10) group.views[2].frame.points.pop_back();
+    return group;
+  };
+  const std::string take_dir =
+      RecordTake(dir, cameras, MarkerSet{{"A", "B", "C"}, {}, 1, {}}, 20, c_late);
+  ExportOptions options;
+  options.backward_pass = false;
+  auto forward = LoadTake(take_dir, options);
+  auto both = LoadTake(take_dir, {});
+  ASSERT_TRUE(forward.ok() && both.ok());
+  ASSERT_EQ(both->take.frame_count(), 20);
+  EXPECT_EQ(forward->backward_samples, 0);
+  EXPECT_EQ(both->backward_samples, 10);
+  for (int f = 0; f < 20; ++f) {
+    EXPECT_EQ(forward->take.IsVisible(f, 2), f >= 10) << f;
+    ASSERT_TRUE(both->take.IsVisible(f, 2)) << f;
+    EXPECT_LT((both->take.positions[f][2] - PointAt(2, f) * 1000).norm(), 1e-3) << f;
+    for (int m = 0; m < 2; ++m) {
+      ASSERT_TRUE(both->take.IsVisible(f, m));
+      EXPECT_LT((both->take.positions[f][m] - forward->take.positions[f][m]).norm(), 1e-9);
+    }
+  }
 }
 
 TEST(TakeExport, NotATakeFolderIsAClearError) {

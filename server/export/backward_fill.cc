@@ -1,5 +1,6 @@
 #include "server/export/backward_fill.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -19,23 +20,47 @@ bool ClearOfOthers(const PassRows& forward, const PassRows& backward, size_t g, 
   return true;
 }
 
+// The backward rows without the measurements whose error is too large.
+PassRows Clean(const PassRows& backward, const PassErrors& rms_px,
+               const BackwardFillOptions& options) {
+  std::vector<float> errors;
+  for (size_t g = 0; g < backward.size(); ++g)
+    for (size_t m = 0; m < backward[g].size(); ++m)
+      if (Measured(backward[g][m]) && rms_px[g][m] > 0) errors.push_back(rms_px[g][m]);
+  if (errors.empty()) return backward;
+  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+  const double bound =
+      std::max(options.min_rms_bound_px, options.max_rms_ratio * errors[errors.size() / 2]);
+  PassRows clean = backward;
+  for (size_t g = 0; g < clean.size(); ++g)
+    for (size_t m = 0; m < clean[g].size(); ++m)
+      if (rms_px[g][m] > bound) clean[g][m] = Eigen::Vector3d::Constant(NAN);
+  return clean;
+}
+
 }  // namespace
 
-StatusOr<int> FillFromBackwardPass(PassRows* forward, const PassRows& backward,
+StatusOr<int> FillFromBackwardPass(PassRows* forward, const PassRows& backward_measured,
+                                   const PassErrors& backward_rms_px,
                                    std::vector<std::vector<bool>>* taken,
                                    const BackwardFillOptions& options) {
-  if (forward->size() != backward.size()) {
-    return Error{"backward pass: " + std::to_string(backward.size()) + " groups, the forward " +
+  if (forward->size() != backward_measured.size() ||
+      backward_rms_px.size() != backward_measured.size()) {
+    return Error{"backward pass: " + std::to_string(backward_measured.size()) + " groups (" +
+                 std::to_string(backward_rms_px.size()) + " with errors), the forward " +
                  std::to_string(forward->size())};
   }
   const size_t groups = forward->size();
   for (size_t g = 0; g < groups; ++g) {
-    if ((*forward)[g].size() != backward[g].size()) {
+    if ((*forward)[g].size() != backward_measured[g].size() ||
+        backward_rms_px[g].size() != backward_measured[g].size()) {
       return Error{"backward pass: group " + std::to_string(g) + " has " +
-                   std::to_string(backward[g].size()) + " markers, the forward " +
+                   std::to_string(backward_measured[g].size()) + " markers (" +
+                   std::to_string(backward_rms_px[g].size()) + " errors), the forward " +
                    std::to_string((*forward)[g].size())};
     }
   }
+  const PassRows backward = Clean(backward_measured, backward_rms_px, options);
   const PassRows original = *forward;
   taken->assign(groups, {});
   for (size_t g = 0; g < groups; ++g) (*taken)[g].assign(original[g].size(), false);

@@ -78,6 +78,12 @@ struct MarkerLabellerOptions {
   int max_extrapolation_groups = 30;  // the last velocity carries it this far at most
   double reacquire_inlier_px = 1.0;
   double min_marker_separation_m = 0.012;  // closer to a live marker than this: that marker
+  // A live track that claimed the clean points of fewer than 2 cameras (and is in no merged
+  // blob) is searched for like a lost one from its last measurement, keeping what it claimed
+  // if nothing is found: a measurement a hand's blob pulled 21 mm off (2 views, the blob not
+  // quite large enough to look merged) had sent LFWT's prediction 36-95 mm astray for the 5
+  // groups it coasted, while 2-3 other cameras saw it apart (CMU walk, 0.2 px noise).
+  bool search_starved = true;
   // ... and, from every live marker it has so far moved rigidly with (the mean absolute deviation
   // of the distance between the two at most rigid_max_deviation_m over at least rigid_min_frames
   // groups: the same limb), at that mean distance +- (rigid_tolerance_m + 2 deviations).
@@ -273,6 +279,11 @@ class MarkerLabeller {
     bool Better(const Reacquisition& other) const;
   };
   void Reacquire(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
+  // The live tracks that claimed fewer than 2 cameras' points (search_starved): their points
+  // are released (`released`, per marker) and they join `lost`.
+  void ReleaseStarved(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count,
+                      std::vector<int>* lost,
+                      std::vector<std::vector<std::pair<size_t, int>>>* released);
   std::optional<Reacquisition> BestReacquisition(
       const std::vector<ViewLabels>& views, const Track& track, uint64_t sequence,
       const std::vector<std::optional<Eigen::Vector3d>>& live_positions,

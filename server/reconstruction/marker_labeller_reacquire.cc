@@ -19,6 +19,9 @@ void MarkerLabeller::Reacquire(std::vector<ViewLabels>* views, uint64_t sequence
     else if (tracks_[m].ever_measured)
       lost.push_back(m);
   }
+  // Live tracks that cannot be measured in this group are searched for too (search_starved).
+  std::vector<std::vector<std::pair<size_t, int>>> released(marker_count);
+  if (options_.search_starved) ReleaseStarved(views, sequence, marker_count, &lost, &released);
   // Every lost marker's best hypothesis on the unclaimed points; the most confirmed and then
   // the best fitting (distance relative to how far it may have gone) is accepted first, its
   // points removed, and the others are searched again, until none is left.
@@ -62,11 +65,51 @@ void MarkerLabeller::Reacquire(std::vector<ViewLabels>* views, uint64_t sequence
     }
     live_positions[best_marker] = best.position_m;
     done[best_marker] = true;
+    released[best_marker].clear();
     for (int m : lost) {  // hypotheses that used a point just taken must be searched again
       if (done[m] || !cached[m]) continue;
       for (const auto& vp : cached[m]->points)
         if ((*views)[vp.first].point_taken[vp.second]) stale[m] = true;
     }
+  }
+  // Not found elsewhere: a starved track keeps the points it claimed, where still free.
+  for (int m = 0; m < marker_count; ++m) {
+    for (const auto& [v, p] : released[m]) {
+      ViewLabels& view = (*views)[v];
+      if (view.point_taken[p] || view.marker_taken[m]) continue;
+      view.label[p] = m;
+      view.point_taken[p] = true;
+      view.marker_taken[m] = true;
+    }
+  }
+}
+
+void MarkerLabeller::ReleaseStarved(std::vector<ViewLabels>* views, uint64_t sequence,
+                                    int marker_count, std::vector<int>* lost,
+                                    std::vector<std::vector<std::pair<size_t, int>>>* released) {
+  std::vector<bool> merged(marker_count, false);
+  for (const MergedBlob& blob : merged_blobs_)
+    for (int m : blob.markers)
+      if (m >= 0 && m < marker_count) merged[m] = true;
+  std::vector<std::vector<std::pair<size_t, int>>> claimed(marker_count);
+  for (size_t v = 0; v < views->size(); ++v) {
+    const ViewLabels& view = (*views)[v];
+    for (size_t p = 0; p < view.label.size(); ++p) {
+      const int m = view.label[p];
+      if (m >= 0 && m < marker_count) claimed[m].push_back({v, static_cast<int>(p)});
+    }
+  }
+  for (int m = 0; m < marker_count; ++m) {
+    if (merged[m] || claimed[m].size() >= 2 || !IsLive(tracks_[m], sequence)) continue;
+    if (sequence == tracks_[m].sequence) continue;
+    for (const auto& [v, p] : claimed[m]) {
+      ViewLabels& view = (*views)[v];
+      view.label[p] = protocol::kUnlabeled;
+      view.point_taken[p] = false;
+      view.marker_taken[m] = false;
+    }
+    (*released)[m] = claimed[m];
+    lost->push_back(m);
   }
 }
 
@@ -164,11 +207,13 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
 std::optional<int> MarkerLabeller::RigidSupport(
     const Track& track, const Eigen::Vector3d& x,
     const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const {
-  for (const auto& live : live_positions) {  // on a live marker: its leftover blobs
-    if (live && (x - *live).norm() < options_.min_marker_separation_m) return std::nullopt;
+  const size_t m = static_cast<size_t>(&track - tracks_.data());
+  for (size_t n = 0; n < live_positions.size(); ++n) {  // on a live marker: its leftover blobs
+    if (n != m && live_positions[n] &&
+        (x - *live_positions[n]).norm() < options_.min_marker_separation_m)
+      return std::nullopt;
   }
   // At the distance it always had from the live markers it moves rigidly with (its limb).
-  const size_t m = static_cast<size_t>(&track - tracks_.data());
   int support = 0;
   for (size_t n = 0; n < live_positions.size(); ++n) {
     if (n == m || !live_positions[n]) continue;

@@ -17,6 +17,9 @@ struct Marker3D {
   std::optional<Eigen::Vector3d> position_m;  // nullopt: missing (seen by < 2 cameras or failed)
   double rms_reprojection_px = 0;
   std::vector<int> camera_slots;  // the server's camera slots whose views were used
+  // The labeller's track segment (MarkerLabeller::Segment): the same number while one track
+  // follows the marker; 0: unknown.
+  uint32_t track_segment = 0;
 };
 
 // A marker's position in an earlier group, known only now: the labeller named it after

@@ -1,26 +1,26 @@
 // Gaps of the forward labelling filled from a backward one: the take labelled again from its
 // last group to its first (time reversed) follows a marker from where the forward pass found it
-// again back into the frames where the forward pass had lost it (or had not found it yet).
+// again back into the groups where the forward pass had lost it (or had not found it yet).
 //
-// A run of groups where marker m is missing forwards and measured backwards is taken from the
-// backward pass only when the backward track joins the forward one: in the group just after the
-// run (where the backward pass came from) both passes measured m within `join_tolerance_m` of
-// each other, and in the group just before it they do not disagree (both measured, farther
-// apart). The backward track is measured in every group of the run (no coasting: the run ends
-// where it is missing). A backward position within `min_separation_m` of another marker's
-// forward position is another marker's blobs: the run is not taken. A backward measurement
-// whose reprojection error exceeds max_rms_ratio times the backward pass's median (and
-// min_rms_bound_px) counts as missing: two cameras alone cannot vote out a blob that is not
-// the marker's, and its error shows (CMU walk, 0.2 px noise: 0.69-0.71 px for the two fills
-// 20-33 mm off, against a median of 0.12 px).
-// Every position taken is a triangulation of that group's own 2D points; nothing is
-// interpolated.
+// The backward pass's measurements of marker m come in track segments (MarkerLabeller::Segment:
+// one track following the marker, coasting through a few groups included). A segment joins the
+// forward result when, in some group, both passes measured m within `join_tolerance_m` of each
+// other (the same 2D points give the same point), and in no group are the two farther apart
+// than `min_separation_m` (then one of them is on another marker's blobs). The groups of a
+// joined segment where the forward pass has m missing take the backward position, unless it is
+// within `min_separation_m` of another marker's forward position. A backward measurement whose
+// reprojection error exceeds max_rms_ratio times the backward pass's median (and
+// min_rms_bound_px) is not taken: two cameras alone cannot vote out a blob that is not the
+// marker's, and its error shows (CMU walk, 0.2 px noise: 0.69-0.71 px for the two fills 20-33
+// mm off, against a median of 0.12 px). Every position taken is a triangulation of that
+// group's own 2D points; nothing is interpolated.
 //
 // Rows: [group][marker], positions in metres, NaN x: missing; both passes have the same groups
-// in the same (forward) order. Threading: pure. Failure: rows of different sizes are an error.
+// in the same (forward) order. Threading: pure. Failure: rows of different shapes are an error.
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "common/util/status.h"
@@ -37,13 +37,18 @@ struct BackwardFillOptions {
 };
 
 using PassRows = std::vector<std::vector<Eigen::Vector3d>>;
-using PassErrors = std::vector<std::vector<float>>;  // rms reprojection error, px (0: unknown)
 
-// Fills `forward` from `backward` (see above); `backward_rms_px` is shaped like `backward`,
-// `taken[group][marker]` marks what was taken (sized like `forward`). Returns the samples
-// taken.
-StatusOr<int> FillFromBackwardPass(PassRows* forward, const PassRows& backward,
-                                   const PassErrors& backward_rms_px,
+// The backward pass: per group and marker, its position, reprojection error (px, 0: unknown)
+// and track segment (0: none, never taken).
+struct BackwardPassRows {
+  PassRows positions_m;
+  std::vector<std::vector<float>> rms_px;
+  std::vector<std::vector<uint32_t>> segment;
+};
+
+// Fills `forward` from `backward` (see above); `taken[group][marker]` marks what was taken
+// (sized like `forward`). Returns the samples taken.
+StatusOr<int> FillFromBackwardPass(PassRows* forward, const BackwardPassRows& backward,
                                    std::vector<std::vector<bool>>* taken,
                                    const BackwardFillOptions& options = {});
 

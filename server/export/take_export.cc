@@ -32,6 +32,7 @@ struct TakeFrame {
   int64_t t_ns = 0;
   std::vector<Eigen::Vector3d> positions_m;  // NaN: missing
   std::vector<float> rms_px;                  // per marker (0: unknown)
+  std::vector<uint32_t> segment;              // per marker: Marker3D::track_segment
 };
 
 // Re-triangulates every group as the scanner delivers it.
@@ -89,10 +90,12 @@ class Retriangulator : public take::JournalVisitor {
     TakeFrame row{frame.sequence, frame.t_ns, {}};
     row.positions_m.assign(frame.markers.size(), MarkerTake::Missing());
     row.rms_px.assign(frame.markers.size(), 0.0f);
+    row.segment.assign(frame.markers.size(), 0);
     for (size_t m = 0; m < frame.markers.size(); ++m) {
       if (!frame.markers[m].position_m) continue;
       row.positions_m[m] = *frame.markers[m].position_m;
       row.rms_px[m] = static_cast<float>(frame.markers[m].rms_reprojection_px);
+      row.segment[m] = frame.markers[m].track_segment;
     }
     frames_.push_back(std::move(row));
     FillInEarlier(frame.earlier);
@@ -160,11 +163,7 @@ struct GroupReader : take::JournalVisitor {
 // The rows of `forward`'s groups labelled from the last group to the first, time reversed
 // (sequence numbers mirrored), by a labeller that starts knowing what `forward` learnt over the
 // take; rows in forward order, each of `markers` markers.
-struct BackwardRows {
-  PassRows positions_m;
-  PassErrors rms_px;
-};
-StatusOr<BackwardRows> LabelBackwards(const uint8_t* base, size_t size, const Retriangulator& forward,
+StatusOr<BackwardPassRows> LabelBackwards(const uint8_t* base, size_t size, const Retriangulator& forward,
                                   const std::map<std::string, Camera>& overrides, size_t markers,
                                   const std::function<void(double)>& progress) {
   LoadedTake scratch;
@@ -204,13 +203,17 @@ StatusOr<BackwardRows> LabelBackwards(const uint8_t* base, size_t size, const Re
     if (progress && k % 256 == 0) progress(1.0 - static_cast<double>(k) / records.size());
   }
   const size_t groups = backward.frames_.size();
-  BackwardRows rows{PassRows(groups), PassErrors(groups)};
+  BackwardPassRows rows{PassRows(groups), {}, {}};
+  rows.rms_px.resize(groups);
+  rows.segment.resize(groups);
   for (size_t k = 0; k < groups; ++k) {
     TakeFrame& frame = backward.frames_[groups - 1 - k];
     rows.positions_m[k] = std::move(frame.positions_m);
     rows.positions_m[k].resize(markers, MarkerTake::Missing());
     rows.rms_px[k] = std::move(frame.rms_px);
     rows.rms_px[k].resize(markers, 0.0f);
+    rows.segment[k] = std::move(frame.segment);
+    rows.segment[k].resize(markers, 0);
   }
   return rows;
 }
@@ -227,7 +230,7 @@ StatusOr<int> FillFromBackward(const uint8_t* base, size_t size, Retriangulator*
     rows[k].resize(markers, MarkerTake::Missing());
   }
   std::vector<std::vector<bool>> taken;
-  auto count = FillFromBackwardPass(&rows, backward->positions_m, backward->rms_px, &taken);
+  auto count = FillFromBackwardPass(&rows, *backward, &taken);
   if (!count.ok()) return Error{count.error()};
   for (size_t k = 0; k < rows.size(); ++k) forward->frames_[k].positions_m = std::move(rows[k]);
   return *count;

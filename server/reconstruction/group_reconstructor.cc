@@ -35,6 +35,8 @@ Frame3D GroupReconstructor::Reconstruct(const Group& group,
     labeller_.Validate(&frame);
   }
   labeller_.Update(frame);
+  for (size_t m = 0; m < frame.markers.size(); ++m)
+    if (frame.markers[m].position_m) frame.markers[m].track_segment = labeller_.Segment(m);
   frame.earlier = labeller_.earlier();
   return frame;
 }

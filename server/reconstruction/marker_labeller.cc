@@ -133,6 +133,7 @@ MarkerLabeller::ViewLabels MarkerLabeller::LabelByLiveTracks(View* view, const C
                  std::vector<bool>(points.size(), false),
                  std::vector<bool>(marker_count, false)};
   out.label.assign(points.size(), protocol::kUnlabeled);
+  out.large_for.assign(points.size(), -1);
   // Predicted pixel (and depth) of every live track in this camera.
   std::vector<Eigen::Vector2d> predicted(marker_count);
   std::vector<bool> predicts(marker_count, false);
@@ -198,8 +199,14 @@ MarkerLabeller::ViewLabels MarkerLabeller::LabelByLiveTracks(View* view, const C
     out.point_taken[c.point] = true;    // claimed: by this marker, or by nobody if merged
     out.marker_taken[c.marker] = true;  // a merged blob hides the marker in this camera
     const double area_px = points[c.point].area_px;
-    if (merged[c.point] || LooksMerged(tracks_[c.marker], area_px, depth_m[c.marker], focal_px))
+    if (merged[c.point]) continue;
+    if (LooksMerged(tracks_[c.marker], area_px, depth_m[c.marker], focal_px)) {
+      if (points[c.point].marker_index != protocol::kMerged &&
+          c.distance_px <= options_.large_blob_max_offset_px &&
+          !LostMarkerNear(camera, points[c.point], sequence))
+        out.large_for[c.point] = c.marker;
       continue;
+    }
     out.label[c.point] = c.marker;
     LearnSize(tracks_[c.marker], area_px, depth_m[c.marker], focal_px);
   }
@@ -456,13 +463,17 @@ void MarkerLabeller::Update(const Frame3D& frame) {
     if (!t.live && static_cast<int>(marker.camera_slots.size()) < options_.min_views_to_start)
       continue;
     const int64_t gap = static_cast<int64_t>(frame.sequence) - static_cast<int64_t>(t.sequence);
-    if (t.live && gap > 0 && gap <= options_.max_coast_groups) {
+    const bool distrusted = m < distrusted_.size() && distrusted_[m];
+    if (t.live && gap > 0 && gap <= options_.max_coast_groups && !distrusted) {
       const Eigen::Vector3d measured =
           (*marker.position_m - t.position_m) / static_cast<double>(gap);
       t.velocity_m_per_group = options_.velocity_smoothing * measured +
                                (1 - options_.velocity_smoothing) * t.velocity_m_per_group;
+    } else if (t.live && gap > 0 && gap <= options_.max_coast_groups) {
+      t.segment = ++segments_started_;  // found again after Validate refused it: velocity kept
     } else {
       started.push_back(m);
+      t.segment = ++segments_started_;
     }
     t.position_m = *marker.position_m;
     t.sequence = frame.sequence;

@@ -84,6 +84,10 @@ struct MarkerLabellerOptions {
   // quite large enough to look merged) had sent LFWT's prediction 36-95 mm astray for the 5
   // groups it coasted, while 2-3 other cameras saw it apart (CMU walk, 0.2 px noise).
   bool search_starved = true;
+  // ... unless the blobs it left only for looking large (LooksMerged: no other prediction on
+  // them, not flagged merged, no marker that is not live could be in them), within
+  // large_blob_max_offset_px of its prediction, make up 2 cameras: then it takes them.
+  double large_blob_max_offset_px = 0.5;
   // ... and, from every live marker it has so far moved rigidly with (the mean absolute deviation
   // of the distance between the two at most rigid_max_deviation_m over at least rigid_min_frames
   // groups: the same limb), at that mean distance +- (rigid_tolerance_m + 2 deviations).
@@ -201,6 +205,10 @@ class MarkerLabeller {
   int Validate(Frame3D* frame) const;
   // Takes the group's triangulated markers as the tracks' new measurements.
   void Update(const Frame3D& frame);
+  // Marker m's track segment: a number that changes whenever its track starts again (first
+  // measured, found again after it was lost, or after Validate refused its prediction's
+  // points), the same while it is followed (coasting included); 0: never measured.
+  uint32_t Segment(size_t m) const { return m < tracks_.size() ? tracks_[m].segment : 0; }
   // The earlier positions of the markers the last Relabel() named from their bones (the
   // orphans it followed before deciding), oldest first.
   const std::vector<EarlierMeasurement>& earlier() const { return earlier_; }
@@ -226,6 +234,7 @@ class MarkerLabeller {
     // same in every camera and at every depth (the blob's edge taken off: DiscAreaPx).
     std::vector<float> size_samples;  // the first ones, until their trimmed mean is taken
     float usual_size = 0;             // 0: not known yet
+    uint32_t segment = 0;             // Segment()
   };
   // One camera's labelling in progress.
   struct ViewLabels {
@@ -234,6 +243,8 @@ class MarkerLabeller {
     std::vector<int> label;          // per point
     std::vector<bool> point_taken;   // per point: labelled, or a merged blob
     std::vector<bool> marker_taken;  // per marker: has its point (or is hidden) in this camera
+    // Per point: the live marker nearest it left it for its size alone (LooksMerged), or -1.
+    std::vector<int> large_for = {};
   };
   bool IsLive(const Track& track, uint64_t sequence) const;
   // Never measured, or lost for longer than max_extrapolation_groups: nothing says where it is.
@@ -407,6 +418,7 @@ class MarkerLabeller {
   std::vector<PendingName> pending_at_group_start_;
   std::optional<uint64_t> relabelled_sequence_;
   std::vector<EarlierMeasurement> earlier_;  // of the last Relabel
+  uint32_t segments_started_ = 0;  // Segment()
   double typical_rms_px_ = 0;  // of a marker seen by 3+ cameras (Update)
   bool typical_known_ = false;
 };

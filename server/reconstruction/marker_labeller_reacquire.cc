@@ -91,17 +91,22 @@ void MarkerLabeller::ReleaseStarved(std::vector<ViewLabels>* views, uint64_t seq
   for (const MergedBlob& blob : merged_blobs_)
     for (int m : blob.markers)
       if (m >= 0 && m < marker_count) merged[m] = true;
-  std::vector<std::vector<std::pair<size_t, int>>> claimed(marker_count);
+  std::vector<std::vector<std::pair<size_t, int>>> claimed(marker_count), large(marker_count);
   for (size_t v = 0; v < views->size(); ++v) {
     const ViewLabels& view = (*views)[v];
     for (size_t p = 0; p < view.label.size(); ++p) {
       const int m = view.label[p];
       if (m >= 0 && m < marker_count) claimed[m].push_back({v, static_cast<int>(p)});
+      const int l = view.large_for[p];
+      if (l >= 0 && l < marker_count) large[l].push_back({v, static_cast<int>(p)});
     }
   }
   for (int m = 0; m < marker_count; ++m) {
     if (merged[m] || claimed[m].size() >= 2 || !IsLive(tracks_[m], sequence)) continue;
-    if (sequence == tracks_[m].sequence) continue;
+    if (claimed[m].size() + large[m].size() >= 2) {
+      for (const auto& [v, p] : large[m]) (*views)[v].label[p] = m;
+      continue;
+    }
     for (const auto& [v, p] : claimed[m]) {
       ViewLabels& view = (*views)[v];
       view.label[p] = protocol::kUnlabeled;

@@ -1,5 +1,5 @@
-// The forward result's gaps filled from the backward pass only where the backward track joins
-// the forward one (server/export/backward_fill.h).
+// The forward result's gaps filled from the backward pass only with the track segments that
+// join the forward result (server/export/backward_fill.h).
 #include "server/export/backward_fill.h"
 
 #include <gtest/gtest.h>
@@ -20,20 +20,25 @@ PassRows Full(size_t groups = 8) {
   for (size_t g = 0; g < groups; ++g) rows[g] = {At(0, g), At(1, g)};
   return rows;
 }
-
-// Every backward measurement with a reprojection error of 0.1 px.
-PassErrors Errors(const PassRows& rows) {
-  PassErrors errors(rows.size());
-  for (size_t g = 0; g < rows.size(); ++g) errors[g].assign(rows[g].size(), 0.1f);
-  return errors;
+// The backward pass measured every marker everywhere (0.1 px), each in one segment (m + 1).
+BackwardPassRows Backward(size_t groups = 8) {
+  BackwardPassRows b{Full(groups), {}, {}};
+  for (size_t g = 0; g < groups; ++g) {
+    b.rms_px.push_back({0.1f, 0.1f});
+    b.segment.push_back({1, 2});
+  }
+  return b;
+}
+PassRows WithGap(size_t from, size_t to, size_t m = 0) {
+  PassRows forward = Full();
+  for (size_t g = from; g < to; ++g) forward[g][m] = kMissing;
+  return forward;
 }
 
-TEST(BackwardFill, AGapIsTakenWhereTheBackwardTrackJoinsTheForwardOne) {
-  PassRows forward = Full();
-  for (size_t g = 2; g < 5; ++g) forward[g][0] = kMissing;
-  const PassRows backward = Full();
+TEST(BackwardFill, AJoinedSegmentFillsTheGap) {
+  PassRows forward = WithGap(2, 5);
   std::vector<std::vector<bool>> taken;
-  auto count = FillFromBackwardPass(&forward, backward, Errors(backward), &taken);
+  auto count = FillFromBackwardPass(&forward, Backward(), &taken);
   ASSERT_TRUE(count.ok()) << count.error();
   EXPECT_EQ(*count, 3);
   for (size_t g = 0; g < 8; ++g) {
@@ -43,77 +48,82 @@ TEST(BackwardFill, AGapIsTakenWhereTheBackwardTrackJoinsTheForwardOne) {
   }
 }
 
-TEST(BackwardFill, TheStartOfTheTakeIsTakenFromTheJoin) {
-  PassRows forward = Full();
-  for (size_t g = 0; g < 4; ++g) forward[g][1] = kMissing;
+TEST(BackwardFill, TheTakesEndsAndCoastingAreFilledToo) {
   std::vector<std::vector<bool>> taken;
-  EXPECT_EQ(*FillFromBackwardPass(&forward, Full(), Errors(Full()), &taken), 4);
+  PassRows start = WithGap(0, 4, 1);
+  EXPECT_EQ(*FillFromBackwardPass(&start, Backward(), &taken), 4);
+  PassRows end = WithGap(5, 8);
+  EXPECT_EQ(*FillFromBackwardPass(&end, Backward(), &taken), 3);
+  // The backward track coasted through group 3 (not measured there, the same segment).
+  BackwardPassRows coasting = Backward();
+  coasting.positions_m[3][0] = kMissing;
+  PassRows forward = WithGap(0, 5);
+  EXPECT_EQ(*FillFromBackwardPass(&forward, coasting, &taken), 4);
+  EXPECT_FALSE(taken[3][0]);
 }
 
-TEST(BackwardFill, NoJoinNoFill) {
+TEST(BackwardFill, ASegmentThatDoesNotJoinFillsNothing) {
   std::vector<std::vector<bool>> taken;
-  // Backwards the track starts inside the gap: nothing says it is this marker.
-  PassRows forward = Full();
-  PassRows backward = Full();
-  for (size_t g = 2; g < 5; ++g) forward[g][0] = kMissing;
-  backward[5][0] = kMissing;
-  EXPECT_EQ(*FillFromBackwardPass(&forward, backward, Errors(backward), &taken), 0);
-  // Both measured it after the gap, 2 mm apart: two different points.
-  backward = Full();
-  backward[5][0] += Eigen::Vector3d(0.002, 0, 0);
-  EXPECT_EQ(*FillFromBackwardPass(&forward, backward, Errors(backward), &taken), 0);
-  // Joined after the gap, but disagreeing before it: the backward track jumped inside it.
-  backward = Full();
-  backward[1][0] += Eigen::Vector3d(0, 0.05, 0);
-  EXPECT_EQ(*FillFromBackwardPass(&forward, backward, Errors(backward), &taken), 0);
-  // The gap reaches the take's end: the backward track started there.
-  forward = Full();
-  for (size_t g = 5; g < 8; ++g) forward[g][0] = kMissing;
-  EXPECT_EQ(*FillFromBackwardPass(&forward, Full(), Errors(Full()), &taken), 0);
-  EXPECT_FALSE(std::isfinite(forward[7][0].x()));
+  // A new backward segment starts inside the gap: nothing says it is this marker.
+  BackwardPassRows restarted = Backward();
+  for (size_t g = 0; g < 4; ++g) restarted.segment[g][0] = 7;
+  PassRows forward = WithGap(0, 5);
+  EXPECT_EQ(*FillFromBackwardPass(&forward, restarted, &taken), 1);  // group 4, segment 1
+  EXPECT_TRUE(taken[4][0]);
+  // Measured by both passes, but 2 mm apart everywhere: not the same points.
+  BackwardPassRows shifted = Backward();
+  for (size_t g = 0; g < 8; ++g) shifted.positions_m[g][0] += Eigen::Vector3d(0.002, 0, 0);
+  forward = WithGap(2, 5);
+  EXPECT_EQ(*FillFromBackwardPass(&forward, shifted, &taken), 0);
+  // Joined after the gap, but 5 cm apart before it: one of the two was on another marker.
+  BackwardPassRows jumped = Backward();
+  jumped.positions_m[0][0] += Eigen::Vector3d(0, 0.05, 0);
+  forward = WithGap(2, 5);
+  EXPECT_EQ(*FillFromBackwardPass(&forward, jumped, &taken), 0);
+  // Segment 0: not a track.
+  BackwardPassRows untracked = Backward();
+  for (size_t g = 0; g < 8; ++g) untracked.segment[g][0] = 0;
+  forward = WithGap(2, 5);
+  EXPECT_EQ(*FillFromBackwardPass(&forward, untracked, &taken), 0);
+  EXPECT_FALSE(std::isfinite(forward[3][0].x()));
 }
 
 TEST(BackwardFill, ABackwardPointOnAnotherMarkerIsRefused) {
-  PassRows forward = Full();
-  PassRows backward = Full();
-  for (size_t g = 2; g < 5; ++g) forward[g][0] = kMissing;
-  backward[3][0] = At(1, 3) + Eigen::Vector3d(0.011, 0, 0);  // within 12 mm of marker 1
+  BackwardPassRows backward = Backward();
+  backward.positions_m[3][0] = At(1, 3) + Eigen::Vector3d(0.011, 0, 0);  // 11 mm from marker 1
   std::vector<std::vector<bool>> taken;
-  EXPECT_EQ(*FillFromBackwardPass(&forward, backward, Errors(backward), &taken), 0);
-  backward[3][0] = At(1, 3) + Eigen::Vector3d(0.013, 0, 0);
-  EXPECT_EQ(*FillFromBackwardPass(&forward, backward, Errors(backward), &taken), 3);
+  PassRows forward = WithGap(2, 5);
+  EXPECT_EQ(*FillFromBackwardPass(&forward, backward, &taken), 2);
+  EXPECT_FALSE(taken[3][0]);
+  backward.positions_m[3][0] = At(1, 3) + Eigen::Vector3d(0.013, 0, 0);
+  forward = WithGap(2, 5);
+  EXPECT_EQ(*FillFromBackwardPass(&forward, backward, &taken), 3);
 }
 
-// A measurement 4 times the median error is no measurement: the run joins no more.
-TEST(BackwardFill, AMeasurementWithALargeErrorEndsTheRun) {
-  PassRows forward = Full();
-  for (size_t g = 2; g < 5; ++g) forward[g][0] = kMissing;
-  const PassRows backward = Full();
-  PassErrors errors = Errors(backward);
-  errors[3][0] = 0.4f;
+// Above 3 times the median reprojection error: not taken.
+TEST(BackwardFill, AMeasurementWithALargeErrorIsNotTaken) {
+  BackwardPassRows backward = Backward();
+  backward.rms_px[3][0] = 0.4f;
   std::vector<std::vector<bool>> taken;
-  EXPECT_EQ(*FillFromBackwardPass(&forward, backward, errors, &taken), 1);  // group 4 only
-  EXPECT_TRUE(taken[4][0]);
-  EXPECT_FALSE(taken[3][0] || taken[2][0]);
-  // Below 3 times the median: measured.
-  forward = Full();
-  for (size_t g = 2; g < 5; ++g) forward[g][0] = kMissing;
-  errors[3][0] = 0.29f;
-  EXPECT_EQ(*FillFromBackwardPass(&forward, backward, errors, &taken), 3);
+  PassRows forward = WithGap(2, 5);
+  EXPECT_EQ(*FillFromBackwardPass(&forward, backward, &taken), 2);
+  EXPECT_FALSE(taken[3][0]);
+  backward.rms_px[3][0] = 0.29f;
+  forward = WithGap(2, 5);
+  EXPECT_EQ(*FillFromBackwardPass(&forward, backward, &taken), 3);
 }
 
 TEST(BackwardFill, RowsOfDifferentShapesAreAnError) {
   PassRows forward = Full();
   std::vector<std::vector<bool>> taken;
-  auto fewer = FillFromBackwardPass(&forward, Full(7), Errors(Full(7)), &taken);
+  auto fewer = FillFromBackwardPass(&forward, Backward(7), &taken);
   ASSERT_FALSE(fewer.ok());
   EXPECT_NE(fewer.error().find("7 groups"), std::string::npos) << fewer.error();
-  PassRows narrow = Full();
-  narrow[4].pop_back();
-  auto short_row = FillFromBackwardPass(&forward, narrow, Errors(narrow), &taken);
+  BackwardPassRows narrow = Backward();
+  narrow.segment[4].pop_back();
+  auto short_row = FillFromBackwardPass(&forward, narrow, &taken);
   ASSERT_FALSE(short_row.ok());
-  EXPECT_NE(short_row.error().find("group 4 has 1 markers"), std::string::npos)
-      << short_row.error();
+  EXPECT_NE(short_row.error().find("group 4"), std::string::npos) << short_row.error();
 }
 
 }  // namespace

@@ -176,6 +176,95 @@ TEST_F(LabellerTest, LostMarkerIsReacquiredUnderItsNameFromUnlabelledPoints) {
   EXPECT_LT((*frame.markers[3].position_m - Markers(48)[3]).norm(), 1e-6);
 }
 
+TEST_F(LabellerTest, ASegmentLastsWhileTheTrackFollowsTheMarkerAndChangesWhenItStartsAgain) {
+  EXPECT_EQ(labeller_.Segment(3), 0u);
+  for (int g = 0; g < 40; ++g) Step(MakeGroup(g, Markers(g)), 4);
+  const uint32_t first = labeller_.Segment(3);
+  EXPECT_NE(first, 0u);
+  // Hidden for 3 groups: it coasts, the same track.
+  for (int g = 40; g < 43; ++g) {
+    Group group = MakeGroup(g, Markers(g));
+    for (View& v : group.views) v.frame.points.pop_back();
+    Step(group, 4);
+  }
+  Step(MakeGroup(43, Markers(43)), 4);
+  EXPECT_EQ(labeller_.Segment(3), first);
+  // Hidden for 8: lost, found again from unlabelled points: a new track.
+  for (int g = 44; g < 52; ++g) {
+    Group group = MakeGroup(g, Markers(g));
+    for (View& v : group.views) v.frame.points.pop_back();
+    Step(group, 4);
+  }
+  Group group = MakeGroup(52, Markers(52));
+  for (View& v : group.views) v.frame.points.back().marker_index = protocol::kUnlabeled;
+  ASSERT_TRUE(Step(group, 4).markers[3].position_m);
+  EXPECT_NE(labeller_.Segment(3), first);
+  EXPECT_NE(labeller_.Segment(3), 0u);
+  for (int m = 0; m < 3; ++m) EXPECT_NE(labeller_.Segment(m), labeller_.Segment(3)) << m;
+}
+
+// Marker 3 swings 3 cm up and down against the others (no rigid partner), then is 3 cm off
+// its constant-velocity path in one group (a glitch): its prediction misses its blobs by more
+// than the gate in every camera.
+class StarvedTest : public LabellerTest {
+ protected:
+  static std::vector<Eigen::Vector3d> Swinging(int g) {
+    std::vector<Eigen::Vector3d> markers = Markers(g);
+    markers[3].z() += 0.03 * std::sin(0.3 * g);
+    return markers;
+  }
+  Eigen::Vector3d Glitched() const { return Swinging(40)[3] + Eigen::Vector3d(0, 0, 0.03); }
+  Frame3D Glitch() {
+    for (int g = 0; g < 40; ++g) Step(MakeGroup(g, Swinging(g)), 4);
+    std::vector<Eigen::Vector3d> markers = Swinging(40);
+    markers[3] = Glitched();
+    return Step(MakeGroup(40, markers), 4);
+  }
+};
+
+TEST_F(StarvedTest, TracksThatClaimedNothingAreSearchedForLikeLostOnes) {
+  const Frame3D frame = Glitch();
+  ASSERT_TRUE(frame.markers[3].position_m);
+  EXPECT_LT((*frame.markers[3].position_m - Glitched()).norm(), 1e-6);
+}
+
+TEST_F(StarvedTest, WithoutTheSearchTheyCoast) {
+  MarkerLabellerOptions options;
+  options.search_starved = false;
+  labeller_ = MarkerLabeller(options);
+  const Frame3D frame = Glitch();
+  EXPECT_FALSE(frame.markers[3].position_m);
+  for (int m = 0; m < 3; ++m) EXPECT_TRUE(frame.markers[m].position_m) << m;
+}
+
+// Marker 3 clean in camera 0 only; in cameras 1 and 2 its blobs are 1.5 times its usual area
+// (a stray pixel, or a hidden neighbour), `offset_px` from where it is; hidden in camera 3.
+class LargeBlobTest : public LabellerTest {
+ protected:
+  Frame3D Large(double offset_px) {
+    for (int g = 0; g < 40; ++g) Step(MakeGroup(g, Markers(g)), 4);
+    Group group = MakeGroup(40, Markers(40));
+    for (int slot : {1, 2}) {
+      auto& p = group.views[slot].frame.points.back();
+      p.area_px = 9;
+      p.y += offset_px;
+    }
+    group.views[3].frame.points.pop_back();
+    return Step(group, 4);
+  }
+};
+
+TEST_F(LargeBlobTest, ATrackWithOneCleanViewTakesLargeBlobsRightOnItsPrediction) {
+  const Frame3D frame = Large(0.1);
+  ASSERT_TRUE(frame.markers[3].position_m);
+  EXPECT_EQ(frame.markers[3].camera_slots.size(), 3u);
+  EXPECT_LT((*frame.markers[3].position_m - Markers(40)[3]).norm(), 0.002);
+}
+
+TEST_F(LargeBlobTest, NotWhenTheyAreOffIt) {
+  EXPECT_FALSE(Large(0.6).markers[3].position_m);  // half a neighbour's offset: merged
+}
+
 // Marker 3 hidden for 8 groups, then back in camera 0 as a blob the client flags merged (two
 // of its 2D tracks on it: its own and a neighbour's that lost its blob), of `area_px`, and in
 // camera 1 unlabelled (area 6, the usual); hidden in the others.

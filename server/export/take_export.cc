@@ -75,6 +75,9 @@ class Retriangulator : public take::JournalVisitor {
   void SetReplacementMarkerSet(const std::optional<MarkerSet>& set) { replacement_ = set; }
   void SetLearnOnly() { learn_only_ = true; }
   void PrimeFrom(const Retriangulator& learnt) { reconstructor_.PrimeFrom(learnt.reconstructor_); }
+  void StartReversed(const Retriangulator& forward, uint64_t mirror_sequence) {
+    reconstructor_.StartReversed(forward.reconstructor_, mirror_sequence);
+  }
   std::string replacement_error_;  // the take's set does not match the replacement
   void OnGroup(const Group& group, const take::GroupEnd& end) override {
     int count = marker_set_ ? marker_set_->size() : 0;
@@ -161,17 +164,18 @@ struct GroupReader : take::JournalVisitor {
 };
 
 // The rows of `forward`'s groups labelled from the last group to the first, time reversed
-// (sequence numbers mirrored), by a labeller that starts knowing what `forward` learnt over the
-// take; rows in forward order, each of `markers` markers.
+// (sequence numbers mirrored), by a labeller that starts where `forward` ended: knowing what it
+// learnt over the take, with its live tracks (MarkerLabeller::StartReversed); rows in forward
+// order, each of `markers` markers.
 StatusOr<BackwardPassRows> LabelBackwards(const uint8_t* base, size_t size, const Retriangulator& forward,
                                   const std::map<std::string, Camera>& overrides, size_t markers,
                                   const std::function<void(double)>& progress) {
   LoadedTake scratch;
   Retriangulator backward(overrides, &scratch, nullptr);
   if (forward.marker_set_) backward.OnMarkerSet(*forward.marker_set_);
-  backward.PrimeFrom(forward);
   uint64_t last_sequence = 0;
   for (const TakeFrame& f : forward.frames_) last_sequence = std::max(last_sequence, f.sequence);
+  backward.StartReversed(forward, last_sequence);
   const auto& records = forward.group_records_;
   const auto& cameras = forward.camera_events_;
   std::vector<size_t> slot_event;  // per slot: the camera event in use + 1 (0: none)

@@ -40,6 +40,10 @@ class GroupReconstructor {
   }
   // Starts knowing what a first pass over the same take learnt (MarkerLabeller::PrimeFrom).
   void PrimeFrom(const GroupReconstructor& first_pass) { labeller_.PrimeFrom(first_pass.labeller_); }
+  // The same take played backwards (MarkerLabeller::StartReversed).
+  void StartReversed(const GroupReconstructor& forward, uint64_t mirror_sequence) {
+    labeller_.StartReversed(forward.labeller_, mirror_sequence);
+  }
   // `cameras_by_slot[slot]`: the calibration of that slot (nullptr: unknown), in metres.
   Frame3D Reconstruct(const Group& group, const std::vector<const Camera*>& cameras_by_slot,
                       int marker_count);

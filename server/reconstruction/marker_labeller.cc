@@ -516,6 +516,21 @@ void MarkerLabeller::PrimeFrom(const MarkerLabeller& learnt) {
   typical_known_ = learnt.typical_known_;
 }
 
+void MarkerLabeller::StartReversed(const MarkerLabeller& forward, uint64_t mirror_sequence) {
+  PrimeFrom(forward);
+  for (size_t m = 0; m < tracks_.size(); ++m) {
+    const Track& last = forward.tracks_[m];
+    if (!last.live || last.sequence > mirror_sequence) continue;
+    Track& t = tracks_[m];
+    t.live = true;
+    t.ever_measured = true;
+    t.position_m = last.position_m;
+    t.velocity_m_per_group = -last.velocity_m_per_group;
+    t.sequence = mirror_sequence - last.sequence;
+    t.segment = ++segments_started_;
+  }
+}
+
 void MarkerLabeller::SetMirrors(const std::vector<int>& mirror) { mirror_ = mirror; }
 
 void MarkerLabeller::MarkBones() {

@@ -195,6 +195,10 @@ class MarkerLabeller {
   // distances between the markers that move together (mirrored bones included) and every
   // marker's size. No track: every marker starts unplaced, as at the start of a take.
   void PrimeFrom(const MarkerLabeller& learnt);
+  // As PrimeFrom, for the same take played backwards with sequence numbers mirrored
+  // (mirror_sequence - s): every track `forward` had live at its end starts live where it was,
+  // moving the other way, so that the backward labelling starts from the forward one's names.
+  void StartReversed(const MarkerLabeller& forward, uint64_t mirror_sequence);
   // Per marker, its counterpart on the other side of the body or -1 (MirrorMarkers()).
   void SetMirrors(const std::vector<int>& mirror);
   // Per marker, where it is in the marker set's pose (MarkerSet::pose_m; empty: no pose).

@@ -237,6 +237,35 @@ TEST_F(StarvedTest, WithoutTheSearchTheyCoast) {
   for (int m = 0; m < 3; ++m) EXPECT_TRUE(frame.markers[m].position_m) << m;
 }
 
+// Played backwards from where a forward labelling ended, the tracks keep the forward names,
+// even when every client's labels of markers 1 and 2 are swapped (a 2D tracker's late swap).
+TEST_F(LabellerTest, StartedReversedTheTracksKeepTheForwardNames) {
+  for (int g = 0; g < 40; ++g) Step(MakeGroup(g, Markers(g)), 4);
+  const auto swapped = [&](int g, uint64_t mirrored) {
+    Group group = MakeGroup(g, Markers(g));
+    group.sequence = mirrored;
+    for (View& v : group.views)
+      std::swap(v.frame.points[1].marker_index, v.frame.points[2].marker_index);
+    return group;
+  };
+  const MarkerLabeller forward = labeller_;
+  labeller_ = MarkerLabeller();
+  labeller_.StartReversed(forward, 39);
+  for (int g = 39; g > 30; --g) {
+    const Frame3D frame = Step(swapped(g, static_cast<uint64_t>(39 - g)), 4);
+    for (int m = 0; m < 4; ++m) {
+      ASSERT_TRUE(frame.markers[m].position_m) << g << " " << m;
+      EXPECT_LT((*frame.markers[m].position_m - Markers(g)[m]).norm(), 1e-6) << g << " " << m;
+    }
+  }
+  // Primed only (no tracks), the clients' labels decide.
+  labeller_ = MarkerLabeller();
+  labeller_.PrimeFrom(forward);
+  const Frame3D frame = Step(swapped(39, 0), 4);
+  ASSERT_TRUE(frame.markers[1].position_m);
+  EXPECT_LT((*frame.markers[1].position_m - Markers(39)[2]).norm(), 1e-6);
+}
+
 // Marker 3 clean in camera 0 only; in cameras 1 and 2 its blobs are 1.5 times its usual area
 // (a stray pixel, or a hidden neighbour), `offset_px` from where it is; hidden in camera 3.
 class LargeBlobTest : public LabellerTest {

@@ -10,6 +10,9 @@ namespace {
 
 bool Measured(const Eigen::Vector3d& p) { return std::isfinite(p.x()); }
 
+// Both passes measured the marker in a group: at the same point, near, or apart.
+enum class Event { kNone, kJoin, kNear, kDisagree };
+
 Status CheckShapes(const PassRows& forward, const BackwardPassRows& backward) {
   const size_t groups = forward.size();
   if (backward.positions_m.size() != groups || backward.rms_px.size() != groups ||
@@ -67,27 +70,41 @@ StatusOr<int> FillFromBackwardPass(PassRows* forward, const BackwardPassRows& ba
   int count = 0;
   const size_t markers = groups > 0 ? original[0].size() : 0;
   for (size_t m = 0; m < markers; ++m) {
-    // Per backward segment of m: whether it joins, and whether it ever disagrees.
-    struct SegmentState {
-      bool joins = false, disagrees = false;
-    };
-    std::map<uint32_t, SegmentState> segments;
+    // Per group: what comparing the two passes there says of the backward segment of m.
+    std::vector<Event> events(groups, Event::kNone);
+    for (size_t g = 0; g < groups; ++g) {
+      const Eigen::Vector3d& b = backward.positions_m[g][m];
+      if (backward.segment[g][m] == 0 || !Measured(b) || !Measured(original[g][m])) continue;
+      const double apart_m = (original[g][m] - b).norm();
+      events[g] = apart_m <= options.join_tolerance_m ? Event::kJoin
+                  : apart_m > options.min_separation_m ? Event::kDisagree
+                                                       : Event::kNear;
+    }
+    // The nearest join or disagreement before and after each group, within its segment (two
+    // near points say neither).
+    std::vector<Event> before(groups, Event::kNone), after(groups, Event::kNone);
+    std::map<uint32_t, Event> last;
     for (size_t g = 0; g < groups; ++g) {
       const uint32_t s = backward.segment[g][m];
-      const Eigen::Vector3d& b = backward.positions_m[g][m];
-      if (s == 0 || !Measured(b) || !Measured(original[g][m])) continue;
-      const double apart_m = (original[g][m] - b).norm();
-      SegmentState& state = segments[s];
-      state.joins |= apart_m <= options.join_tolerance_m;
-      state.disagrees |= apart_m > options.min_separation_m;
+      if (s == 0) continue;
+      before[g] = last[s];
+      if (events[g] == Event::kJoin || events[g] == Event::kDisagree) last[s] = events[g];
+    }
+    last.clear();
+    for (size_t g = groups; g-- > 0;) {
+      const uint32_t s = backward.segment[g][m];
+      if (s == 0) continue;
+      after[g] = last[s];
+      if (events[g] == Event::kJoin || events[g] == Event::kDisagree) last[s] = events[g];
     }
     for (size_t g = 0; g < groups; ++g) {
-      const uint32_t s = backward.segment[g][m];
       const Eigen::Vector3d& b = backward.positions_m[g][m];
-      if (Measured(original[g][m]) || !Measured(b) || backward.rms_px[g][m] > error_bound)
+      if (backward.segment[g][m] == 0 || Measured(original[g][m]) || !Measured(b) ||
+          backward.rms_px[g][m] > error_bound)
         continue;
-      const auto state = segments.find(s);
-      if (state == segments.end() || !state->second.joins || state->second.disagrees) continue;
+      const bool joined = before[g] == Event::kJoin || after[g] == Event::kJoin;
+      const bool disagreed = before[g] == Event::kDisagree || after[g] == Event::kDisagree;
+      if (!joined || disagreed) continue;
       if (!ClearOfOthers(original, b, g, m, options.min_separation_m)) continue;
       (*forward)[g][m] = b;
       (*taken)[g][m] = true;

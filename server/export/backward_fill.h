@@ -3,12 +3,14 @@
 // again back into the groups where the forward pass had lost it (or had not found it yet).
 //
 // The backward pass's measurements of marker m come in track segments (MarkerLabeller::Segment:
-// one track following the marker, coasting through a few groups included). A segment joins the
-// forward result when, in some group, both passes measured m within `join_tolerance_m` of each
-// other (the same 2D points give the same point), and in no group are the two farther apart
-// than `min_separation_m` (then one of them is on another marker's blobs). The groups of a
-// joined segment where the forward pass has m missing take the backward position, unless it is
-// within `min_separation_m` of another marker's forward position. A backward measurement whose
+// one track following the marker, coasting through a few groups included). Where both passes
+// measured m, they join (within `join_tolerance_m`: the same 2D points give the same point),
+// are near, or disagree (farther apart than `min_separation_m`: one of them is on another
+// marker's blobs). A group where the forward pass has m missing takes the backward position
+// when, in its segment, the nearest join or disagreement before it or after it is a join and
+// neither is a disagreement (the backward track followed m from where both agree, and nothing
+// says it left it), unless it is within `min_separation_m` of another marker's forward
+// position. A backward measurement whose
 // reprojection error exceeds max_rms_ratio times the backward pass's median (and
 // min_rms_bound_px) is not taken: two cameras alone cannot vote out a blob that is not the
 // marker's, and its error shows (CMU walk, 0.2 px noise: 0.69-0.71 px for the two fills 20-33

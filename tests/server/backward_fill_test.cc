@@ -62,7 +62,7 @@ TEST(BackwardFill, TheTakesEndsAndCoastingAreFilledToo) {
   EXPECT_FALSE(taken[3][0]);
 }
 
-TEST(BackwardFill, ASegmentThatDoesNotJoinFillsNothing) {
+TEST(BackwardFill, OnlyGapsNextToAJoinAndToNoDisagreementAreFilled) {
   std::vector<std::vector<bool>> taken;
   // A new backward segment starts inside the gap: nothing says it is this marker.
   BackwardPassRows restarted = Backward();
@@ -75,11 +75,20 @@ TEST(BackwardFill, ASegmentThatDoesNotJoinFillsNothing) {
   for (size_t g = 0; g < 8; ++g) shifted.positions_m[g][0] += Eigen::Vector3d(0.002, 0, 0);
   forward = WithGap(2, 5);
   EXPECT_EQ(*FillFromBackwardPass(&forward, shifted, &taken), 0);
-  // Joined after the gap, but 5 cm apart before it: one of the two was on another marker.
+  // Joined after the gap, but 5 cm apart just before it: one of the two was on another marker.
   BackwardPassRows jumped = Backward();
-  jumped.positions_m[0][0] += Eigen::Vector3d(0, 0.05, 0);
+  jumped.positions_m[1][0] += Eigen::Vector3d(0, 0.05, 0);
   forward = WithGap(2, 5);
   EXPECT_EQ(*FillFromBackwardPass(&forward, jumped, &taken), 0);
+  // 5 mm apart just before it (near: neither joined nor apart), 5 cm in the group before that.
+  jumped.positions_m[1][0] = At(0, 1) + Eigen::Vector3d(0, 0.005, 0);
+  jumped.positions_m[0][0] = At(0, 0) + Eigen::Vector3d(0, 0.05, 0);
+  forward = WithGap(2, 5);
+  EXPECT_EQ(*FillFromBackwardPass(&forward, jumped, &taken), 0);
+  // A join between the gap and a disagreement farther back: the track agreed since.
+  jumped.positions_m[1][0] = At(0, 1);
+  forward = WithGap(2, 5);
+  EXPECT_EQ(*FillFromBackwardPass(&forward, jumped, &taken), 3);
   // Segment 0: not a track.
   BackwardPassRows untracked = Backward();
   for (size_t g = 0; g < 8; ++g) untracked.segment[g][0] = 0;

@@ -96,6 +96,7 @@ TEST(ExportCli, ExportsARecordedTake) {
   ASSERT_EQ(Export(take_dir + " --c3d " + c3d + " --csv " + csv + " --max-gap 3 --units m", &out), 0)
       << out;
   EXPECT_NE(out.find("filled 1 samples"), std::string::npos) << out;
+  EXPECT_NE(out.find("the backward pass measured 0 samples"), std::string::npos) << out;
   auto read = ReadC3dFile(c3d);
   ASSERT_TRUE(read.ok()) << read.error();
   EXPECT_EQ(read->frame_count(), 20);
@@ -106,6 +107,12 @@ TEST(ExportCli, ExportsARecordedTake) {
   ASSERT_TRUE(table.ok()) << table.error();
   EXPECT_EQ(table->frame_count(), 20);
   EXPECT_DOUBLE_EQ(table->frame_rate_hz, 100);
+
+  out.clear();
+  ASSERT_EQ(Export(take_dir + " --trc " + (dir.path / "f.trc").string() + " --forward-only", &out),
+            0)
+      << out;
+  EXPECT_EQ(out.find("backward pass"), std::string::npos) << out;
 
   // Damage the journal: the export still works and says what was dropped.
   const fs::path journal = fs::path(take_dir) / "journal.mcj";

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/formats/take_reader.h"
+
 namespace mocap {
 namespace {
 
@@ -106,6 +108,28 @@ TEST(MarkerSet, MirrorMarkersKnowsTheUsualSpellings) {
                "RightHand", "Lx",     "Rx",      "LOW"};
   const std::vector<int> mirror = MirrorMarkers(set);
   EXPECT_EQ(mirror, (std::vector<int>{1, 0, 3, 2, 5, 4, -1, -1, -1}));
+}
+
+}  // namespace
+}  // namespace mocap
+
+namespace mocap {
+namespace {
+
+// The set the demo uses for the OpenSim walk: the take's own names in its order, every marker
+// on a bone, left and right paired.
+TEST(MarkerSet, TheRajagopalSetNamesTheOpenSimWalksMarkers) {
+  const auto set = ReadMarkerSetFile(MOCAP_SOURCE_DIR "/data/markersets/rajagopal41.yaml");
+  ASSERT_TRUE(set) << set.error();
+  const auto take = ReadTakeFile(MOCAP_SOURCE_DIR "/data/takes/markers_walk.trc");
+  ASSERT_TRUE(take.ok()) << take.error();
+  EXPECT_EQ(set->names, take->marker_names);
+  std::vector<bool> on_bone(set->names.size(), false);
+  for (const Bone& b : set->bones) on_bone[b.from] = on_bone[b.to] = true;
+  for (size_t m = 0; m < on_bone.size(); ++m) EXPECT_TRUE(on_bone[m]) << set->names[m];
+  const std::vector<int> mirror = MirrorMarkers(*set);
+  EXPECT_EQ(mirror[set->IndexOf("R.Heel")], set->IndexOf("L.Heel"));
+  EXPECT_EQ(mirror[set->IndexOf("S2")], -1);
 }
 
 }  // namespace

@@ -76,8 +76,11 @@ StatusOr<int> FillFromBackwardPass(PassRows* forward, const BackwardPassRows& ba
       const Eigen::Vector3d& b = backward.positions_m[g][m];
       if (backward.segment[g][m] == 0 || !Measured(b) || !Measured(original[g][m])) continue;
       const double apart_m = (original[g][m] - b).norm();
+      const bool elsewhere = apart_m > options.min_separation_m &&
+                             (apart_m > options.far_apart_m ||
+                              !ClearOfOthers(original, b, g, m, options.min_separation_m));
       events[g] = apart_m <= options.join_tolerance_m ? Event::kJoin
-                  : apart_m > options.min_separation_m ? Event::kDisagree
+                  : elsewhere                          ? Event::kDisagree
                                                        : Event::kNear;
     }
     // The nearest join or disagreement before and after each group, within its segment (two

@@ -85,7 +85,21 @@ TEST(BackwardFill, OnlyGapsNextToAJoinAndToNoDisagreementAreFilled) {
   jumped.positions_m[0][0] = At(0, 0) + Eigen::Vector3d(0, 0.05, 0);
   forward = WithGap(2, 5);
   EXPECT_EQ(*FillFromBackwardPass(&forward, jumped, &taken), 0);
+  // 15 mm apart just before it, on no other marker: a biased measurement, neither; the
+  // disagreement farther back is the nearest one.
+  jumped.positions_m[1][0] = At(0, 1) + Eigen::Vector3d(0, 0.015, 0);
+  forward = WithGap(2, 5);
+  EXPECT_EQ(*FillFromBackwardPass(&forward, jumped, &taken), 0);
+  jumped.positions_m[0][0] = At(0, 0);  // a join there instead
+  forward = WithGap(2, 5);
+  EXPECT_EQ(*FillFromBackwardPass(&forward, jumped, &taken), 3);
+  // 15 mm from the forward point and within 12 mm of marker 1's: on marker 1, a disagreement.
+  PassRows crowded = WithGap(2, 5);
+  crowded[1][1] = At(0, 1) + Eigen::Vector3d(0.025, 0, 0);  // marker 1 next to marker 0 there
+  jumped.positions_m[1][0] = At(0, 1) + Eigen::Vector3d(0.015, 0, 0);
+  EXPECT_EQ(*FillFromBackwardPass(&crowded, jumped, &taken), 0);
   // A join between the gap and a disagreement farther back: the track agreed since.
+  jumped.positions_m[0][0] = At(0, 0) + Eigen::Vector3d(0, 0.05, 0);
   jumped.positions_m[1][0] = At(0, 1);
   forward = WithGap(2, 5);
   EXPECT_EQ(*FillFromBackwardPass(&forward, jumped, &taken), 3);

@@ -26,6 +26,7 @@ add_library(mocap_server
   export/backward_fill.cc
   export/filters.cc
   export/take_export.cc
+  export/take_passes.cc
 )
 target_link_libraries(mocap_server PUBLIC mocap_common mocap_render nlohmann_json::nlohmann_json)
 

@@ -80,8 +80,8 @@ StatusOr<int> FillFromBackwardPass(PassRows* forward, const BackwardPassRows& ba
                              (apart_m > options.far_apart_m ||
                               !ClearOfOthers(original, b, g, m, options.min_separation_m));
       events[g] = apart_m <= options.join_tolerance_m ? Event::kJoin
-                  : elsewhere                          ? Event::kDisagree
-                                                       : Event::kNear;
+                  : elsewhere                         ? Event::kDisagree
+                                                      : Event::kNear;
     }
     // The nearest join or disagreement before and after each group, within its segment (two
     // near points say neither).

@@ -4,21 +4,22 @@
 //
 // The backward pass's measurements of marker m come in track segments (MarkerLabeller::Segment:
 // one track following the marker, coasting through a few groups included). Where both passes
-// measured m, they join (within `join_tolerance_m`: the same 2D points give the same point),
-// are near, or disagree (one of them is on another marker's blobs: farther apart than
-// `far_apart_m`, or than `min_separation_m` with the backward point on another marker of the
-// forward pass; 12-24 mm apart and on nothing else, one is a merged blob's biased measurement:
-// LBHD, 14.5 mm off backwards and 2.5 mm forwards where the forward pass found it again, had
-// kept 9 groups of clean backward measurements out). A group where the forward pass has m missing takes the backward position
-// when, in its segment, the nearest join or disagreement before it or after it is a join and
-// neither is a disagreement (the backward track followed m from where both agree, and nothing
-// says it left it), unless it is within `min_separation_m` of another marker's forward
-// position. A backward measurement whose
+// measured m they
+// - join: within `join_tolerance_m` (the same 2D points give the same point);
+// - disagree: one of them is on another marker's blobs: farther apart than `far_apart_m`, or
+//   than `min_separation_m` with the backward point on another marker of the forward pass;
+// - or are near: 12-24 mm apart and on nothing else, one is a merged blob's biased measurement
+//   (LBHD, 14.5 mm off backwards and 2.5 mm forwards where the forward pass found it again, had
+//   kept 9 groups of clean backward measurements out).
+// A group where the forward pass has m missing takes the backward position when, in its
+// segment, the nearest join or disagreement before it or after it is a join and neither is a
+// disagreement (the backward track followed m from where both agree, and nothing says it left
+// it), unless it is within `min_separation_m` of another marker's forward position, or its
 // reprojection error exceeds max_rms_ratio times the backward pass's median (and
-// min_rms_bound_px) is not taken: two cameras alone cannot vote out a blob that is not the
-// marker's, and its error shows (CMU walk, 0.2 px noise: 0.69-0.71 px for the two fills 20-33
-// mm off, against a median of 0.12 px). Every position taken is a triangulation of that
-// group's own 2D points; nothing is interpolated.
+// min_rms_bound_px): two cameras alone cannot vote out a blob that is not the marker's, and its
+// error shows (CMU walk, 0.2 px noise: 0.69-0.71 px for the two fills 20-33 mm off, against a
+// median of 0.12 px). Every position taken is a triangulation of that group's own 2D points;
+// nothing is interpolated.
 //
 // Rows: [group][marker], positions in metres, NaN x: missing; both passes have the same groups
 // in the same (forward) order. Threading: pure. Failure: rows of different shapes are an error.
@@ -38,8 +39,8 @@ struct BackwardFillOptions {
   double join_tolerance_m = 0.001;
   double min_separation_m = 0.012;  // MarkerLabellerOptions::min_marker_separation_m
   double far_apart_m = 0.024;       // two of those: certainly not the same blobs
-  double max_rms_ratio = 3;          // MarkerLabellerOptions::earlier_max_rms_ratio
-  double min_rms_bound_px = 0.1;     // MarkerLabellerOptions::earlier_min_rms_px
+  double max_rms_ratio = 3;         // MarkerLabellerOptions::earlier_max_rms_ratio
+  double min_rms_bound_px = 0.1;    // MarkerLabellerOptions::earlier_min_rms_px
 };
 
 using PassRows = std::vector<std::vector<Eigen::Vector3d>>;

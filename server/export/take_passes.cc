@@ -1,0 +1,100 @@
+#include "server/export/take_passes.h"
+
+#include <algorithm>
+
+#include "server/export/backward_fill.h"
+
+namespace mocap {
+namespace {
+
+// One group read again from the journal.
+struct GroupReader : take::JournalVisitor {
+  void OnGroup(const Group& g, const take::GroupEnd& e) override {
+    group = g;
+    end = e;
+  }
+  std::optional<Group> group;
+  take::GroupEnd end;
+};
+
+// The rows of `forward`'s groups labelled from the last group to the first, time reversed
+// (sequence numbers mirrored), by a labeller that starts where `forward` ended: knowing what it
+// learnt over the take, with its live tracks (MarkerLabeller::StartReversed); rows in forward
+// order, each of `markers` markers.
+StatusOr<BackwardPassRows> LabelBackwards(const uint8_t* base, size_t size,
+                                          const Retriangulator& forward,
+                                          const std::map<std::string, Camera>& overrides,
+                                          size_t markers,
+                                          const std::function<void(double)>& progress) {
+  LoadedTake scratch;
+  Retriangulator backward(overrides, &scratch, nullptr);
+  if (forward.marker_set_) backward.OnMarkerSet(*forward.marker_set_);
+  uint64_t last_sequence = 0;
+  for (const TakeFrame& f : forward.frames_) last_sequence = std::max(last_sequence, f.sequence);
+  backward.StartReversed(forward, last_sequence);
+  const auto& records = forward.group_records_;
+  const auto& cameras = forward.camera_events_;
+  std::vector<size_t> slot_event;  // per slot: the camera event in use + 1 (0: none)
+  for (size_t k = records.size(); k-- > 0;) {
+    // The cameras as they were when group k was recorded: the last event of each slot before it.
+    std::vector<size_t> wanted(slot_event.size(), 0);
+    for (size_t e = 0; e < cameras.size() && cameras[e].first_group <= k; ++e) {
+      const size_t slot = static_cast<size_t>(cameras[e].slot);
+      if (wanted.size() <= slot) wanted.resize(slot + 1, 0);
+      wanted[slot] = e + 1;
+    }
+    slot_event.resize(std::max(slot_event.size(), wanted.size()), 0);
+    for (size_t slot = 0; slot < wanted.size(); ++slot) {
+      if (wanted[slot] != 0 && wanted[slot] != slot_event[slot]) {
+        backward.OnCamera(cameras[wanted[slot] - 1]);
+        slot_event[slot] = wanted[slot];
+      }
+    }
+    GroupReader reader;
+    const take::JournalScan scan =
+        take::ScanJournalRecords(base, size, records[k].first, records[k].second, &reader);
+    if (!reader.group) {
+      return Error{"backward pass: group " + std::to_string(k) + " at byte " +
+                   std::to_string(records[k].first) + " could not be read again" +
+                   (scan.dropped ? ": " + scan.dropped->reason : std::string())};
+    }
+    reader.group->sequence = last_sequence - reader.group->sequence;
+    backward.OnGroup(*reader.group, reader.end);
+    if (progress && k % 256 == 0) progress(1.0 - static_cast<double>(k) / records.size());
+  }
+  const size_t groups = backward.frames_.size();
+  BackwardPassRows rows{PassRows(groups), {}, {}};
+  rows.rms_px.resize(groups);
+  rows.segment.resize(groups);
+  for (size_t k = 0; k < groups; ++k) {
+    TakeFrame& frame = backward.frames_[groups - 1 - k];
+    rows.positions_m[k] = std::move(frame.positions_m);
+    rows.positions_m[k].resize(markers, MarkerTake::Missing());
+    rows.rms_px[k] = std::move(frame.rms_px);
+    rows.rms_px[k].resize(markers, 0.0f);
+    rows.segment[k] = std::move(frame.segment);
+    rows.segment[k].resize(markers, 0);
+  }
+  return rows;
+}
+
+}  // namespace
+
+StatusOr<int> FillFromBackward(const uint8_t* base, size_t size, Retriangulator* forward,
+                               const std::map<std::string, Camera>& overrides, size_t markers,
+                               const std::function<void(double)>& progress) {
+  auto backward = LabelBackwards(base, size, *forward, overrides, markers, progress);
+  if (!backward.ok()) return Error{backward.error()};
+  PassRows rows(forward->frames_.size());
+  for (size_t k = 0; k < rows.size(); ++k) {
+    rows[k] = forward->frames_[k].positions_m;
+    rows[k].resize(markers, MarkerTake::Missing());
+  }
+  std::vector<std::vector<bool>> taken;
+  auto count = FillFromBackwardPass(&rows, *backward, &taken);
+  if (!count.ok()) return Error{count.error()};
+  for (size_t k = 0; k < rows.size(); ++k) forward->frames_[k].positions_m = std::move(rows[k]);
+  return *count;
+}
+
+}  // namespace mocap

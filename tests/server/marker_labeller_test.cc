@@ -228,6 +228,17 @@ TEST_F(StarvedTest, TracksThatClaimedNothingAreSearchedForLikeLostOnes) {
   EXPECT_LT((*frame.markers[3].position_m - Glitched()).norm(), 1e-6);
 }
 
+// Seen by camera 0 only, marker 3 cannot be measured; searched for and not found elsewhere, it
+// keeps the point it claimed there (nobody else gets it).
+TEST_F(LabellerTest, AStarvedTrackFoundNowhereElseKeepsItsPoint) {
+  for (int g = 0; g < 40; ++g) Step(MakeGroup(g, Markers(g)), 4);
+  Group group = MakeGroup(40, Markers(40));
+  for (size_t v = 1; v < group.views.size(); ++v) group.views[v].frame.points.pop_back();
+  EXPECT_FALSE(Step(group, 4).markers[3].position_m);
+  const auto pixel = pointers_[0]->ProjectToPixel(Markers(40)[3]);
+  EXPECT_EQ(LabelOfPointNear(last_labelled_.views[0], *pixel), 3);
+}
+
 TEST_F(StarvedTest, WithoutTheSearchTheyCoast) {
   MarkerLabellerOptions options;
   options.search_starved = false;

@@ -224,6 +224,7 @@ void TakeRecorder::ExportAndRecord(const std::string& dir, bool recovered, uint6
   export_options.units = options_.units;
   auto loaded = LoadTake(dir, export_options);
   if (!loaded.ok()) return Log("cannot export the take: " + loaded.error());
+  if (!loaded->backward_error.empty()) Log("no backward pass: " + loaded->backward_error);
   Status exported = WriteTakeExports(*loaded, options_.exports);
   if (!exported.ok()) Log("cannot export the take: " + exported.error());
   Status state = WriteTakeState(*loaded, recovered ? "recovered" : "finished");

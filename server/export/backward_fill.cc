@@ -64,21 +64,21 @@ StatusOr<int> FillFromBackwardPass(PassRows* forward, const BackwardPassRows& ba
   if (Status shapes = CheckShapes(*forward, backward); !shapes.ok()) return Error{shapes.error()};
   const size_t groups = forward->size();
   const double error_bound = ErrorBound(backward, options);
-  const PassRows original = *forward;
+  PassRows& rows = *forward;  // column m changes only once m's events are known
   taken->assign(groups, {});
-  for (size_t g = 0; g < groups; ++g) (*taken)[g].assign(original[g].size(), false);
+  for (size_t g = 0; g < groups; ++g) (*taken)[g].assign(rows[g].size(), false);
   int count = 0;
-  const size_t markers = groups > 0 ? original[0].size() : 0;
+  const size_t markers = groups > 0 ? rows[0].size() : 0;
   for (size_t m = 0; m < markers; ++m) {
     // Per group: what comparing the two passes there says of the backward segment of m.
     std::vector<Event> events(groups, Event::kNone);
     for (size_t g = 0; g < groups; ++g) {
       const Eigen::Vector3d& b = backward.positions_m[g][m];
-      if (backward.segment[g][m] == 0 || !Measured(b) || !Measured(original[g][m])) continue;
-      const double apart_m = (original[g][m] - b).norm();
+      if (backward.segment[g][m] == 0 || !Measured(b) || !Measured(rows[g][m])) continue;
+      const double apart_m = (rows[g][m] - b).norm();
       const bool elsewhere = apart_m > options.min_separation_m &&
                              (apart_m > options.far_apart_m ||
-                              !ClearOfOthers(original, b, g, m, options.min_separation_m));
+                              !ClearOfOthers(rows, b, g, m, options.min_separation_m));
       events[g] = apart_m <= options.join_tolerance_m ? Event::kJoin
                   : elsewhere                         ? Event::kDisagree
                                                       : Event::kNear;
@@ -102,13 +102,13 @@ StatusOr<int> FillFromBackwardPass(PassRows* forward, const BackwardPassRows& ba
     }
     for (size_t g = 0; g < groups; ++g) {
       const Eigen::Vector3d& b = backward.positions_m[g][m];
-      if (backward.segment[g][m] == 0 || Measured(original[g][m]) || !Measured(b) ||
+      if (backward.segment[g][m] == 0 || Measured(rows[g][m]) || !Measured(b) ||
           backward.rms_px[g][m] > error_bound)
         continue;
       const bool joined = before[g] == Event::kJoin || after[g] == Event::kJoin;
       const bool disagreed = before[g] == Event::kDisagree || after[g] == Event::kDisagree;
       if (!joined || disagreed) continue;
-      if (!ClearOfOthers(original, b, g, m, options.min_separation_m)) continue;
+      if (!ClearOfOthers(rows, b, g, m, options.min_separation_m)) continue;
       (*forward)[g][m] = b;
       (*taken)[g][m] = true;
       ++count;

@@ -140,7 +140,9 @@ int RunExportCommand(int argc, char** argv) {
   for (const std::string& name : loaded->recalibrated) {
     std::cerr << kProgram << ": camera " << name << " re-calibrated from --calib" << std::endl;
   }
-  if (options.two_pass && options.backward_pass) {
+  if (!loaded->backward_error.empty()) {
+    std::cerr << kProgram << ": warning: no backward pass: " << loaded->backward_error << std::endl;
+  } else if (options.two_pass && options.backward_pass) {
     std::cerr << kProgram << ": the backward pass measured " << loaded->backward_samples
               << " samples missing forwards" << std::endl;
   }

@@ -127,8 +127,11 @@ StatusOr<LoadedTake> LoadTake(const std::string& take_dir, const ExportOptions& 
   if (backward) {
     auto taken = FillFromBackward(base, size, &visitor, *overrides, loaded.marker_set.names.size(),
                                   progress_from(1 - backward_share, backward_share));
-    if (!taken.ok()) return Error{take::JournalPath(take_dir) + ": " + taken.error()};
-    loaded.backward_samples = *taken;
+    if (taken.ok()) {
+      loaded.backward_samples = *taken;
+    } else {  // the forward result stands
+      loaded.backward_error = take::JournalPath(take_dir) + ": " + taken.error();
+    }
   }
   const int64_t period = loaded.info.configured_period_ns > 0 ? loaded.info.configured_period_ns
                                                               : visitor.period_ns_;
@@ -204,6 +207,7 @@ Status WriteTakeState(const LoadedTake& loaded, const std::string& state) {
   json["cameras"] = loaded.camera_names;
   json["groups"] = loaded.scan.groups;
   json["backward_pass_samples"] = loaded.backward_samples;
+  if (!loaded.backward_error.empty()) json["backward_pass_error"] = loaded.backward_error;
   json["journal_records"] = loaded.scan.records;
   json["journal_good_bytes"] = loaded.scan.good_bytes;
   json["journal_finished"] = loaded.scan.finished;

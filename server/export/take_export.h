@@ -63,6 +63,7 @@ struct LoadedTake {
   std::vector<std::vector<bool>> filled;  // [frame][marker]: filled by --max-gap
   int filled_samples = 0;
   int backward_samples = 0;  // measurements the backward pass added (ExportOptions::backward_pass)
+  std::string backward_error;  // why the backward pass added nothing (the forward result stands)
 };
 
 StatusOr<LoadedTake> LoadTake(const std::string& take_dir, const ExportOptions& options);

@@ -87,14 +87,13 @@ StatusOr<int> FillFromBackward(const uint8_t* base, size_t size, Retriangulator*
   if (!backward.ok()) return Error{backward.error()};
   PassRows rows(forward->frames_.size());
   for (size_t k = 0; k < rows.size(); ++k) {
-    rows[k] = forward->frames_[k].positions_m;
+    rows[k] = std::move(forward->frames_[k].positions_m);
     rows[k].resize(markers, MarkerTake::Missing());
   }
   std::vector<std::vector<bool>> taken;
-  auto count = FillFromBackwardPass(&rows, *backward, &taken);
-  if (!count.ok()) return Error{count.error()};
+  auto count = FillFromBackwardPass(&rows, *backward, &taken);  // rows unchanged on an error
   for (size_t k = 0; k < rows.size(); ++k) forward->frames_[k].positions_m = std::move(rows[k]);
-  return *count;
+  return count;
 }
 
 }  // namespace mocap

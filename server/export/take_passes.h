@@ -154,7 +154,8 @@ class Retriangulator : public take::JournalVisitor {
 
 // Labels the take backwards (from `forward`'s end) and fills `forward`'s rows where the
 // backward tracks join its own (backward_fill.h). `base`/`size`: the journal the forward pass
-// read; rows of `markers` markers. Returns the samples taken.
+// read; rows of `markers` markers. Returns the samples taken; on an error `forward` is as it
+// was.
 StatusOr<int> FillFromBackward(const uint8_t* base, size_t size, Retriangulator* forward,
                                const std::map<std::string, Camera>& overrides, size_t markers,
                                const std::function<void(double)>& progress);

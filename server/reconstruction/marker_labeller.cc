@@ -521,12 +521,15 @@ void MarkerLabeller::StartReversed(const MarkerLabeller& forward, uint64_t mirro
   for (size_t m = 0; m < tracks_.size(); ++m) {
     const Track& last = forward.tracks_[m];
     if (!last.live || last.sequence > mirror_sequence) continue;
+    // One coasting in the last group starts where it was predicted there (its last measurement
+    // comes later in the reversed take).
+    const double coasted = static_cast<double>(mirror_sequence - last.sequence);
     Track& t = tracks_[m];
     t.live = true;
     t.ever_measured = true;
-    t.position_m = last.position_m;
+    t.position_m = last.position_m + coasted * last.velocity_m_per_group;
     t.velocity_m_per_group = -last.velocity_m_per_group;
-    t.sequence = mirror_sequence - last.sequence;
+    t.sequence = 0;
     t.segment = ++segments_started_;
   }
 }

@@ -196,7 +196,8 @@ class MarkerLabeller {
   // marker's size. No track: every marker starts unplaced, as at the start of a take.
   void PrimeFrom(const MarkerLabeller& learnt);
   // As PrimeFrom, for the same take played backwards with sequence numbers mirrored
-  // (mirror_sequence - s): every track `forward` had live at its end starts live where it was,
+  // (mirror_sequence - s): every track `forward` had live in group mirror_sequence (its last)
+  // starts live there (sequence 0; where it was measured, or predicted when it coasted),
   // moving the other way, so that the backward labelling starts from the forward one's names.
   void StartReversed(const MarkerLabeller& forward, uint64_t mirror_sequence);
   // Per marker, its counterpart on the other side of the body or -1 (MirrorMarkers()).

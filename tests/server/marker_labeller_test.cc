@@ -269,6 +269,32 @@ TEST_F(LabellerTest, StartedReversedTheTracksKeepTheForwardNames) {
       EXPECT_LT((*frame.markers[m].position_m - Markers(g)[m]).norm(), 1e-6) << g << " " << m;
     }
   }
+  // A track coasting at the forward end (hidden in its last 2 groups) starts where it was
+  // predicted there and is followed on.
+  labeller_ = MarkerLabeller();
+  for (int g = 0; g < 40; ++g) {
+    Group group = MakeGroup(g, Markers(g));
+    if (g >= 38)
+      for (View& v : group.views) v.frame.points.pop_back();
+    Step(group, 4);
+  }
+  const MarkerLabeller coasting = labeller_;
+  labeller_ = MarkerLabeller();
+  labeller_.StartReversed(coasting, 39);
+  const uint32_t started = labeller_.Segment(3);
+  EXPECT_NE(started, 0u);
+  for (int g = 39; g > 34; --g) {
+    Group group = MakeGroup(g, Markers(g));
+    group.sequence = static_cast<uint64_t>(39 - g);
+    for (View& v : group.views) v.frame.points.back().marker_index = protocol::kUnlabeled;
+    if (g >= 38)
+      for (View& v : group.views) v.frame.points.pop_back();
+    const Frame3D frame = Step(group, 4);
+    if (g >= 38) continue;
+    ASSERT_TRUE(frame.markers[3].position_m) << g;
+    EXPECT_LT((*frame.markers[3].position_m - Markers(g)[3]).norm(), 1e-6) << g;
+    EXPECT_EQ(labeller_.Segment(3), started) << g;  // the same track, not found anew
+  }
   // Primed only (no tracks), the clients' labels decide.
   labeller_ = MarkerLabeller();
   labeller_.PrimeFrom(forward);

@@ -78,6 +78,14 @@ struct MarkerLabellerOptions {
   int max_extrapolation_groups = 30;  // the last velocity carries it this far at most
   double reacquire_inlier_px = 1.0;
   double min_marker_separation_m = 0.012;  // closer to a live marker than this: that marker
+  // A lost marker is not searched for on a point a client labelled as another marker that
+  // nothing places (Unplaced): most likely that marker's own blob, seen apart by too few
+  // cameras to be triangulated. In the OpenSim walk, R.PSIS was found again 64 mm off on its
+  // own blob in cam1, L.PSIS's in cam3 and S2's in cam4 (3 views, 0.24 px) and followed there
+  // for 70 groups (labelled noise-free: 8.1 mm RMS, 5 swaps; with this 0.50 mm, 0 swaps). Any
+  // marker not live instead cost the 3-camera demo 7 samples: a client's 2D tracker had put
+  // RFIN's label on RWRB's blob while both were lost.
+  bool respect_client_labels_of_unplaced = true;
   // A live track that claimed the clean points of fewer than 2 cameras (and is in no merged
   // blob) is searched for like a lost one from its last measurement, keeping what it claimed
   // if nothing is found: a measurement a hand's blob pulled 21 mm off (2 views, the blob not
@@ -287,6 +295,8 @@ class MarkerLabeller {
   static Eigen::Vector2d PixelOf(const ViewLabels& view, int point);
   struct Reacquisition;
   bool Plausible(const Reacquisition& r) const;
+  // Whether the client labelled `point` as a marker other than m that is Unplaced.
+  bool ClientNamedUnplaced(const protocol::Point2D& point, int m, uint64_t sequence) const;
   struct Reacquisition {
     std::vector<std::pair<size_t, int>> points;  // (index into the views, point)
     Eigen::Vector3d position_m;

@@ -28,7 +28,8 @@ void MarkerLabeller::Reacquire(std::vector<ViewLabels>* views, uint64_t sequence
   // A marker's hypothesis is searched again only when one of its points was taken; otherwise
   // it is only re-checked against the markers accepted since (cheap).
   std::vector<PairTriangulations::ViewPoints> view_points;
-  for (const ViewLabels& view : *views) view_points.push_back({view.camera, &view.view->frame.points});
+  for (const ViewLabels& view : *views)
+    view_points.push_back({view.camera, &view.view->frame.points});
   PairTriangulations pairs(std::move(view_points), options_.reacquire_inlier_px);
   std::vector<bool> done(marker_count, false);
   std::vector<std::optional<Reacquisition>> cached(marker_count);
@@ -155,10 +156,11 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
   };
   // Unclaimed points of each camera that could be this marker.
   std::vector<std::vector<int>> near(views.size());
+  const int m = static_cast<int>(&track - tracks_.data());
   int cameras_with_points = 0;
   for (size_t v = 0; v < views.size(); ++v) {
     const ViewLabels& view = views[v];
-    if (view.marker_taken[&track - tracks_.data()]) continue;
+    if (view.marker_taken[m]) continue;
     const auto a = view.camera->ProjectToPixel(from_m);
     const auto b = view.camera->ProjectToPixel(to_m);
     if (!a || !b) continue;
@@ -169,6 +171,8 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
     std::vector<std::pair<double, int>> by_distance;
     for (size_t p = 0; p < points.size(); ++p) {
       if (view.point_taken[p]) continue;
+      if (options_.respect_client_labels_of_unplaced && ClientNamedUnplaced(points[p], m, sequence))
+        continue;
       const Eigen::Vector2d at(points[p].x, points[p].y);
       const double s =
           ab.squaredNorm() > 0 ? std::clamp((at - *a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
@@ -207,6 +211,13 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
     }
   }
   return best;
+}
+
+bool MarkerLabeller::ClientNamedUnplaced(const protocol::Point2D& point, int m,
+                                         uint64_t sequence) const {
+  const int label = point.marker_index;
+  return label >= 0 && label != m && static_cast<size_t>(label) < tracks_.size() &&
+         Unplaced(tracks_[label], sequence);
 }
 
 std::optional<int> MarkerLabeller::RigidSupport(

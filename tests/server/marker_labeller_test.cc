@@ -362,6 +362,48 @@ TEST_F(ClientMergedReacquireTest, OneLargerThanOneMarkerDoesNot) {
   EXPECT_FALSE(Back(9).markers[3].position_m);  // 1.5 times the usual area: two in it
 }
 
+// Marker 3 is lost for 8 groups and comes back in every camera on points every client labels
+// as marker 2, which is hidden from `marker2_hidden_from` on (0: never measured).
+class ClientLabelReacquireTest : public LabellerTest {
+ protected:
+  Frame3D Back(int marker2_hidden_from) {
+    for (int g = 0; g < 48; ++g) {
+      Group group = MakeGroup(g, Markers(g));
+      for (View& v : group.views) {
+        if (g >= 40) v.frame.points.pop_back();
+        if (g >= marker2_hidden_from) v.frame.points.erase(v.frame.points.begin() + 2);
+      }
+      Step(group, 4);
+    }
+    Group group = MakeGroup(48, Markers(48));
+    for (View& v : group.views) {
+      v.frame.points.erase(v.frame.points.begin() + 2);
+      v.frame.points.back().marker_index = 2;
+    }
+    return Step(group, 4);
+  }
+};
+
+TEST_F(ClientLabelReacquireTest, ALostMarkerIsNotFoundOnTheBlobsOfAMarkerNothingPlaces) {
+  EXPECT_FALSE(Back(0).markers[3].position_m);
+}
+
+TEST_F(ClientLabelReacquireTest, WithoutTheRuleItIs) {
+  MarkerLabellerOptions options;
+  options.respect_client_labels_of_unplaced = false;
+  labeller_ = MarkerLabeller(options);
+  const Frame3D frame = Back(0);
+  ASSERT_TRUE(frame.markers[3].position_m);
+  EXPECT_LT((*frame.markers[3].position_m - Markers(48)[3]).norm(), 1e-6);
+}
+
+TEST_F(ClientLabelReacquireTest, TheLabelOfAMarkerLostOnlyLatelyDoesNotStopIt) {
+  // Marker 2 still has a place to be searched for: the client's label may be a 2D swap.
+  const Frame3D frame = Back(40);
+  ASSERT_TRUE(frame.markers[3].position_m);
+  EXPECT_LT((*frame.markers[3].position_m - Markers(48)[3]).norm(), 1e-6);
+}
+
 TEST_F(LabellerTest, TwoViewsWithoutRigidPartnersDoNotReacquire) {
   for (int g = 0; g < 5; ++g) Step(MakeGroup(g, Markers(g)), 4);  // too short to learn rigidity
   for (int g = 5; g < 12; ++g) {

@@ -467,8 +467,11 @@ void MarkerLabeller::Update(const Frame3D& frame) {
     if (t.live && gap > 0 && gap <= options_.max_coast_groups && !distrusted) {
       const Eigen::Vector3d measured =
           (*marker.position_m - t.position_m) / static_cast<double>(gap);
-      t.velocity_m_per_group = options_.velocity_smoothing * measured +
-                               (1 - options_.velocity_smoothing) * t.velocity_m_per_group;
+      t.velocity_m_per_group = t.velocity_known
+                                   ? options_.velocity_smoothing * measured +
+                                         (1 - options_.velocity_smoothing) * t.velocity_m_per_group
+                                   : measured;
+      t.velocity_known = true;
     } else if (t.live && gap > 0 && gap <= options_.max_coast_groups) {
       t.segment = ++segments_started_;  // found again after Validate refused it: velocity kept
     } else {
@@ -485,6 +488,7 @@ void MarkerLabeller::Update(const Frame3D& frame) {
   for (size_t m : started) {
     Track& t = tracks_[m];
     t.velocity_m_per_group.setZero();
+    t.velocity_known = false;
     double nearest_m = options_.start_velocity_radius_m;
     for (size_t n = 0; n < frame.markers.size(); ++n) {
       const Track& other = tracks_[n];
@@ -492,7 +496,11 @@ void MarkerLabeller::Update(const Frame3D& frame) {
           std::find(started.begin(), started.end(), n) != started.end())
         continue;
       const double d = (other.position_m - t.position_m).norm();
-      if (d < nearest_m) nearest_m = d, t.velocity_m_per_group = other.velocity_m_per_group;
+      if (d < nearest_m) {
+        nearest_m = d;
+        t.velocity_m_per_group = other.velocity_m_per_group;
+        t.velocity_known = other.velocity_known;
+      }
     }
   }
   UpdatePairDistances(frame);
@@ -529,6 +537,7 @@ void MarkerLabeller::StartReversed(const MarkerLabeller& forward, uint64_t mirro
     t.ever_measured = true;
     t.position_m = last.position_m + coasted * last.velocity_m_per_group;
     t.velocity_m_per_group = -last.velocity_m_per_group;
+    t.velocity_known = last.velocity_known;
     t.sequence = 0;
     t.segment = ++segments_started_;
   }

@@ -106,6 +106,9 @@ struct MarkerLabellerOptions {
   int rigid_min_frames = 30;
   double rigid_max_deviation_m = 0.008;
   double rigid_tolerance_m = 0.012;
+  // Not for a track whose velocity is not known yet (Track::velocity_known): where it could be
+  // is only a sphere then. Without this, the OpenSim walk at 1280x960 lost its right foot from
+  // the second group on: 40 mm a group, static predictions, 0.04 m of growth per group.
   double far_fit = 0.5;
   int min_rigid_support = 2;
   // The marker set's bones count from the first groups on, with a tolerance of their own (a
@@ -243,6 +246,9 @@ class MarkerLabeller {
     Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
     Eigen::Vector3d velocity_m_per_group = Eigen::Vector3d::Zero();
     uint64_t sequence = 0;  // of the last measurement
+    // Measured from two of its positions, or taken from a neighbour's that was: a track
+    // started in a take's first group (every neighbour new too) only knows where it is.
+    bool velocity_known = false;
     // The marker's disc area scaled to 1 m depth and unit focal length (m^2): its size, the
     // same in every camera and at every depth (the blob's edge taken off: DiscAreaPx).
     std::vector<float> size_samples;  // the first ones, until their trimmed mean is taken
@@ -301,6 +307,7 @@ class MarkerLabeller {
     std::vector<std::pair<size_t, int>> points;  // (index into the views, point)
     Eigen::Vector3d position_m;
     double fit = 0;         // distance from where the marker could be / the search radius
+    bool motion_unknown = false;  // the track's velocity is not known: any fit is near
     int rigid_support = 0;  // live rigid partners at the right distance
     bool Better(const Reacquisition& other) const;
   };

@@ -14,10 +14,13 @@ void MarkerLabeller::Reacquire(std::vector<ViewLabels>* views, uint64_t sequence
   std::vector<int> lost;
   std::vector<std::optional<Eigen::Vector3d>> live_positions(marker_count);
   for (int m = 0; m < marker_count; ++m) {
-    if (IsLive(tracks_[m], sequence))
-      live_positions[m] = Predict(tracks_[m], sequence);
-    else if (tracks_[m].ever_measured)
+    // A live track whose velocity is not known yet is not where its prediction says (a foot
+    // moves 40 mm a group): it neither supports nor refuses a hypothesis by its distance.
+    if (IsLive(tracks_[m], sequence)) {
+      if (tracks_[m].velocity_known) live_positions[m] = Predict(tracks_[m], sequence);
+    } else if (tracks_[m].ever_measured) {
       lost.push_back(m);
+    }
   }
   // Live tracks that cannot be measured in this group are searched for too (search_starved).
   std::vector<std::vector<std::pair<size_t, int>>> released(marker_count);
@@ -121,7 +124,7 @@ void MarkerLabeller::ReleaseStarved(std::vector<ViewLabels>* views, uint64_t seq
 
 bool MarkerLabeller::Plausible(const Reacquisition& r) const {
   const bool two_views = r.points.size() < 3;
-  const bool far = r.fit > options_.far_fit;
+  const bool far = r.fit > options_.far_fit && !r.motion_unknown;
   if (two_views && far) return false;
   if (two_views || far) return r.rigid_support >= options_.min_rigid_support;
   return true;
@@ -201,7 +204,8 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
           const auto rigid_support = RigidSupport(track, x, live_positions);
           if (!rigid_support) continue;
           // Support: the nearest unclaimed point of every other camera within the inlier bound.
-          Reacquisition r{{{a, pa}, {b, pb}}, x, distance / radius_m, *rigid_support};
+          Reacquisition r{
+              {{a, pa}, {b, pb}}, x, distance / radius_m, !track.velocity_known, *rigid_support};
           AddSupport(views, near, x, &r.points);
           if (!DropMergedLooking(track, views, x, &r.points)) continue;
           if (!Plausible(r)) continue;

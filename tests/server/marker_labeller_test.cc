@@ -405,37 +405,38 @@ TEST_F(ClientLabelReacquireTest, TheLabelOfAMarkerLostOnlyLatelyDoesNotStopIt) {
 }
 
 // The take starts with the body moving 40 mm a group (4.8 m/s: a foot in swing; 3-4 px in
-// every camera here, more than the gate):
-// every track starts in group 0 with nothing to take a velocity from.
-std::vector<Eigen::Vector3d> FastMarkers(int g) {
-  std::vector<Eigen::Vector3d> markers = LabellerTestMarkers(0);
-  const Eigen::Vector3d velocity_m_per_group = 0.04 * Eigen::Vector3d(1, 1, 0.5).normalized();
-  for (Eigen::Vector3d& x : markers) x += g * velocity_m_per_group;
-  return markers;
-}
-
-TEST_F(LabellerTest, TracksStartedWithoutAVelocityFindTheirMarkersWhereTheyMovedTo) {
-  for (int g = 0; g < 12; ++g) {
-    const Frame3D frame = Step(MakeGroup(g, FastMarkers(g)), 4);
-    for (int m = 0; m < 4; ++m) {
-      ASSERT_TRUE(frame.markers[m].position_m) << "group " << g << " marker " << m;
-      EXPECT_LT((*frame.markers[m].position_m - FastMarkers(g)[m]).norm(), 1e-6);
+// every camera here, more than the gate): every track starts in group 0 with nothing to take a
+// velocity from.
+class FastStartTest : public LabellerTest {
+ protected:
+  static std::vector<Eigen::Vector3d> FastMarkers(int g) {
+    std::vector<Eigen::Vector3d> markers = LabellerTestMarkers(0);
+    const Eigen::Vector3d velocity_m_per_group = 0.04 * Eigen::Vector3d(1, 1, 0.5).normalized();
+    for (Eigen::Vector3d& x : markers) x += g * velocity_m_per_group;
+    return markers;
+  }
+  // Every marker measured where it is in each of the take's first 12 groups.
+  void ExpectEveryMarkerFollowed() {
+    for (int g = 0; g < 12; ++g) {
+      const Frame3D frame = Step(MakeGroup(g, FastMarkers(g)), 4);
+      for (int m = 0; m < 4; ++m) {
+        ASSERT_TRUE(frame.markers[m].position_m) << "group " << g << " marker " << m;
+        EXPECT_LT((*frame.markers[m].position_m - FastMarkers(g)[m]).norm(), 1e-6);
+      }
     }
   }
+};
+
+TEST_F(FastStartTest, TracksStartedWithoutAVelocityFindTheirMarkersWhereTheyMovedTo) {
+  ExpectEveryMarkerFollowed();
 }
 
-TEST_F(LabellerTest, SoDoTheyKnowingTheRigidDistancesOfAFirstPass) {
+TEST_F(FastStartTest, SoDoTheyKnowingTheRigidDistancesOfAFirstPass) {
   for (int g = 0; g < 40; ++g) Step(MakeGroup(g, FastMarkers(g)), 4);
   MarkerLabeller first = labeller_;
   labeller_ = MarkerLabeller();
   labeller_.PrimeFrom(first);
-  for (int g = 0; g < 12; ++g) {
-    const Frame3D frame = Step(MakeGroup(g, FastMarkers(g)), 4);
-    for (int m = 0; m < 4; ++m) {
-      ASSERT_TRUE(frame.markers[m].position_m) << "group " << g << " marker " << m;
-      EXPECT_LT((*frame.markers[m].position_m - FastMarkers(g)[m]).norm(), 1e-6);
-    }
-  }
+  ExpectEveryMarkerFollowed();
 }
 
 TEST_F(LabellerTest, TwoViewsWithoutRigidPartnersDoNotReacquire) {

@@ -618,6 +618,35 @@ TEST_F(BoneNamingTest, TwoUnnamedMarkersTakeTheOrphansNearTheirOwnPartners) {
   }
 }
 
+TEST_F(BoneNamingTest, AGhostOnTheBlobsOfTwoOrphansIsNoRivalToThem) {
+  // Marker 4 hangs off 1. A ghost 12 mm in front of it along camera 0's ray through it: marker
+  // 5 is on camera 1's ray through the ghost, 25 cm behind it, and camera 2 has a stray blob
+  // where the ghost is. Three cameras agree on the ghost, 12 mm from 4: too close to tell them
+  // apart by the bone, but it shares a blob with orphan 4 and one with orphan 5, which 4 cameras
+  // confirm.
+  labeller_.SetBones({{1, 4}});
+  const Eigen::Vector3d camera0 = cameras_[0]->CenterInWorld();
+  const Eigen::Vector3d camera1 = cameras_[1]->CenterInWorld();
+  int named_at = -1;
+  for (int g = 0; g < 30 && named_at < 0; ++g) {
+    std::vector<Eigen::Vector3d> markers = WithUnnamed(g, {{1, {0.03, 0.07, 0.03}}});
+    const Eigen::Vector3d ghost = markers[4] - 0.012 * (markers[4] - camera0).normalized();
+    markers.push_back(ghost + 0.25 * (ghost - camera1).normalized());
+    Group group = MakeGroup(g, markers);
+    for (View& v : group.views)
+      for (auto& p : v.frame.points)
+        if (p.marker_index >= 4) p.marker_index = protocol::kUnlabeled;
+    const auto stray = pointers_[2]->ProjectToPixel(ghost);
+    group.views[2].frame.points.push_back({protocol::kUnlabeled, stray->x(), stray->y(), 6});
+    const Frame3D frame = Step(group, 6);
+    if (frame.markers[4].position_m) {
+      named_at = g;
+      EXPECT_LT((*frame.markers[4].position_m - markers[4]).norm(), 1e-6);
+    }
+  }
+  EXPECT_EQ(named_at, GroupsToName());
+}
+
 TEST_F(BoneNamingTest, TwoMarkersWithTheSameBonePartnersAreNeverNamed) {
   // 4 and 5 both hang off marker 1 only, as LTOE and LMT5 off LHEE: the bones cannot tell
   // them apart, so neither gets a name (a wrong one would be worse than none).

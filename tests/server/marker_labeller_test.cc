@@ -552,13 +552,16 @@ std::vector<Eigen::Vector3d> WithUnnamed(
 
 class BoneNamingTest : public LabellerTest {
  protected:
-  // Steps group g with markers 0-3 named by every client and the rest unlabelled everywhere.
-  Frame3D StepUnnamed(int g, const std::vector<Eigen::Vector3d>& markers) {
+  // Group g with markers 0-3 named by every client and the rest unlabelled everywhere.
+  Group UnnamedGroup(int g, const std::vector<Eigen::Vector3d>& markers) const {
     Group group = MakeGroup(g, markers);
     for (View& v : group.views)
       for (auto& p : v.frame.points)
         if (p.marker_index >= 4) p.marker_index = protocol::kUnlabeled;
-    return Step(group, static_cast<int>(markers.size()));
+    return group;
+  }
+  Frame3D StepUnnamed(int g, const std::vector<Eigen::Vector3d>& markers) {
+    return Step(UnnamedGroup(g, markers), static_cast<int>(markers.size()));
   }
   int GroupsToName() const { return MarkerLabellerOptions{}.name_by_bones_groups; }
 };
@@ -632,10 +635,7 @@ TEST_F(BoneNamingTest, AGhostOnTheBlobsOfTwoOrphansIsNoRivalToThem) {
     std::vector<Eigen::Vector3d> markers = WithUnnamed(g, {{1, {0.03, 0.07, 0.03}}});
     const Eigen::Vector3d ghost = markers[4] - 0.012 * (markers[4] - camera0).normalized();
     markers.push_back(ghost + 0.25 * (ghost - camera1).normalized());
-    Group group = MakeGroup(g, markers);
-    for (View& v : group.views)
-      for (auto& p : v.frame.points)
-        if (p.marker_index >= 4) p.marker_index = protocol::kUnlabeled;
+    Group group = UnnamedGroup(g, markers);
     const auto stray = pointers_[2]->ProjectToPixel(ghost);
     group.views[2].frame.points.push_back({protocol::kUnlabeled, stray->x(), stray->y(), 6});
     const Frame3D frame = Step(group, 6);

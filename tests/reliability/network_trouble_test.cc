@@ -81,12 +81,14 @@ TEST(NetworkTrouble, DelayedJitteredCameraStaysInItsGroupsAndLateFramesAreCounte
   std::this_thread::sleep_for(600ms);  // connected, and the start-up burst of TimeSyncs done
   for (const auto& link : links) ASSERT_EQ(link->Stats().state, LinkState::kConnected);
 
-  const int64_t t0_ns = std::chrono::steady_clock::now().time_since_epoch().count();
+  // Capture times are the schedule's, as a camera stamps its exposures: a late wake-up of this
+  // thread on a loaded machine must not put two frames of one camera into one period.
   auto next = std::chrono::steady_clock::now();
+  const int64_t t0_ns = next.time_since_epoch().count();
   for (int k = 0; k < kFrames; ++k) {
     next += std::chrono::nanoseconds(kPeriodNs);
     std::this_thread::sleep_until(next);
-    const int64_t t_ns = std::chrono::steady_clock::now().time_since_epoch().count();
+    const int64_t t_ns = next.time_since_epoch().count();
     for (int i = 0; i < kCameras; ++i) {
       protocol::Frame2D f;
       f.camera_id = static_cast<uint32_t>(i);

@@ -25,6 +25,7 @@ add_library(mocap_server
   export/export_command.cc
   export/backward_fill.cc
   export/filters.cc
+  export/gap_bridge.cc
   export/take_export.cc
   export/take_passes.cc
 )

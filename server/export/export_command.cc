@@ -40,7 +40,9 @@ po::options_description Options() {
        "label in one pass, exactly as live (default: twice, the second pass knowing from the "
        "first frame what the first learnt, then once backwards to fill the gaps it can)")
       ("forward-only", po::bool_switch(),
-       "no backward pass: the second forward pass's labels only")
+       "no backward pass and no gap bridge: the second forward pass's labels only")
+      ("no-bridge", po::bool_switch(),
+       "do not bridge short gaps from the groups' own 2D points (after the backward pass)")
       ("markers", po::value<std::string>(),
        "label again with this marker set (the take's names in its order, e.g. with a pose)")
       ("lowpass", po::value<double>()->default_value(0),
@@ -89,9 +91,8 @@ void RegisterExportSnapshotHook(ExportSnapshotHook hook) { SnapshotHook() = std:
 int RunExportCommand(int argc, char** argv) {
   po::positional_options_description positional;
   positional.add("take", 1);
-  const auto vm = ParseCommandLineOrExit(argc, argv, 1, kProgram,
-                                         "Usage: mocap-export TAKE_DIR [options]", Options(),
-                                         &positional);
+  const auto vm = ParseCommandLineOrExit(
+      argc, argv, 1, kProgram, "Usage: mocap-export TAKE_DIR [options]", Options(), &positional);
   if (!vm.count("take")) return UsageError(kProgram, "give the take folder (TAKE_DIR)");
   const std::string dir = vm["take"].as<std::string>();
   ExportOptions options;
@@ -101,6 +102,7 @@ int RunExportCommand(int argc, char** argv) {
   if (vm.count("calib")) options.calib_dir = vm["calib"].as<std::string>();
   options.two_pass = !vm["single-pass"].as<bool>();
   options.backward_pass = !vm["forward-only"].as<bool>();
+  options.bridge_gaps = !vm["no-bridge"].as<bool>();
   if (vm.count("markers")) {
     auto set = ReadMarkerSetFile(vm["markers"].as<std::string>());
     if (!set.ok()) return UsageError(kProgram, "--markers: " + set.error());
@@ -145,6 +147,12 @@ int RunExportCommand(int argc, char** argv) {
   } else if (options.two_pass && options.backward_pass) {
     std::cerr << kProgram << ": the backward pass measured " << loaded->backward_samples
               << " samples missing forwards" << std::endl;
+  }
+  if (!loaded->bridge_error.empty()) {
+    std::cerr << kProgram << ": warning: no gap bridge: " << loaded->bridge_error << std::endl;
+  } else if (options.two_pass && options.backward_pass && options.bridge_gaps) {
+    std::cerr << kProgram << ": the gap bridge measured " << loaded->bridged_samples
+              << " samples in short gaps" << std::endl;
   }
   if (options.max_gap > 0) {
     std::cerr << kProgram << ": filled " << loaded->filled_samples << " samples" << std::endl;

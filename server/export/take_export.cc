@@ -1,12 +1,11 @@
 #include "server/export/take_export.h"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "common/camera/camera_io.h"
@@ -122,7 +121,8 @@ StatusOr<LoadedTake> LoadTake(const std::string& take_dir, const ExportOptions& 
   if (visitor.marker_set_) {
     loaded.marker_set = *visitor.marker_set_;
   } else {
-    for (int i = 0; i <= visitor.max_label_; ++i) loaded.marker_set.names.push_back("M" + std::to_string(i));
+    for (int i = 0; i <= visitor.max_label_; ++i)
+      loaded.marker_set.names.push_back("M" + std::to_string(i));
   }
   if (backward) {
     auto taken = FillFromBackward(base, size, &visitor, *overrides, loaded.marker_set.names.size(),
@@ -133,13 +133,22 @@ StatusOr<LoadedTake> LoadTake(const std::string& take_dir, const ExportOptions& 
       loaded.backward_error = take::JournalPath(take_dir) + ": " + taken.error();
     }
   }
-  const int64_t period = loaded.info.configured_period_ns > 0 ? loaded.info.configured_period_ns
-                                                              : visitor.period_ns_;
+  if (backward && options.bridge_gaps) {
+    auto taken = BridgeGaps(base, size, &visitor, *overrides, loaded.marker_set.names.size());
+    if (taken.ok()) {
+      loaded.bridged_samples = *taken;
+    } else {
+      loaded.bridge_error = take::JournalPath(take_dir) + ": " + taken.error();
+    }
+  }
+  const int64_t period =
+      loaded.info.configured_period_ns > 0 ? loaded.info.configured_period_ns : visitor.period_ns_;
   loaded.take = BuildRows(visitor.frames_, loaded.marker_set.names, RateHz(period),
                           loaded.info.sync_mode, options.units);
   if (options.max_gap > 0) {
     loaded.filled = FillGaps(&loaded.take, options.max_gap);
-    for (const auto& row : loaded.filled) loaded.filled_samples += std::count(row.begin(), row.end(), true);
+    for (const auto& row : loaded.filled)
+      loaded.filled_samples += std::count(row.begin(), row.end(), true);
   }
   if (options.one_euro) {
     Status filtered = OneEuroTake(&loaded.take, *options.one_euro);
@@ -208,6 +217,8 @@ Status WriteTakeState(const LoadedTake& loaded, const std::string& state) {
   json["groups"] = loaded.scan.groups;
   json["backward_pass_samples"] = loaded.backward_samples;
   if (!loaded.backward_error.empty()) json["backward_pass_error"] = loaded.backward_error;
+  json["bridged_samples"] = loaded.bridged_samples;
+  if (!loaded.bridge_error.empty()) json["bridge_error"] = loaded.bridge_error;
   json["journal_records"] = loaded.scan.records;
   json["journal_good_bytes"] = loaded.scan.good_bytes;
   json["journal_finished"] = loaded.scan.finished;

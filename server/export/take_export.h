@@ -12,12 +12,11 @@
 // journalled one (a better calibration, same 2D data).
 // Labelling: twice forwards (the second pass primed by the first), then once backwards to fill
 // the forward result's gaps (backward_fill.h); every position is a triangulation of its group's
-// own 2D points. Filters, each only when asked, in this order: gap filling (--max-gap), One-Euro (--one-euro),
-// Butterworth (--lowpass); the journal is never changed (filters.h).
-// Motion analysis (motion_analysis.h): when the marker set has bones, WriteTakeExports also
-// writes take_motion.csv and take_motion_stats.csv.
-// Threading: reentrant. Failure: an Error naming the folder or file; a damaged journal is not an
-// error: LoadedTake::scan says what was read and what was dropped.
+// own 2D points. Filters, each only when asked, in this order: gap filling (--max-gap), One-Euro
+// (--one-euro), Butterworth (--lowpass); the journal is never changed (filters.h). Motion analysis
+// (motion_analysis.h): when the marker set has bones, WriteTakeExports also writes take_motion.csv
+// and take_motion_stats.csv. Threading: reentrant. Failure: an Error naming the folder or file; a
+// damaged journal is not an error: LoadedTake::scan says what was read and what was dropped.
 #pragma once
 
 #include <functional>
@@ -35,7 +34,7 @@ namespace mocap {
 
 struct ExportOptions {
   LengthUnit units = LengthUnit::kMillimetre;
-  std::string calib_dir;      // empty: the journal's calibrations
+  std::string calib_dir;  // empty: the journal's calibrations
   // Replaces the journal's marker set (the same names in the same order: the clients' labels
   // index it), e.g. to label a take again with the set's pose. Empty: the journal's.
   std::optional<MarkerSet> marker_set;
@@ -45,8 +44,11 @@ struct ExportOptions {
   // Then label it once more from the last group to the first, and fill the forward result's
   // gaps where the backward track joins it (backward_fill.h). Off with single-pass labelling.
   bool backward_pass = true;
-  double lowpass_hz = 0;      // > 0: zero-phase 2nd-order Butterworth (filters.h)
-  int max_gap = 0;            // > 0: fill gaps up to this many frames with a cubic spline
+  // Then bridge short gaps from the groups' own 2D points (gap_bridge.h). Off with single-pass
+  // labelling and with no backward pass (it needs the groups after a gap too).
+  bool bridge_gaps = true;
+  double lowpass_hz = 0;  // > 0: zero-phase 2nd-order Butterworth (filters.h)
+  int max_gap = 0;        // > 0: fill gaps up to this many frames with a cubic spline
   std::optional<MarkerOneEuroOptions> one_euro;  // the One-Euro filter on every marker (filters.h)
   // Called now and then with the fraction of the labelling done, all passes (0..1).
   std::function<void(double)> progress;
@@ -64,6 +66,8 @@ struct LoadedTake {
   int filled_samples = 0;
   int backward_samples = 0;  // measurements the backward pass added (ExportOptions::backward_pass)
   std::string backward_error;  // why the backward pass added nothing (the forward result stands)
+  int bridged_samples = 0;     // measurements the gap bridge added (ExportOptions::bridge_gaps)
+  std::string bridge_error;    // why the gap bridge added nothing
 };
 
 StatusOr<LoadedTake> LoadTake(const std::string& take_dir, const ExportOptions& options);

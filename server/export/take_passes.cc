@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "server/export/backward_fill.h"
+#include "server/export/gap_bridge.h"
 
 namespace mocap {
 namespace {
@@ -16,6 +17,33 @@ struct GroupReader : take::JournalVisitor {
   std::optional<Group> group;
   take::GroupEnd end;
 };
+
+// Per slot, the camera event in force when group k was recorded (the last of that slot before
+// it): its index + 1, 0 for none.
+std::vector<size_t> CameraEventsAt(const std::vector<take::JournalCamera>& cameras, size_t k) {
+  std::vector<size_t> events;
+  for (size_t e = 0; e < cameras.size() && cameras[e].first_group <= k; ++e) {
+    const size_t slot = static_cast<size_t>(cameras[e].slot);
+    if (events.size() <= slot) events.resize(slot + 1, 0);
+    events[slot] = e + 1;
+  }
+  return events;
+}
+
+// Group k of the journal, read again; `pass` names who asked in the error.
+StatusOr<GroupReader> ReadGroupAgain(const uint8_t* base, size_t size,
+                                     const std::vector<std::pair<uint64_t, uint64_t>>& records,
+                                     size_t k, const std::string& pass) {
+  GroupReader reader;
+  const take::JournalScan scan =
+      take::ScanJournalRecords(base, size, records[k].first, records[k].second, &reader);
+  if (!reader.group) {
+    return Error{pass + ": group " + std::to_string(k) + " at byte " +
+                 std::to_string(records[k].first) + " could not be read again" +
+                 (scan.dropped ? ": " + scan.dropped->reason : std::string())};
+  }
+  return reader;
+}
 
 // The rows of `forward`'s groups labelled from the last group to the first, time reversed
 // (sequence numbers mirrored), by a labeller that starts where `forward` ended: knowing what it
@@ -33,33 +61,20 @@ StatusOr<BackwardPassRows> LabelBackwards(const uint8_t* base, size_t size,
   for (const TakeFrame& f : forward.frames_) last_sequence = std::max(last_sequence, f.sequence);
   backward.StartReversed(forward, last_sequence);
   const auto& records = forward.group_records_;
-  const auto& cameras = forward.camera_events_;
   std::vector<size_t> slot_event;  // per slot: the camera event in use + 1 (0: none)
   for (size_t k = records.size(); k-- > 0;) {
-    // The cameras as they were when group k was recorded: the last event of each slot before it.
-    std::vector<size_t> wanted(slot_event.size(), 0);
-    for (size_t e = 0; e < cameras.size() && cameras[e].first_group <= k; ++e) {
-      const size_t slot = static_cast<size_t>(cameras[e].slot);
-      if (wanted.size() <= slot) wanted.resize(slot + 1, 0);
-      wanted[slot] = e + 1;
-    }
+    const std::vector<size_t> wanted = CameraEventsAt(forward.camera_events_, k);
     slot_event.resize(std::max(slot_event.size(), wanted.size()), 0);
     for (size_t slot = 0; slot < wanted.size(); ++slot) {
       if (wanted[slot] != 0 && wanted[slot] != slot_event[slot]) {
-        backward.OnCamera(cameras[wanted[slot] - 1]);
+        backward.OnCamera(forward.camera_events_[wanted[slot] - 1]);
         slot_event[slot] = wanted[slot];
       }
     }
-    GroupReader reader;
-    const take::JournalScan scan =
-        take::ScanJournalRecords(base, size, records[k].first, records[k].second, &reader);
-    if (!reader.group) {
-      return Error{"backward pass: group " + std::to_string(k) + " at byte " +
-                   std::to_string(records[k].first) + " could not be read again" +
-                   (scan.dropped ? ": " + scan.dropped->reason : std::string())};
-    }
-    reader.group->sequence = last_sequence - reader.group->sequence;
-    backward.OnGroup(*reader.group, reader.end);
+    auto reader = ReadGroupAgain(base, size, records, k, "backward pass");
+    if (!reader.ok()) return Error{reader.error()};
+    reader->group->sequence = last_sequence - reader->group->sequence;
+    backward.OnGroup(*reader->group, reader->end);
     if (progress && k % 256 == 0) progress(1.0 - static_cast<double>(k) / records.size());
   }
   const size_t groups = backward.frames_.size();
@@ -92,6 +107,45 @@ StatusOr<int> FillFromBackward(const uint8_t* base, size_t size, Retriangulator*
   }
   std::vector<std::vector<bool>> taken;
   auto count = FillFromBackwardPass(&rows, *backward, &taken);  // rows unchanged on an error
+  for (size_t k = 0; k < rows.size(); ++k) forward->frames_[k].positions_m = std::move(rows[k]);
+  return count;
+}
+
+StatusOr<int> BridgeGaps(const uint8_t* base, size_t size, Retriangulator* forward,
+                         const std::map<std::string, Camera>& overrides, size_t markers) {
+  const auto& events = forward->camera_events_;
+  std::vector<std::optional<Camera>> event_cameras(events.size());  // built when first needed
+  const GroupViewsFn views_of = [&](size_t k) -> StatusOr<std::vector<BridgeView>> {
+    if (k >= forward->group_records_.size())
+      return Error{"gap bridge: group " + std::to_string(k) + " has no journal records"};
+    auto reader = ReadGroupAgain(base, size, forward->group_records_, k, "gap bridge");
+    if (!reader.ok()) return Error{reader.error()};
+    const std::vector<size_t> in_force = CameraEventsAt(events, k);
+    std::vector<BridgeView> views;
+    for (const View& v : reader->group->views) {
+      const size_t slot = static_cast<size_t>(v.camera_slot);
+      if (slot >= in_force.size() || in_force[slot] == 0) continue;
+      const size_t e = in_force[slot] - 1;
+      if (!event_cameras[e]) {
+        auto it = overrides.find(events[e].name);
+        event_cameras[e] = it != overrides.end() ? it->second : events[e].camera_m;
+      }
+      BridgeView view{&*event_cameras[e], {}};
+      for (const auto& p : v.frame.points) view.points_px.emplace_back(p.x, p.y);
+      views.push_back(std::move(view));
+    }
+    return views;
+  };
+  PassRows rows(forward->frames_.size());
+  std::vector<std::vector<float>> rms_px(rows.size());
+  for (size_t k = 0; k < rows.size(); ++k) {
+    rows[k] = forward->frames_[k].positions_m;
+    rows[k].resize(markers, MarkerTake::Missing());
+    rms_px[k] = forward->frames_[k].rms_px;
+  }
+  std::vector<std::vector<bool>> bridged;
+  auto count = BridgeShortGaps(&rows, rms_px, views_of, &bridged);
+  if (!count.ok()) return count;  // the rows stand
   for (size_t k = 0; k < rows.size(); ++k) forward->frames_[k].positions_m = std::move(rows[k]);
   return count;
 }

@@ -160,4 +160,9 @@ StatusOr<int> FillFromBackward(const uint8_t* base, size_t size, Retriangulator*
                                const std::map<std::string, Camera>& overrides, size_t markers,
                                const std::function<void(double)>& progress);
 
+// Bridges `forward`'s short gaps from the groups' own 2D points (gap_bridge.h). Returns the
+// samples taken; on an error `forward` is as it was.
+StatusOr<int> BridgeGaps(const uint8_t* base, size_t size, Retriangulator* forward,
+                         const std::map<std::string, Camera>& overrides, size_t markers);
+
 }  // namespace mocap

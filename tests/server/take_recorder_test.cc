@@ -12,6 +12,8 @@
 #include "common/formats/c3d_reader.h"
 #include "common/formats/csv_reader.h"
 #include "common/formats/trc_reader.h"
+#include "server/export/take_passes.h"
+#include "server/take/journal_file.h"
 #include "server/take/take_folder.h"
 #include "tests/testing/synthetic_cameras.h"
 
@@ -312,6 +314,34 @@ TEST(TakeExport, TwoPassesAgreeWithOneOnAPlainTake) {
     }
 }
 
+// The gap bridge reads a gap's group again from the journal, with the cameras of that group:
+// B taken out of the labelled rows in groups 5 and 6 is measured again from its 2D points.
+TEST(TakeExport, TheGapBridgeMeasuresAGapFromTheJournalledPoints) {
+  TempDir dir;
+  const std::vector<Camera> cameras = {RingCamera(0), RingCamera(1), RingCamera(2)};
+  const std::string take_dir = RecordTake(dir, cameras, MarkerSet{{"A", "B", "C"}, {}, 1, {}}, 12,
+                                          [&](int g) { return MakeGroup(g, cameras); });
+  auto file = take::MappedFile::Open(take::JournalPath(take_dir));
+  ASSERT_TRUE(file.ok()) << file.error();
+  LoadedTake loaded;
+  Retriangulator visitor({}, &loaded, nullptr);
+  take::ScanJournal((*file)->data(), (*file)->size(), &visitor);
+  ASSERT_EQ(visitor.frames_.size(), 12u);
+  for (size_t g = 5; g < 7; ++g) visitor.frames_[g].positions_m[1] = MarkerTake::Missing();
+  auto bridged = BridgeGaps((*file)->data(), (*file)->size(), &visitor, {}, 3);
+  ASSERT_TRUE(bridged.ok()) << bridged.error();
+  EXPECT_EQ(*bridged, 2);
+  for (size_t g = 5; g < 7; ++g) {
+    EXPECT_LT((visitor.frames_[g].positions_m[1] - PointAt(1, g)).norm(), 1e-6) << g;
+  }
+  // A journal cut short: the group cannot be read again, an error naming it; the rows stand.
+  visitor.frames_[5].positions_m[1] = MarkerTake::Missing();
+  auto cut = BridgeGaps((*file)->data(), visitor.group_records_[5].first + 4, &visitor, {}, 3);
+  ASSERT_FALSE(cut.ok());
+  EXPECT_NE(cut.error().find("gap bridge: group 5"), std::string::npos) << cut.error();
+  EXPECT_FALSE(std::isfinite(visitor.frames_[5].positions_m[1].x()));
+}
+
 // C is named by cam0 alone (the others send it unlabelled) and hidden from cam2 for the first
 // 10 groups: forwards it needs 3 cameras to be named, so it starts at group 10; the backward
 // pass follows it from there to group 0 in the 2 cameras that see it.
@@ -320,7 +350,8 @@ TEST(TakeExport, TheBackwardPassFollowsAMarkerBackIntoTheGroupsBeforeItWasFound)
   const std::vector<Camera> cameras = {RingCamera(0), RingCamera(1), RingCamera(2)};
   const auto c_late = [&](int g) {
     Group group = MakeGroup(g, cameras);
-    for (int slot = 1; slot < 3; ++slot) group.views[slot].frame.points[2].marker_index = protocol::kUnlabeled;
+    for (int slot = 1; slot < 3; ++slot)
+      group.views[slot].frame.points[2].marker_index = protocol::kUnlabeled;
     if (g < 10) group.views[2].frame.points.pop_back();
     return group;
   };

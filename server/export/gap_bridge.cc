@@ -1,0 +1,194 @@
+#include "server/export/gap_bridge.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/geometry/robust_triangulation.h"
+
+namespace mocap {
+namespace {
+
+bool Measured(const Eigen::Vector3d& p) { return std::isfinite(p.x()); }
+
+// The velocity (metres per group) at measurement `at`, from its neighbour `other` one group
+// away (before or after), or the chord's when that neighbour is missing.
+Eigen::Vector3d VelocityAt(const PassRows& rows, size_t m, size_t at, long other,
+                           const Eigen::Vector3d& chord_velocity) {
+  if (other < 0 || static_cast<size_t>(other) >= rows.size() || !Measured(rows[other][m]))
+    return chord_velocity;
+  return other < static_cast<long>(at) ? Eigen::Vector3d(rows[at][m] - rows[other][m])
+                                       : Eigen::Vector3d(rows[other][m] - rows[at][m]);
+}
+
+// The gap's samples between measurements at `before` and `after` (cubic Hermite in groups).
+void AddGapPath(const PassRows& rows, size_t m, size_t before, size_t after,
+                std::vector<GapSample>* out) {
+  const Eigen::Vector3d& p0 = rows[before][m];
+  const Eigen::Vector3d& p1 = rows[after][m];
+  const double span = static_cast<double>(after - before);
+  const Eigen::Vector3d chord = (p1 - p0) / span;
+  const Eigen::Vector3d v0 = VelocityAt(rows, m, before, static_cast<long>(before) - 1, chord);
+  const Eigen::Vector3d v1 = VelocityAt(rows, m, after, static_cast<long>(after) + 1, chord);
+  for (size_t g = before + 1; g < after; ++g) {
+    const double s = static_cast<double>(g - before) / span;
+    const double h00 = (1 + 2 * s) * (1 - s) * (1 - s), h10 = s * (1 - s) * (1 - s);
+    const double h01 = s * s * (3 - 2 * s), h11 = s * s * (s - 1);
+    out->push_back({g, m, h00 * p0 + h10 * span * v0 + h01 * p1 + h11 * span * v1});
+  }
+}
+
+// The reprojection error above which a bridge is not taken.
+double ErrorBound(const PassRows& rows, const std::vector<std::vector<float>>& rms_px,
+                  const GapBridgeOptions& options) {
+  std::vector<float> errors;
+  for (size_t g = 0; g < rows.size() && g < rms_px.size(); ++g)
+    for (size_t m = 0; m < rows[g].size() && m < rms_px[g].size(); ++m)
+      if (Measured(rows[g][m]) && rms_px[g][m] > 0) errors.push_back(rms_px[g][m]);
+  if (errors.empty()) return options.min_rms_bound_px;
+  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+  return std::max(options.min_rms_bound_px, options.max_rms_ratio * errors[errors.size() / 2]);
+}
+
+// The offset from the path above which a bridge is not taken: offset_ratio times the median
+// distance, over the take, between a measurement and the path a 1-group gap there would have.
+double OffsetBound(const PassRows& rows, const GapBridgeOptions& options) {
+  std::vector<double> offsets;
+  std::vector<GapSample> one;
+  for (size_t g = 1; g + 1 < rows.size(); ++g) {
+    for (size_t m = 0; m < rows[g].size(); ++m) {
+      if (!Measured(rows[g][m]) || !Measured(rows[g - 1][m]) || !Measured(rows[g + 1][m])) continue;
+      one.clear();
+      AddGapPath(rows, m, g - 1, g + 1, &one);
+      offsets.push_back((one.front().path_m - rows[g][m]).norm());
+    }
+  }
+  if (offsets.empty()) return options.min_offset_m;
+  std::nth_element(offsets.begin(), offsets.begin() + offsets.size() / 2, offsets.end());
+  return std::clamp(options.offset_ratio * offsets[offsets.size() / 2], options.min_offset_m,
+                    options.max_offset_m);
+}
+
+// The other markers of a group where they are: measured, or on a gap's path (`group_gaps`: the
+// gaps' samples in that group).
+std::vector<Eigen::Vector3d> OthersAt(const PassRows& rows,
+                                      const std::vector<GapSample>& group_gaps,
+                                      const GapSample& sample) {
+  std::vector<Eigen::Vector3d> others;
+  for (size_t n = 0; n < rows[sample.group].size(); ++n)
+    if (n != sample.marker && Measured(rows[sample.group][n]))
+      others.push_back(rows[sample.group][n]);
+  for (const GapSample& g : group_gaps)
+    if (g.marker != sample.marker) others.push_back(g.path_m);
+  return others;
+}
+
+// The point of `view` that is the marker's: nearest the path's projection, within the radius,
+// with every other marker projecting at least twice as far from it plus the clearance.
+std::optional<Eigen::Vector2d> MarkersPoint(const BridgeView& view, const Eigen::Vector3d& path_m,
+                                            const std::vector<Eigen::Vector3d>& others,
+                                            double radius_px, double clearance_px) {
+  const auto at = view.camera->ProjectToPixel(path_m);
+  if (!at || !view.camera->InImage(*at)) return std::nullopt;
+  const Eigen::Vector2d* nearest = nullptr;
+  double nearest_px = radius_px;
+  for (const Eigen::Vector2d& p : view.points_px) {
+    const double d = (p - *at).norm();
+    if (d <= nearest_px) nearest_px = d, nearest = &p;
+  }
+  if (nearest == nullptr) return std::nullopt;
+  for (const Eigen::Vector3d& other : others) {
+    const auto other_at = view.camera->ProjectToPixel(other);
+    if (other_at && (*nearest - *other_at).norm() < 2 * nearest_px + clearance_px)
+      return std::nullopt;
+  }
+  return *nearest;
+}
+
+struct Bounds {
+  double rms_px = 0;
+  double offset_m = 0;
+};
+
+// How far from the path's projection the marker's point can be: the offset bound seen from the
+// camera (metres: the journal's cameras) plus the reprojection error bound, at most
+// search_radius_px.
+double SearchRadiusPx(const Camera& camera, const GapSample& sample, const Bounds& bounds,
+                      const GapBridgeOptions& options) {
+  const double depth = camera.PointInCam(sample.path_m).z();
+  if (depth <= 0) return 0;
+  const double px_per_m = std::max(camera.intrinsics.fx, camera.intrinsics.fy) / depth;
+  return std::min(options.search_radius_px, bounds.offset_m * px_per_m + bounds.rms_px);
+}
+
+std::optional<Eigen::Vector3d> Bridge(const std::vector<BridgeView>& views, const GapSample& sample,
+                                      const std::vector<Eigen::Vector3d>& others,
+                                      const Bounds& bounds, const GapBridgeOptions& options) {
+  std::vector<Observation> observations;
+  for (const BridgeView& view : views) {
+    if (view.camera == nullptr) continue;
+    if (auto p = MarkersPoint(view, sample.path_m, others,
+                              SearchRadiusPx(*view.camera, sample, bounds, options),
+                              options.clearance_px))
+      observations.push_back({view.camera, *p});
+  }
+  if (observations.size() < 2) return std::nullopt;
+  RobustTriangulationOptions triangulation;
+  triangulation.inlier_threshold_px = 1.0;  // the server's (group_triangulation.cc)
+  const auto point = TriangulateRobust(observations, triangulation);
+  if (!point || point->inliers.size() < 2) return std::nullopt;
+  const Eigen::Vector3d& at = point->point.point_in_world;
+  if ((at - sample.path_m).norm() > bounds.offset_m) return std::nullopt;
+  if (point->point.rms_reprojection_error_px > bounds.rms_px) return std::nullopt;
+  for (const Eigen::Vector3d& other : others)
+    if ((other - at).norm() < options.min_separation_m) return std::nullopt;
+  return at;
+}
+
+}  // namespace
+
+std::vector<GapSample> FindShortGaps(const PassRows& rows, int max_gap) {
+  std::vector<GapSample> gaps;
+  const size_t markers = rows.empty() ? 0 : rows.front().size();
+  for (size_t m = 0; m < markers; ++m) {
+    long last = -1;  // the last group that measured m
+    for (size_t g = 0; g < rows.size(); ++g) {
+      if (m >= rows[g].size() || !Measured(rows[g][m])) continue;
+      const long missing = static_cast<long>(g) - last - 1;
+      if (last >= 0 && missing > 0 && missing <= max_gap)
+        AddGapPath(rows, m, static_cast<size_t>(last), g, &gaps);
+      last = static_cast<long>(g);
+    }
+  }
+  std::sort(gaps.begin(), gaps.end(), [](const GapSample& a, const GapSample& b) {
+    return a.group != b.group ? a.group < b.group : a.marker < b.marker;
+  });
+  return gaps;
+}
+
+StatusOr<int> BridgeShortGaps(PassRows* rows, const std::vector<std::vector<float>>& rms_px,
+                              const GroupViewsFn& views_of, std::vector<std::vector<bool>>* bridged,
+                              const GapBridgeOptions& options) {
+  const std::vector<GapSample> gaps = FindShortGaps(*rows, options.max_gap);
+  const Bounds bounds{ErrorBound(*rows, rms_px, options), OffsetBound(*rows, options)};
+  std::vector<std::pair<GapSample, Eigen::Vector3d>> taken;
+  for (size_t first = 0, end = 0; first < gaps.size(); first = end) {
+    end = first;
+    while (end < gaps.size() && gaps[end].group == gaps[first].group) ++end;
+    const std::vector<GapSample> group_gaps(gaps.begin() + first, gaps.begin() + end);
+    auto views = views_of(gaps[first].group);
+    if (!views.ok()) return Error{views.error()};
+    for (const GapSample& sample : group_gaps) {
+      if (auto at = Bridge(*views, sample, OthersAt(*rows, group_gaps, sample), bounds, options))
+        taken.emplace_back(sample, *at);
+    }
+  }
+  bridged->assign(rows->size(), {});
+  for (size_t g = 0; g < rows->size(); ++g) (*bridged)[g].assign((*rows)[g].size(), false);
+  for (const auto& [sample, at] : taken) {
+    (*rows)[sample.group][sample.marker] = at;
+    (*bridged)[sample.group][sample.marker] = true;
+  }
+  return static_cast<int>(taken.size());
+}
+
+}  // namespace mocap

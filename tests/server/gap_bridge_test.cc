@@ -1,0 +1,156 @@
+// Short gaps bridged from the groups' own 2D points (server/export/gap_bridge.h): four cameras
+// 4 m from the volume's centre, two markers, marker 0 missing from the rows in a gap while the
+// cameras' points are there.
+#include "server/export/gap_bridge.h"
+
+#include <gtest/gtest.h>
+
+#include "common/formats/marker_take.h"
+#include "tests/testing/synthetic_cameras.h"
+
+namespace mocap {
+namespace {
+
+constexpr size_t kGroups = 12;
+
+// Marker 0 moves 1 cm per group along x; marker 1 follows it 0.3 m away along y.
+Eigen::Vector3d At(size_t m, size_t g) {
+  return Eigen::Vector3d(0.1 + 0.01 * static_cast<double>(g), 0.3 * static_cast<double>(m), 1);
+}
+
+class GapBridgeTest : public ::testing::Test {
+ protected:
+  GapBridgeTest() : cameras_(testing::FourCamerasAroundTheOrigin()) {
+    for (size_t g = 0; g < kGroups; ++g) rows_.push_back({At(0, g), At(1, g)});
+    rms_px_.assign(kGroups, {0.05f, 0.05f});
+    points_.assign(kGroups, std::vector<std::vector<Eigen::Vector3d>>(cameras_.size()));
+    for (size_t g = 0; g < kGroups; ++g)
+      for (size_t c = 0; c < cameras_.size(); ++c) points_[g][c] = {At(0, g), At(1, g)};
+  }
+  void Remove(size_t from, size_t to, size_t m = 0) {
+    for (size_t g = from; g < to; ++g) rows_[g][m] = MarkerTake::Missing();
+  }
+  GroupViewsFn Views() {
+    return [this](size_t g) -> StatusOr<std::vector<BridgeView>> {
+      ++reads_;
+      std::vector<BridgeView> views;
+      for (size_t c = 0; c < cameras_.size(); ++c) {
+        BridgeView view{cameras_[c].get(), {}};
+        for (const Eigen::Vector3d& p : points_[g][c])
+          view.points_px.push_back(*cameras_[c]->ProjectToPixel(p));
+        if (c == 0 && merged_px_) view.points_px.push_back(*merged_px_);
+        views.push_back(view);
+      }
+      return views;
+    };
+  }
+  int Bridge() {
+    auto count = BridgeShortGaps(&rows_, rms_px_, Views(), &bridged_);
+    EXPECT_TRUE(count.ok()) << count.error();
+    return count.ok() ? *count : -1;
+  }
+
+  std::vector<std::unique_ptr<Camera>> cameras_;
+  PassRows rows_;
+  std::vector<std::vector<float>> rms_px_;
+  std::vector<std::vector<std::vector<Eigen::Vector3d>>> points_;  // [group][camera]: drawn
+  std::optional<Eigen::Vector2d> merged_px_;  // one more point of camera 0, every group
+  std::vector<std::vector<bool>> bridged_;
+  int reads_ = 0;
+};
+
+TEST_F(GapBridgeTest, TheGapsPathFollowsAConstantVelocity) {
+  Remove(4, 7);
+  const auto gaps = FindShortGaps(rows_, 4);
+  ASSERT_EQ(gaps.size(), 3u);
+  for (size_t i = 0; i < gaps.size(); ++i) {
+    EXPECT_EQ(gaps[i].group, 4 + i);
+    EXPECT_EQ(gaps[i].marker, 0u);
+    EXPECT_LT((gaps[i].path_m - At(0, 4 + i)).norm(), 1e-12);
+  }
+}
+
+TEST_F(GapBridgeTest, OnlyShortGapsBetweenTwoMeasurements) {
+  Remove(0, 2);     // the take's start: nothing before it
+  Remove(3, 8, 1);  // 5 groups: longer than 4
+  Remove(11, 12);   // the take's end
+  EXPECT_TRUE(FindShortGaps(rows_, 4).empty());
+  EXPECT_EQ(FindShortGaps(rows_, 5).size(), 5u);
+}
+
+TEST_F(GapBridgeTest, TheMarkersOwnPointsBridgeItsGap) {
+  Remove(4, 6);
+  EXPECT_EQ(Bridge(), 2);
+  EXPECT_EQ(reads_, 2);  // only the groups with a gap are read
+  for (size_t g = 4; g < 6; ++g) {
+    EXPECT_TRUE(bridged_[g][0]);
+    EXPECT_LT((rows_[g][0] - At(0, g)).norm(), 1e-9) << "group " << g;
+  }
+  EXPECT_FALSE(bridged_[3][0]);
+  EXPECT_FALSE(bridged_[4][1]);
+}
+
+TEST_F(GapBridgeTest, AMarkerNoCameraSeesStaysMissing) {
+  Remove(5, 6);
+  for (auto& camera : points_[5]) camera = {At(1, 5)};
+  EXPECT_EQ(Bridge(), 0);
+  EXPECT_FALSE(std::isfinite(rows_[5][0].x()));
+}
+
+TEST_F(GapBridgeTest, OneCameraIsNotEnough) {
+  Remove(5, 6);
+  for (size_t c = 1; c < cameras_.size(); ++c) points_[5][c] = {At(1, 5)};
+  EXPECT_EQ(Bridge(), 0);
+}
+
+// Camera 0 sees markers 0 and 1 as one merged blob in group 5: marker 1 sits behind marker 0 on
+// camera 0's ray, 0.7 px beside it, and the blob's centroid 0.2 px from marker 0 toward it. The
+// centroid is within the search radius of marker 0's path, but marker 1 projects 0.5 px from
+// it: it is nobody's (used, it would pull marker 0 off). The other cameras see both apart.
+TEST_F(GapBridgeTest, AMergedBlobIsNotTheMarkers) {
+  Remove(5, 6);
+  const Camera& camera0 = *cameras_[0];
+  const Eigen::Vector3d ray = (At(0, 5) - camera0.CenterInWorld()).normalized();
+  const Eigen::Vector3d sideways = ray.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const double metres_per_px = (At(0, 5) - camera0.CenterInWorld()).norm() / camera0.intrinsics.fx;
+  const Eigen::Vector3d neighbour = At(0, 5) + 0.05 * ray + 0.7 * metres_per_px * sideways;
+  rows_[5][1] = neighbour;
+  for (size_t c = 1; c < cameras_.size(); ++c) points_[5][c] = {At(0, 5), neighbour};
+  const Eigen::Vector2d marker_px = *camera0.ProjectToPixel(At(0, 5));
+  const Eigen::Vector2d neighbour_px = *camera0.ProjectToPixel(neighbour);
+  ASSERT_NEAR((neighbour_px - marker_px).norm(), 0.7, 0.05);
+  points_[5][0] = {};
+  merged_px_ = marker_px + 0.2 * (neighbour_px - marker_px).normalized();
+  EXPECT_EQ(Bridge(), 1);
+  EXPECT_LT((rows_[5][0] - At(0, 5)).norm(), 1e-9);
+}
+
+TEST_F(GapBridgeTest, ATriangulationFarFromThePathIsRefused) {
+  Remove(5, 6);
+  const Eigen::Vector3d elsewhere = At(0, 5) + Eigen::Vector3d(0, 0, 0.015);
+  for (auto& camera : points_[5]) camera = {elsewhere, At(1, 5)};
+  EXPECT_EQ(Bridge(), 0);
+  GapBridgeOptions wider;
+  wider.search_radius_px = 4;
+  wider.min_offset_m = 0.02;
+  wider.max_offset_m = 0.02;
+  auto count = BridgeShortGaps(&rows_, rms_px_, Views(), &bridged_, wider);
+  ASSERT_TRUE(count.ok());
+  EXPECT_EQ(*count, 1);  // the same points within the wider bounds
+}
+
+TEST_F(GapBridgeTest, AGroupThatCannotBeReadIsAnErrorAndTheRowsStand) {
+  Remove(5, 6);
+  const PassRows before = rows_;
+  auto count = BridgeShortGaps(
+      &rows_, rms_px_,
+      [](size_t) -> StatusOr<std::vector<BridgeView>> { return Error{"group 5 at byte 9: torn"}; },
+      &bridged_);
+  ASSERT_FALSE(count.ok());
+  EXPECT_NE(count.error().find("byte 9"), std::string::npos);
+  EXPECT_FALSE(std::isfinite(rows_[5][0].x()));
+  EXPECT_EQ(rows_[4][0], before[4][0]);
+}
+
+}  // namespace
+}  // namespace mocap

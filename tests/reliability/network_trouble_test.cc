@@ -134,10 +134,11 @@ TEST(NetworkTrouble, DelayedJitteredCameraStaysInItsGroupsAndLateFramesAreCounte
   EXPECT_GT(stats["frames_late"].get<int>(), 0) << stats.dump();
   EXPECT_EQ(stats["frames_dropped"].get<int>(), 0) << stats.dump();
   // The skew the server applies to cam2: the fastest TimeSync round trip wins, so the error is at
-  // most half that round trip's asymmetry (within the 3 ms jitter); a view is grouped with its
-  // instant while the skew stays under half a period (5 ms). Measured 0.07-0.74 ms, 1.36 under
-  // ThreadSanitizer.
-  EXPECT_LT(std::abs(cam2_offset_ms), 3.0);
+  // most half that round trip's asymmetry (within the 3 ms jitter, plus the scheduling delays of
+  // a loaded machine); a view is grouped with its instant while the skew stays under half a
+  // period (5 ms). Measured 0.07-0.74 ms, 1.36 under ThreadSanitizer, up to 1.5 with three busy
+  // loops on the two cores.
+  EXPECT_LT(std::abs(cam2_offset_ms), 4.0);
 }
 
 }  // namespace

@@ -83,10 +83,11 @@ std::vector<Eigen::Vector3d> OthersAt(const PassRows& rows,
 }
 
 // The point of `view` that is the marker's: nearest the path's projection, within the radius,
-// with every other marker projecting at least twice as far from it plus the clearance.
+// with every other marker projecting at least twice as far from it plus the clearance, or within
+// shared_px of the path's projection.
 std::optional<Eigen::Vector2d> MarkersPoint(const BridgeView& view, const Eigen::Vector3d& path_m,
                                             const std::vector<Eigen::Vector3d>& others,
-                                            double radius_px, double clearance_px) {
+                                            double radius_px, const GapBridgeOptions& options) {
   const auto at = view.camera->ProjectToPixel(path_m);
   if (!at || !view.camera->InImage(*at)) return std::nullopt;
   const Eigen::Vector2d* nearest = nullptr;
@@ -98,7 +99,8 @@ std::optional<Eigen::Vector2d> MarkersPoint(const BridgeView& view, const Eigen:
   if (nearest == nullptr) return std::nullopt;
   for (const Eigen::Vector3d& other : others) {
     const auto other_at = view.camera->ProjectToPixel(other);
-    if (other_at && (*nearest - *other_at).norm() < 2 * nearest_px + clearance_px)
+    if (other_at && (*nearest - *other_at).norm() < 2 * nearest_px + options.clearance_px &&
+        (*other_at - *at).norm() > options.shared_px)
       return std::nullopt;
   }
   return *nearest;
@@ -127,8 +129,7 @@ std::optional<Eigen::Vector3d> Bridge(const std::vector<BridgeView>& views, cons
   for (const BridgeView& view : views) {
     if (view.camera == nullptr) continue;
     if (auto p = MarkersPoint(view, sample.path_m, others,
-                              SearchRadiusPx(*view.camera, sample, bounds, options),
-                              options.clearance_px))
+                              SearchRadiusPx(*view.camera, sample, bounds, options), options))
       observations.push_back({view.camera, *p});
   }
   if (observations.size() < 2) return std::nullopt;

@@ -5,10 +5,13 @@
 // projection, within the search radius (below), is the marker's when every other marker of the
 // group (measured, or on a gap's path) projects at least twice as far from it plus
 // `clearance_px`: a merged blob's centroid lies between its markers, a neighbour's blob on the
-// neighbour; either is nobody's. With two such cameras or more, the robust triangulation of
-// their points (the server's, 1 px inlier threshold) is the marker's position if it is near the
-// path (below), clear of every other marker by `min_separation_m`, and its reprojection error
-// within max_rms_ratio times the take's median (and min_rms_bound_px).
+// neighbour; either is nobody's. Unless that marker projects within `shared_px` of the path's
+// projection: the point is then near both, the marker's as much as the other's, and off the
+// marker's projection by that much at most (a neighbour hidden there by dropout, or merged). With
+// two such cameras or more, the robust triangulation of their points (the server's, 1 px inlier
+// threshold) is the marker's position if it is near the path (below), clear of every other marker
+// by `min_separation_m`, and its reprojection error within max_rms_ratio times the take's median
+// (and min_rms_bound_px).
 //
 // What it catches: the samples the labeller refused although two cameras or more saw the
 // marker apart (a blob its area test calls merged, a neighbour's prediction through dropout on
@@ -35,6 +38,7 @@ struct GapBridgeOptions {
   // error bound, at most search_radius_px.
   double search_radius_px = 2.0;
   double clearance_px = 0.5;
+  double shared_px = 0.5;
   // Of the triangulation from the path: offset_ratio times the take's median distance between a
   // measurement and the path through its neighbours (0.4 mm noise-free on the CMU walk, 4.1-4.4
   // mm with 0.2 px noise), within [min_offset_m, max_offset_m].

@@ -125,6 +125,24 @@ TEST_F(GapBridgeTest, AMergedBlobIsNotTheMarkers) {
   EXPECT_LT((rows_[5][0] - At(0, 5)).norm(), 1e-9);
 }
 
+// Marker 1, measured by the other cameras, is hidden from camera 0 in group 5 and projects
+// there 0.3 px from marker 0, whose blob camera 0 sees: the blob is near both, so it counts for
+// marker 0 (off its projection by 0.3 px at most), and with camera 1 it is enough.
+TEST_F(GapBridgeTest, ABlobNearTwoMarkersProjectionsIsBothOfTheirs) {
+  Remove(5, 6);
+  const Camera& camera0 = *cameras_[0];
+  const Eigen::Vector3d ray = (At(0, 5) - camera0.CenterInWorld()).normalized();
+  const Eigen::Vector3d sideways = ray.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const double metres_per_px = (At(0, 5) - camera0.CenterInWorld()).norm() / camera0.intrinsics.fx;
+  const Eigen::Vector3d hidden = At(0, 5) + 0.05 * ray + 0.3 * metres_per_px * sideways;
+  rows_[5][1] = hidden;
+  points_[5][0] = {At(0, 5)};
+  points_[5][1] = {At(0, 5), hidden};
+  points_[5][2] = points_[5][3] = {hidden};
+  EXPECT_EQ(Bridge(), 1);
+  EXPECT_LT((rows_[5][0] - At(0, 5)).norm(), 1e-9);
+}
+
 TEST_F(GapBridgeTest, ATriangulationFarFromThePathIsRefused) {
   Remove(5, 6);
   const Eigen::Vector3d elsewhere = At(0, 5) + Eigen::Vector3d(0, 0, 0.015);

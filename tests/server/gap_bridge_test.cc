@@ -44,6 +44,15 @@ class GapBridgeTest : public ::testing::Test {
       return views;
     };
   }
+  // A point 5 cm behind marker 0 (group 5) on camera 0's ray, then `px` pixels sideways there.
+  Eigen::Vector3d BehindMarker0OnCamera0(double px) const {
+    const Camera& camera0 = *cameras_[0];
+    const Eigen::Vector3d ray = (At(0, 5) - camera0.CenterInWorld()).normalized();
+    const Eigen::Vector3d sideways = ray.cross(Eigen::Vector3d::UnitZ()).normalized();
+    const double metres_per_px =
+        (At(0, 5) - camera0.CenterInWorld()).norm() / camera0.intrinsics.fx;
+    return At(0, 5) + 0.05 * ray + px * metres_per_px * sideways;
+  }
   int Bridge() {
     auto count = BridgeShortGaps(&rows_, rms_px_, Views(), &bridged_);
     EXPECT_TRUE(count.ok()) << count.error();
@@ -110,10 +119,7 @@ TEST_F(GapBridgeTest, OneCameraIsNotEnough) {
 TEST_F(GapBridgeTest, AMergedBlobIsNotTheMarkers) {
   Remove(5, 6);
   const Camera& camera0 = *cameras_[0];
-  const Eigen::Vector3d ray = (At(0, 5) - camera0.CenterInWorld()).normalized();
-  const Eigen::Vector3d sideways = ray.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const double metres_per_px = (At(0, 5) - camera0.CenterInWorld()).norm() / camera0.intrinsics.fx;
-  const Eigen::Vector3d neighbour = At(0, 5) + 0.05 * ray + 0.7 * metres_per_px * sideways;
+  const Eigen::Vector3d neighbour = BehindMarker0OnCamera0(0.7);
   rows_[5][1] = neighbour;
   for (size_t c = 1; c < cameras_.size(); ++c) points_[5][c] = {At(0, 5), neighbour};
   const Eigen::Vector2d marker_px = *camera0.ProjectToPixel(At(0, 5));
@@ -130,11 +136,7 @@ TEST_F(GapBridgeTest, AMergedBlobIsNotTheMarkers) {
 // marker 0 (off its projection by 0.3 px at most), and with camera 1 it is enough.
 TEST_F(GapBridgeTest, ABlobNearTwoMarkersProjectionsIsBothOfTheirs) {
   Remove(5, 6);
-  const Camera& camera0 = *cameras_[0];
-  const Eigen::Vector3d ray = (At(0, 5) - camera0.CenterInWorld()).normalized();
-  const Eigen::Vector3d sideways = ray.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const double metres_per_px = (At(0, 5) - camera0.CenterInWorld()).norm() / camera0.intrinsics.fx;
-  const Eigen::Vector3d hidden = At(0, 5) + 0.05 * ray + 0.3 * metres_per_px * sideways;
+  const Eigen::Vector3d hidden = BehindMarker0OnCamera0(0.3);
   rows_[5][1] = hidden;
   points_[5][0] = {At(0, 5)};
   points_[5][1] = {At(0, 5), hidden};

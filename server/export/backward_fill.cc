@@ -34,18 +34,6 @@ Status CheckShapes(const PassRows& forward, const BackwardPassRows& backward) {
   return OkStatus();
 }
 
-// The reprojection error above which a backward measurement is not taken.
-double ErrorBound(const BackwardPassRows& backward, const BackwardFillOptions& options) {
-  std::vector<float> errors;
-  for (size_t g = 0; g < backward.positions_m.size(); ++g)
-    for (size_t m = 0; m < backward.positions_m[g].size(); ++m)
-      if (Measured(backward.positions_m[g][m]) && backward.rms_px[g][m] > 0)
-        errors.push_back(backward.rms_px[g][m]);
-  if (errors.empty()) return INFINITY;
-  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
-  return std::max(options.min_rms_bound_px, options.max_rms_ratio * errors[errors.size() / 2]);
-}
-
 // Whether backward's marker m in group g is clear of every other marker of the forward pass.
 bool ClearOfOthers(const PassRows& forward, const Eigen::Vector3d& at, size_t g, size_t m,
                    double min_separation_m) {
@@ -58,12 +46,24 @@ bool ClearOfOthers(const PassRows& forward, const Eigen::Vector3d& at, size_t g,
 
 }  // namespace
 
+double MedianErrorBoundPx(const PassRows& rows, const std::vector<std::vector<float>>& rms_px,
+                          double ratio, double min_px) {
+  std::vector<float> errors;
+  for (size_t g = 0; g < rows.size() && g < rms_px.size(); ++g)
+    for (size_t m = 0; m < rows[g].size() && m < rms_px[g].size(); ++m)
+      if (Measured(rows[g][m]) && rms_px[g][m] > 0) errors.push_back(rms_px[g][m]);
+  if (errors.empty()) return INFINITY;
+  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+  return std::max(min_px, ratio * errors[errors.size() / 2]);
+}
+
 StatusOr<int> FillFromBackwardPass(PassRows* forward, const BackwardPassRows& backward,
                                    std::vector<std::vector<bool>>* taken,
                                    const BackwardFillOptions& options) {
   if (Status shapes = CheckShapes(*forward, backward); !shapes.ok()) return Error{shapes.error()};
   const size_t groups = forward->size();
-  const double error_bound = ErrorBound(backward, options);
+  const double error_bound = MedianErrorBoundPx(backward.positions_m, backward.rms_px,
+                                                options.max_rms_ratio, options.min_rms_bound_px);
   PassRows& rows = *forward;  // column m changes only once m's events are known
   taken->assign(groups, {});
   for (size_t g = 0; g < groups; ++g) (*taken)[g].assign(rows[g].size(), false);

@@ -53,6 +53,12 @@ struct BackwardPassRows {
   std::vector<std::vector<uint32_t>> segment;
 };
 
+// The reprojection error above which a measurement added to a take is not taken: `ratio` times
+// the median of `rms_px` over the measured samples of `rows` (0: unknown, left out), at least
+// `min_px`; infinite when no error is known.
+double MedianErrorBoundPx(const PassRows& rows, const std::vector<std::vector<float>>& rms_px,
+                          double ratio, double min_px);
+
 // Fills `forward` from `backward` (see above); `taken[group][marker]` marks what was taken
 // (sized like `forward`). Returns the samples taken.
 StatusOr<int> FillFromBackwardPass(PassRows* forward, const BackwardPassRows& backward,

@@ -37,18 +37,6 @@ void AddGapPath(const PassRows& rows, size_t m, size_t before, size_t after,
   }
 }
 
-// The reprojection error above which a bridge is not taken.
-double ErrorBound(const PassRows& rows, const std::vector<std::vector<float>>& rms_px,
-                  const GapBridgeOptions& options) {
-  std::vector<float> errors;
-  for (size_t g = 0; g < rows.size() && g < rms_px.size(); ++g)
-    for (size_t m = 0; m < rows[g].size() && m < rms_px[g].size(); ++m)
-      if (Measured(rows[g][m]) && rms_px[g][m] > 0) errors.push_back(rms_px[g][m]);
-  if (errors.empty()) return options.min_rms_bound_px;
-  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
-  return std::max(options.min_rms_bound_px, options.max_rms_ratio * errors[errors.size() / 2]);
-}
-
 // The offset from the path above which a bridge is not taken: offset_ratio times the median
 // distance, over the take, between a measurement and the path a 1-group gap there would have.
 double OffsetBound(const PassRows& rows, const GapBridgeOptions& options) {
@@ -170,7 +158,9 @@ StatusOr<int> BridgeShortGaps(PassRows* rows, const std::vector<std::vector<floa
                               const GroupViewsFn& views_of, std::vector<std::vector<bool>>* bridged,
                               const GapBridgeOptions& options) {
   const std::vector<GapSample> gaps = FindShortGaps(*rows, options.max_gap);
-  const Bounds bounds{ErrorBound(*rows, rms_px, options), OffsetBound(*rows, options)};
+  const Bounds bounds{
+      MedianErrorBoundPx(*rows, rms_px, options.max_rms_ratio, options.min_rms_bound_px),
+      OffsetBound(*rows, options)};
   std::vector<std::pair<GapSample, Eigen::Vector3d>> taken;
   for (size_t first = 0, end = 0; first < gaps.size(); first = end) {
     end = first;

@@ -126,10 +126,7 @@ StatusOr<int> BridgeGaps(const uint8_t* base, size_t size, Retriangulator* forwa
       const size_t slot = static_cast<size_t>(v.camera_slot);
       if (slot >= in_force.size() || in_force[slot] == 0) continue;
       const size_t e = in_force[slot] - 1;
-      if (!event_cameras[e]) {
-        auto it = overrides.find(events[e].name);
-        event_cameras[e] = it != overrides.end() ? it->second : events[e].camera_m;
-      }
+      if (!event_cameras[e]) event_cameras[e] = CalibrationOf(events[e], overrides);
       BridgeView view{&*event_cameras[e], {}};
       for (const auto& p : v.frame.points) view.points_px.emplace_back(p.x, p.y);
       views.push_back(std::move(view));

@@ -35,6 +35,13 @@ struct TakeFrame {
   std::vector<uint32_t> segment;             // per marker: Marker3D::track_segment
 };
 
+// A journalled camera's calibration: the --calib one of its name, else the journal's.
+inline const Camera& CalibrationOf(const take::JournalCamera& camera,
+                                   const std::map<std::string, Camera>& overrides) {
+  auto it = overrides.find(camera.name);
+  return it != overrides.end() ? it->second : camera.camera_m;
+}
+
 // Re-triangulates every group as the scanner delivers it.
 class Retriangulator : public take::JournalVisitor {
  public:
@@ -51,12 +58,11 @@ class Retriangulator : public take::JournalVisitor {
       out_->camera_names.resize(slot + 1);
     }
     if (!learn_only_) camera_events_.push_back(c);
-    auto it = overrides_.find(c.name);
-    cameras_[slot] = std::make_unique<Camera>(it != overrides_.end() ? it->second : c.camera_m);
+    cameras_[slot] = std::make_unique<Camera>(CalibrationOf(c, overrides_));
     pointers_[slot] = cameras_[slot].get();
     out_->camera_names[slot] = c.name;
-    if (it != overrides_.end() && std::find(out_->recalibrated.begin(), out_->recalibrated.end(),
-                                            c.name) == out_->recalibrated.end()) {
+    if (overrides_.count(c.name) && std::find(out_->recalibrated.begin(), out_->recalibrated.end(),
+                                              c.name) == out_->recalibrated.end()) {
       out_->recalibrated.push_back(c.name);
     }
   }

@@ -137,10 +137,14 @@ Evaluation EvaluateTake(const MarkerTake& truth_in, const MarkerTake& result_in,
           ev.lost_samples.push_back({f, m, drawn[m].cameras_drawn, drawn[m].cameras_apart});
         continue;
       }
-      if (!observable) ++ev.invented;
-      if (!truth.IsVisible(f, m)) continue;
       const Eigen::Vector3d& p = result.positions[row][r];
       const double e = (p - truth.positions[f][m]).norm();
+      if (!observable) {
+        ++ev.invented;
+        ev.invented_samples.push_back(
+            {f, m, drawn[m].cameras_drawn, truth.IsVisible(f, m) ? 1000 * e : -1.0});
+      }
+      if (!truth.IsVisible(f, m)) continue;
       ours.Add(e);
       per_marker[m].Add(e);
       const int nearest = NearestTruthMarker(truth, f, p);

@@ -55,6 +55,15 @@ struct LostSample {
   std::vector<int> cameras_apart;  // of those, where its disc was a blob of its own
 };
 
+// A marker the result has in a frame where fewer than 2 cameras drew it: a point no
+// triangulation of that marker's own blobs could give (another marker's blobs, or invented).
+struct InventedSample {
+  int frame = 0;                   // truth frame index (0-based)
+  int marker = 0;                  // truth marker index
+  std::vector<int> cameras_drawn;  // rig indices (0 or 1 of them)
+  double error_mm = 0;             // from the truth, when the truth has the marker; else -1
+};
+
 struct Evaluation {
   int truth_frames = 0;
   int result_frames_matched = 0;  // truth frames with a row in the result
@@ -74,7 +83,8 @@ struct Evaluation {
   double ideal_max_mm = 0;
   std::vector<std::string> missing_names;  // truth markers absent from the result
   std::vector<MarkerError> per_marker;
-  std::vector<LostSample> lost_samples;  // every lost one, by frame then marker
+  std::vector<LostSample> lost_samples;          // every lost one, by frame then marker
+  std::vector<InventedSample> invented_samples;  // every invented one, by frame then marker
 };
 
 // `truth` and `result` in any units/up axis (converted with TakeToWorldMetres). The synthetic

@@ -11,9 +11,9 @@ double NumberOr(const nlohmann::json& j, const char* key, double fallback) {
 }
 
 std::string Row(const char* label, const std::string& value) {
-  char line[160];
-  std::snprintf(line, sizeof(line), "  %-34s %s\n", label, value.c_str());
-  return line;
+  char head[64];
+  std::snprintf(head, sizeof(head), "  %-34s ", label);
+  return head + value + "\n";
 }
 
 std::string Fixed(double v, int digits) {
@@ -72,6 +72,8 @@ nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options
   targets.push_back(
       {{"target", "0 markers lost (drawn by >= 2 cameras, merged or not)"}, {"met", ev.lost == 0}});
   targets.push_back({{"target", "0 frames lost"}, {"met", frames_lost == 0}});
+  targets.push_back({{"target", "0 invented samples (present where < 2 cameras drew it)"},
+                     {"met", ev.invented == 0}});
   bool all_met = true;
   for (const auto& t : targets) all_met = all_met && t["met"].get<bool>();
   j["targets"] = targets;
@@ -84,6 +86,15 @@ nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options
                           {"lost_samples", m.lost},
                           {"lost_apart_samples", m.lost_apart}});
   j["per_marker"] = per_marker;
+  nlohmann::json invented = nlohmann::json::array();
+  for (const InventedSample& s : ev.invented_samples)
+    invented.push_back(
+        {{"frame", s.frame},
+         {"marker", s.marker < static_cast<int>(ev.per_marker.size()) ? ev.per_marker[s.marker].name
+                                                                      : std::to_string(s.marker)},
+         {"cameras_drawn", s.cameras_drawn},
+         {"error_mm", s.error_mm}});
+  j["invented"] = invented;
   if (!run.server_stats.is_null()) j["server"] = run.server_stats;
   return j;
 }
@@ -106,6 +117,7 @@ std::string ReportTable(const nlohmann::json& r) {
   out << Row("  of those seen apart by >= 2 cams",
              std::to_string(r.value("markers_lost_apart_samples", 0)) + " of " +
                  std::to_string(r.value("observable_apart_samples", 0)));
+  out << Row("invented (drawn by < 2 cams)", std::to_string(r.value("invented_samples", 0)));
   out << Row("identity swaps (strict)", std::to_string(r["identity_swaps"].get<int>()) + " (" +
                                             std::to_string(r.value("nearest_truth_swaps", 0)) +
                                             ")");
@@ -117,7 +129,7 @@ std::string ReportTable(const nlohmann::json& r) {
     std::string& list = t["met"].get<bool>() ? met : missed;
     list += (list.empty() ? "" : ", ") + t["target"].get<std::string>();
   }
-  out << Row("targets met (issue 6)", met.empty() ? "none" : met);
+  out << Row("targets met (issues 6, 7)", met.empty() ? "none" : met);
   out << Row("targets NOT met", missed.empty() ? "none" : missed);
   return out.str();
 }

@@ -101,6 +101,28 @@ TEST(EvaluateTake, TwoCamerasApartMakeItObservableApart) {
             "frame,marker,cameras_drawn,cameras_apart\n5,B,cam0 cam1 cam2 cam3,cam1 cam3\n");
 }
 
+// B where the result has it but fewer than 2 cameras drew it: in frame 5 behind cam0, in front
+// of cam2 only (13 m away on its axis; 49 degrees off cam1's and cam3's): invented, on its truth
+// all the same; in frame 6 absent from the truth: invented, with no error to give.
+TEST(EvaluateTake, APointWhereFewerThanTwoCamerasDrewTheMarkerIsInvented) {
+  MarkerTake truth = Truth();
+  truth.positions[5][1] = {7000, 0, 2000};
+  MarkerTake result = truth;
+  result.first_frame = 1;
+  truth.positions[6][1] = MarkerTake::Missing();
+  const Evaluation ev = EvaluateTake(truth, result, Rig(), {});
+  EXPECT_EQ(ev.invented, 2);
+  ASSERT_EQ(ev.invented_samples.size(), 2u);
+  EXPECT_EQ(ev.invented_samples[0].frame, 5);
+  EXPECT_EQ(ev.invented_samples[0].marker, 1);
+  EXPECT_EQ(ev.invented_samples[0].cameras_drawn, (std::vector<int>{2}));
+  EXPECT_NEAR(ev.invented_samples[0].error_mm, 0, 1e-9);
+  EXPECT_EQ(ev.invented_samples[1].frame, 6);
+  EXPECT_TRUE(ev.invented_samples[1].cameras_drawn.empty());
+  EXPECT_EQ(ev.invented_samples[1].error_mm, -1);
+  EXPECT_EQ(ev.lost, 0);
+}
+
 // The truth's B within 10 mm of A (a recording glitch: impossible for 25 mm markers); our A 7 mm
 // from its truth, 3 mm from B's: nearer B's, but on its own marker: not a swap (strictly, one).
 // Our A 20 mm off, past B: its truth overlaps B's, so which is which cannot be judged: not a

@@ -41,6 +41,35 @@ TEST(ReportJson, LostApartAndLostMergedAreSeparateTargets) {
   EXPECT_EQ(r["markers_lost_apart_samples"].get<int>(), 1);
 }
 
+TEST(ReportJson, AnInventedSampleIsListedAndMissesItsTarget) {
+  Evaluation ev = NoiseFree();
+  ev.per_marker = {{"A"}, {"B"}};
+  ev.invented = 1;
+  ev.invented_samples = {{7, 1, {2}, 5.5}};
+  const nlohmann::json r = ReportJson(ev, {}, {});
+  EXPECT_FALSE(Met(r, "0 invented samples (present where < 2 cameras drew it)"));
+  EXPECT_FALSE(r["targets_met"].get<bool>());
+  ASSERT_EQ(r["invented"].size(), 1u);
+  EXPECT_EQ(r["invented"][0]["frame"].get<int>(), 7);
+  EXPECT_EQ(r["invented"][0]["marker"].get<std::string>(), "B");
+  EXPECT_EQ(r["invented"][0]["cameras_drawn"], nlohmann::json::array({2}));
+  EXPECT_EQ(r["invented"][0]["error_mm"].get<double>(), 5.5);
+}
+
+// Every target is printed whole, each row on a line of its own, however long.
+TEST(ReportTable, LongRowsArePrintedWhole) {
+  Evaluation ev = NoiseFree();
+  ev.lost = 1;
+  const std::string table = ReportTable(ReportJson(ev, {}, {}));
+  const size_t met = table.find("targets met");
+  ASSERT_NE(met, std::string::npos);
+  const std::string met_line = table.substr(met, table.find('\n', met) - met);
+  EXPECT_NE(met_line.find("0 invented samples (present where < 2 cameras drew it)"),
+            std::string::npos)
+      << met_line;
+  EXPECT_NE(table.find("\n  targets NOT met"), std::string::npos) << table;
+}
+
 TEST(ReportJson, NoisyRatioAndBound) {
   Evaluation ev = NoiseFree();
   ev.ideal_rms_mm = 3.0;

@@ -72,10 +72,12 @@ std::vector<Eigen::Vector3d> OthersAt(const PassRows& rows,
 
 // The point of `view` that is the marker's: nearest the path's projection, within the radius,
 // with every other marker projecting at least twice as far from it plus the clearance, or within
-// shared_px of the path's projection.
+// shared_px of the path's projection (`shared` is then set: the point may be the other's).
 std::optional<Eigen::Vector2d> MarkersPoint(const BridgeView& view, const Eigen::Vector3d& path_m,
                                             const std::vector<Eigen::Vector3d>& others,
-                                            double radius_px, const GapBridgeOptions& options) {
+                                            double radius_px, const GapBridgeOptions& options,
+                                            bool* shared) {
+  *shared = false;
   const auto at = view.camera->ProjectToPixel(path_m);
   if (!at || !view.camera->InImage(*at)) return std::nullopt;
   const Eigen::Vector2d* nearest = nullptr;
@@ -87,9 +89,10 @@ std::optional<Eigen::Vector2d> MarkersPoint(const BridgeView& view, const Eigen:
   if (nearest == nullptr) return std::nullopt;
   for (const Eigen::Vector3d& other : others) {
     const auto other_at = view.camera->ProjectToPixel(other);
-    if (other_at && (*nearest - *other_at).norm() < 2 * nearest_px + options.clearance_px &&
-        (*other_at - *at).norm() > options.shared_px)
-      return std::nullopt;
+    if (other_at && (*nearest - *other_at).norm() < 2 * nearest_px + options.clearance_px) {
+      if ((*other_at - *at).norm() > options.shared_px) return std::nullopt;
+      *shared = true;
+    }
   }
   return *nearest;
 }
@@ -114,13 +117,18 @@ std::optional<Eigen::Vector3d> Bridge(const std::vector<BridgeView>& views, cons
                                       const std::vector<Eigen::Vector3d>& others,
                                       const Bounds& bounds, const GapBridgeOptions& options) {
   std::vector<Observation> observations;
+  int own = 0;  // views whose point is nobody else's
   for (const BridgeView& view : views) {
     if (view.camera == nullptr) continue;
-    if (auto p = MarkersPoint(view, sample.path_m, others,
-                              SearchRadiusPx(*view.camera, sample, bounds, options), options))
+    bool shared = false;
+    if (auto p =
+            MarkersPoint(view, sample.path_m, others,
+                         SearchRadiusPx(*view.camera, sample, bounds, options), options, &shared)) {
       observations.push_back({view.camera, *p});
+      own += shared ? 0 : 1;
+    }
   }
-  if (observations.size() < 2) return std::nullopt;
+  if (own < 2) return std::nullopt;
   RobustTriangulationOptions triangulation;
   triangulation.inlier_threshold_px = 1.0;  // the server's (group_triangulation.cc)
   const auto point = TriangulateRobust(observations, triangulation);

@@ -7,11 +7,13 @@
 // `clearance_px`: a merged blob's centroid lies between its markers, a neighbour's blob on the
 // neighbour; either is nobody's. Unless that marker projects within `shared_px` of the path's
 // projection: the point is then near both, the marker's as much as the other's, and off the
-// marker's projection by that much at most (a neighbour hidden there by dropout, or merged). With
-// two such cameras or more, the robust triangulation of their points (the server's, 1 px inlier
-// threshold) is the marker's position if it is near the path (below), clear of every other marker
-// by `min_separation_m`, and its reprojection error within max_rms_ratio times the take's median
-// (and min_rms_bound_px).
+// marker's projection by that much at most (a neighbour hidden there by dropout, or merged). Such
+// a shared point adds to the marker's views but cannot make them: it may be the other's alone
+// (the marker hidden in that camera), and a position from it would be invented. With two cameras
+// or more whose point is the marker's alone, the robust triangulation of the marker's points
+// (the server's, 1 px inlier threshold) is its position if it is near the path (below), clear of
+// every other marker by `min_separation_m`, and its reprojection error within max_rms_ratio
+// times the take's median (and min_rms_bound_px).
 //
 // What it catches: the samples the labeller refused although two cameras or more saw the
 // marker apart (a blob its area test calls merged, a neighbour's prediction through dropout on

@@ -133,16 +133,29 @@ TEST_F(GapBridgeTest, AMergedBlobIsNotTheMarkers) {
 
 // Marker 1, measured by the other cameras, is hidden from camera 0 in group 5 and projects
 // there 0.3 px from marker 0, whose blob camera 0 sees: the blob is near both, so it counts for
-// marker 0 (off its projection by 0.3 px at most), and with camera 1 it is enough.
-TEST_F(GapBridgeTest, ABlobNearTwoMarkersProjectionsIsBothOfTheirs) {
+// marker 0 (off its projection by 0.3 px at most) with two cameras that see marker 0 alone.
+TEST_F(GapBridgeTest, ABlobNearTwoMarkersProjectionsAddsToTwoViewsOfTheMarkerAlone) {
   Remove(5, 6);
   const Eigen::Vector3d hidden = BehindMarker0OnCamera0(0.3);
   rows_[5][1] = hidden;
   points_[5][0] = {At(0, 5)};
-  points_[5][1] = {At(0, 5), hidden};
-  points_[5][2] = points_[5][3] = {hidden};
+  points_[5][1] = points_[5][2] = {At(0, 5), hidden};
+  points_[5][3] = {hidden};
   EXPECT_EQ(Bridge(), 1);
   EXPECT_LT((rows_[5][0] - At(0, 5)).norm(), 1e-9);
+}
+
+// The same blob with only one other camera seeing marker 0 is not enough: it could be marker
+// 1's alone. Here it is: marker 0 is hidden from camera 0, and a bridge would be invented.
+TEST_F(GapBridgeTest, ABlobNearTwoMarkersProjectionsCannotMakeTheSecondView) {
+  Remove(5, 6);
+  const Eigen::Vector3d hidden = BehindMarker0OnCamera0(0.3);
+  rows_[5][1] = hidden;
+  points_[5][0] = {hidden};
+  points_[5][1] = {At(0, 5), hidden};
+  points_[5][2] = points_[5][3] = {hidden};
+  EXPECT_EQ(Bridge(), 0);
+  EXPECT_FALSE(std::isfinite(rows_[5][0].x()));
 }
 
 TEST_F(GapBridgeTest, ATriangulationFarFromThePathIsRefused) {

@@ -175,10 +175,35 @@ bool Solve(const ClusterProblem& problem, Eigen::VectorXd* x, Eigen::MatrixXd* n
   return true;
 }
 
-// Each member needs two measurements (clean views or blobs) and a start; members without go,
-// with their blobs, until what is left is determined.
+// Whether blob `b` shows member m: no other member projects (from the starts) inside m's disc
+// (its radius from its size at its depth) or within `hidden_px` of m. Closer, m's disc lies
+// mostly inside the other's: neither the blob's centroid nor its area would change much were m
+// not there (hidden in that camera, or dropped), so the blob says where m is only if m is known
+// to be there.
+bool Shows(const MergedBlob& b, int m, const std::vector<std::optional<Eigen::Vector3d>>& start,
+           const std::vector<const Camera*>& cameras, double hidden_px) {
+  const Camera& camera = *cameras[b.camera_slot];
+  const auto at = camera.ProjectToPixel(*start[m]);
+  const double depth_m = camera.PointInCam(*start[m]).z();
+  if (!at || !(depth_m > 0)) return false;
+  const size_t k = std::find(b.markers.begin(), b.markers.end(), m) - b.markers.begin();
+  const double size_m2 = k < b.size_m2.size() ? b.size_m2[k] : 0;
+  const double disc_px =
+      size_m2 > 0 ? std::sqrt(size_m2 / M_PI) * camera.intrinsics.fx / depth_m : 0;
+  const double radius_px = std::max(disc_px, hidden_px);
+  for (int n : b.markers) {
+    if (n == m || !start[n]) continue;
+    const auto other = camera.ProjectToPixel(*start[n]);
+    if (other && (*other - *at).norm() < radius_px) return false;
+  }
+  return true;
+}
+
+// Each member needs two measurements (clean views, or blobs that show it) and a start; members
+// without go, with their blobs, until what is left is determined.
 void Prune(Cluster* cluster, const std::vector<std::vector<CleanView>>& clean_by_marker,
-           const std::vector<std::optional<Eigen::Vector3d>>& start) {
+           const std::vector<std::optional<Eigen::Vector3d>>& start,
+           const std::vector<const Camera*>& cameras, double hidden_px) {
   const auto has = [](const MergedBlob* b, int m) {
     return std::find(b->markers.begin(), b->markers.end(), m) != b->markers.end();
   };
@@ -188,7 +213,9 @@ void Prune(Cluster* cluster, const std::vector<std::vector<CleanView>>& clean_by
     removed = false;
     for (int m : cluster->markers) {
       int measurements = static_cast<int>(clean_by_marker[m].size());
-      for (const MergedBlob* b : blobs) measurements += has(b, m);
+      if (start[m])
+        for (const MergedBlob* b : blobs)
+          measurements += has(b, m) && Shows(*b, m, start, cameras, hidden_px);
       if (measurements >= 2 && start[m]) continue;
       const size_t before = blobs.size();
       blobs.erase(std::remove_if(blobs.begin(), blobs.end(),
@@ -243,7 +270,7 @@ std::optional<Eigen::VectorXd> SolveCluster(
     const std::vector<std::optional<Eigen::Vector3d>>& start,
     const std::vector<const Camera*>& cameras, const MergedBlobOptions& options, double noise_px) {
   while (true) {
-    Prune(cluster, clean, start);
+    Prune(cluster, clean, start, cameras, options.hidden_px);
     if (cluster->blobs.empty() || cluster->markers.size() > options.max_cluster_markers)
       return std::nullopt;
     std::vector<std::vector<CleanView>> members_clean;

@@ -49,6 +49,12 @@ struct MergedBlobOptions {
   // A member moved farther than this from its plain triangulation (or, without one, from its
   // prediction) by the merged blobs: they were not what they were thought to be.
   double max_shift_m = 0.01;
+  // A blob counts as a measurement of a member only where no other member projects inside the
+  // member's disc or within hidden_px of it (closer, the blob would look much the same without
+  // the member). Measured on the CMU walk at 640x480 (discs ~1.1 px in radius), with 0.2 px
+  // noise and 20% dropout: 1.0 px left one sample placed from blobs without its marker, 1.5 px
+  // none in 8 recordings.
+  double hidden_px = 1.5;
   size_t max_cluster_markers = 8;  // bounds the work (a dense cluster is rarely right anyway)
 };
 

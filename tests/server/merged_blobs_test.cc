@@ -94,6 +94,36 @@ TEST_F(MergedBlobsTest, MarkerSeenCleanOnceIsTriangulatedWithTheBlobs) {
   EXPECT_LT((*frame.markers[1].position_m - truth_[1]).norm(), 1e-6);
 }
 
+// Marker 1 clean in camera 0 only, and 5 cm behind marker 0 on camera 1's ray, 0.5 px beside
+// it there: inside its disc. Camera 1's blob would look much the same without marker 1 (hidden
+// there, or dropped), so it cannot be marker 1's second view. The same blob with marker 1 a
+// point without a disc (no size, no floor) places it (one blob of a 0.15 px model error leaves
+// it loosely determined: that bound is widened too).
+TEST_F(MergedBlobsTest, ABlobWhereAnotherMemberCoversTheMarkerCannotPlaceIt) {
+  const Camera& camera1 = *pointers_[1];
+  const Eigen::Vector3d ray = (truth_[0] - camera1.CenterInWorld()).normalized();
+  const Eigen::Vector3d sideways = ray.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const double metres_per_px = (truth_[0] - camera1.CenterInWorld()).norm() / camera1.intrinsics.fx;
+  truth_[1] = truth_[0] + 0.05 * ray + 0.5 * metres_per_px * sideways;
+  ASSERT_NEAR((Pixel(1, truth_[1]) - Pixel(1, truth_[0])).norm(), 0.5, 0.05);
+  std::mt19937 rng(6);
+  const Group group = MakeGroup({{0, 2, 3}, {0}}, {1}, 0, &rng);
+  const std::vector<std::optional<Eigen::Vector3d>> prediction = {
+      std::nullopt, truth_[1] + Eigen::Vector3d(0.003, -0.002, 0.001)};
+  Frame3D frame = TriangulateGroup(group, pointers_, 2);
+  ASSERT_FALSE(frame.markers[1].position_m);
+  EXPECT_EQ(RefineWithMergedBlobs(group, pointers_, blobs_, prediction, &frame), 0);
+  EXPECT_FALSE(frame.markers[1].position_m);
+
+  MergedBlobOptions points;
+  points.hidden_px = 0;
+  points.max_position_std_m_per_px = 1;
+  for (MergedBlob& blob : blobs_) blob.size_m2 = {0, 0};
+  EXPECT_EQ(RefineWithMergedBlobs(group, pointers_, blobs_, prediction, &frame, points), 1);
+  ASSERT_TRUE(frame.markers[1].position_m);
+  EXPECT_LT((*frame.markers[1].position_m - truth_[1]).norm(), 1e-3);
+}
+
 TEST_F(MergedBlobsTest, NoisyBlobsImproveOnTheCleanViewsAlone) {
   std::mt19937 rng(3);
   double plain_sq = 0, refined_sq = 0;

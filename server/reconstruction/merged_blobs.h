@@ -9,7 +9,9 @@
 // solution of all of them (Gauss-Newton on the pixel error, each merged residual weighted by
 // its noise: the members' centroid noise averaged, plus the model's own error; a merged blob
 // beyond 3 sigma is dropped). A marker with too few clean views of its own (hidden in the
-// others) is triangulated this way too.
+// others) is triangulated this way too, from blobs that show it: a blob where another member
+// covers it (`hidden_px`) would look the same were it not there, and counts for it only when
+// it has two measurements without that blob.
 //
 // Units: pixels (distorted image), metres (cameras in metres). Frames: world.
 // Threading: pure functions. Failure: a cluster that is not determined (a marker with fewer

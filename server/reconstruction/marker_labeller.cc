@@ -176,24 +176,42 @@ MarkerLabeller::ViewLabels MarkerLabeller::LabelByLiveTracks(View* view, const C
     }
   }
   std::vector<int> on_blob(points.size(), 0);
+  std::vector<int> nearest_on_blob(points.size(), -1);     // the nearest prediction on it
+  std::vector<double> second_px(points.size(), INFINITY);  // the next one's distance
   for (int m = 0; m < marker_count; ++m) {
     const int p = nearest_point[m];
     if (p < 0) continue;
     const double merge_radius =
         std::sqrt(std::max(0.0f, points[p].area_px) / M_PI) + options_.merge_margin_px;
-    on_blob[p] += nearest_px[m] <= merge_radius;
+    if (nearest_px[m] > merge_radius) continue;
+    ++on_blob[p];
+    const int n = nearest_on_blob[p];
+    if (n < 0 || nearest_px[m] < nearest_px[n]) {
+      if (n >= 0) second_px[p] = nearest_px[n];
+      nearest_on_blob[p] = m;
+    } else {
+      second_px[p] = std::min(second_px[p], nearest_px[m]);
+    }
   }
+  const double focal_px = camera.intrinsics.fx;
   std::vector<bool> merged(points.size(), false);
-  for (size_t p = 0; p < points.size(); ++p)
+  for (size_t p = 0; p < points.size(); ++p) {
     merged[p] =
         on_blob[p] >= 2 || (points[p].marker_index == protocol::kMerged && on_blob[p] == 1 &&
                             (!options_.client_merged_needs_lost_marker ||
                              LostMarkerNear(camera, points[p], sequence)));
+    const int n = nearest_on_blob[p];
+    if (on_blob[p] >= 2 && options_.alone_margin_px > 0 &&
+        points[p].marker_index != protocol::kMerged &&
+        second_px[p] - nearest_px[n] >= options_.alone_margin_px &&
+        !LooksMerged(tracks_[n], points[p].area_px, depth_m[n], focal_px) &&
+        !LostMarkerNear(camera, points[p], sequence))
+      merged[p] = false;
+  }
   RecordMergedBlobs(*view, camera, merged, predicted, predicts, nearest_point, depth_m, &out);
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
     return std::tie(a.distance_px, a.point, a.marker) < std::tie(b.distance_px, b.point, b.marker);
   });
-  const double focal_px = camera.intrinsics.fx;
   for (const Candidate& c : candidates) {
     if (out.marker_taken[c.marker] || out.point_taken[c.point]) continue;
     out.point_taken[c.point] = true;    // claimed: by this marker, or by nobody if merged

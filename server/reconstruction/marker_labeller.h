@@ -8,7 +8,8 @@
 // `gate_px`, one point per marker and one marker per point. A merged blob (two markers whose
 // images touch) has a centroid between them, off by up to a marker radius: it is given to
 // neither marker alone when the camera's tracker reported it merged (protocol::kMerged), when two
-// predictions fall within the blob's radius (+ `merge_margin_px`) of it, or when its area exceeds
+// predictions fall within the blob's radius (+ `merge_margin_px`) of it (unless it is one
+// marker's size and one is nearer by `alone_margin_px`), or when its area exceeds
 // `merge_area_ratio` times the area the marker should have at its predicted depth in that camera.
 // That expected area comes from the marker's physical size, learnt from the blobs it was given
 // (the disc inside the blob, its area x (depth / focal length)^2, is the same in every camera for
@@ -52,6 +53,13 @@ struct MarkerLabellerOptions {
   // (dropout) still counted as merged into the blob 2.3 px away: the noisy demo with 20% dropout
   // lost 604 samples with 1.0, 531 with 0.3 (RMS 3.733 -> 3.707 mm; noise-free 0.487 -> 0.491).
   double merge_margin_px = 0.3;
+  // Two predictions on a blob whose area is one marker's (and that the client did not call
+  // merged, and no marker not live could be in): the blob is the nearer's alone when the other
+  // is at least this much farther. The other is hidden in that camera; were both there, the
+  // blob would be merged-sized, its centroid between them. CMU walk, 0.2 px noise and 20%
+  // dropout, lost samples seen apart (export): off 24, 1.0 px 20, 0.7 px 14, 0.5 px 9 but one
+  // invented (LWRB on its neighbour's blob). 0: off.
+  double alone_margin_px = 0.7;
   double merge_area_ratio = 1.45;  // blob area / the marker's blob above this: a merged blob
   // A thresholded blob covers every pixel its disc's anti-aliased edge lifts above the threshold:
   // its area is pi (r + edge)^2, not pi r^2, for a disc of radius r px. The synthetic studio's
@@ -306,9 +314,9 @@ class MarkerLabeller {
   struct Reacquisition {
     std::vector<std::pair<size_t, int>> points;  // (index into the views, point)
     Eigen::Vector3d position_m;
-    double fit = 0;         // distance from where the marker could be / the search radius
+    double fit = 0;               // distance from where the marker could be / the search radius
     bool motion_unknown = false;  // the track's velocity is not known: any fit is near
-    int rigid_support = 0;  // live rigid partners at the right distance
+    int rigid_support = 0;        // live rigid partners at the right distance
     bool Better(const Reacquisition& other) const;
   };
   void Reacquire(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
@@ -430,7 +438,7 @@ class MarkerLabeller {
   size_t pair_stride_ = 0;  // markers the pair table was made for
   std::vector<PairDistance> pair_distances_;  // pair_stride_ x pair_stride_
   std::vector<Bone> bones_;
-  std::vector<int> mirror_;                 // per marker (SetMirrors)
+  std::vector<int> mirror_;  // per marker (SetMirrors)
   // Per marker (SetPose).
   std::vector<std::optional<Eigen::Vector3d>> pose_m_;
   std::vector<MergedBlob> merged_blobs_;    // of the last group
@@ -440,8 +448,8 @@ class MarkerLabeller {
   std::vector<PendingName> pending_at_group_start_;
   std::optional<uint64_t> relabelled_sequence_;
   std::vector<EarlierMeasurement> earlier_;  // of the last Relabel
-  uint32_t segments_started_ = 0;  // Segment()
-  double typical_rms_px_ = 0;  // of a marker seen by 3+ cameras (Update)
+  uint32_t segments_started_ = 0;            // Segment()
+  double typical_rms_px_ = 0;                // of a marker seen by 3+ cameras (Update)
   bool typical_known_ = false;
 };
 

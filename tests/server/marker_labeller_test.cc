@@ -105,6 +105,54 @@ TEST_F(LabellerTest, MergedBlobIsGivenToNeitherByPosition) {
   }
 }
 
+// Markers(g) plus a fifth 2 cm behind marker 1 on camera 0's ray, 1.5 px beside it there.
+std::vector<Eigen::Vector3d> WithNeighbourBeside(int g, const Camera& camera0) {
+  std::vector<Eigen::Vector3d> markers = LabellerTestMarkers(g);
+  const Eigen::Vector3d ray = (markers[1] - camera0.CenterInWorld()).normalized();
+  const Eigen::Vector3d sideways = ray.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const double metres_per_px =
+      (markers[1] - camera0.CenterInWorld()).norm() / camera0.intrinsics.fx;
+  markers.push_back(markers[1] + 0.02 * ray + 1.5 * metres_per_px * sideways);
+  return markers;
+}
+
+// Then the fifth is hidden from camera 0 (dropout): its prediction falls on marker 1's blob
+// there, within the blob's radius, but 1.5 px farther than marker 1's, and the blob is one
+// marker's size. Both there, it would be merged-sized with its centroid between them: it is
+// marker 1's. With the margin off, it is nobody's.
+class AloneOnABlobTest : public LabellerTest {
+ protected:
+  Frame3D HideTheFifthFromCamera0() {
+    for (int g = 0; g < 10; ++g) Step(MakeGroup(g, WithNeighbourBeside(g, *pointers_[0])), 5);
+    Group group = MakeGroup(10, WithNeighbourBeside(10, *pointers_[0]));
+    auto& points = group.views[0].frame.points;
+    blob_px_ = Eigen::Vector2d(points[1].x, points[1].y);
+    EXPECT_NEAR((Eigen::Vector2d(points[4].x, points[4].y) - blob_px_).norm(), 1.5, 0.05);
+    points.pop_back();
+    return Step(group, 5);
+  }
+  Eigen::Vector2d blob_px_;
+};
+
+TEST_F(AloneOnABlobTest, AOneMarkerBlobIsTheNearerPredictionsWhenTheOtherIsHidden) {
+  const Frame3D frame = HideTheFifthFromCamera0();
+  EXPECT_EQ(LabelOfPointNear(last_labelled_.views[0], blob_px_), 1);
+  ASSERT_TRUE(frame.markers[1].position_m);
+  EXPECT_EQ(frame.markers[1].camera_slots.size(), 4u);
+  EXPECT_LT((*frame.markers[1].position_m - WithNeighbourBeside(10, *pointers_[0])[1]).norm(),
+            1e-6);
+}
+
+TEST_F(AloneOnABlobTest, WithoutTheMarginItIsNobodys) {
+  MarkerLabellerOptions options;
+  options.alone_margin_px = 0;
+  labeller_ = MarkerLabeller(options);
+  const Frame3D frame = HideTheFifthFromCamera0();
+  EXPECT_EQ(LabelOfPointNear(last_labelled_.views[0], blob_px_), protocol::kUnlabeled);
+  ASSERT_TRUE(frame.markers[1].position_m);
+  EXPECT_EQ(frame.markers[1].camera_slots.size(), 3u);
+}
+
 TEST_F(LabellerTest, MergedBlobIsGivenToNeitherByArea) {
   for (int g = 0; g < 20; ++g) Step(MakeGroup(g, Markers(g)), 4);
   Group group = MakeGroup(20, Markers(20));

@@ -119,6 +119,11 @@ struct MarkerLabellerOptions {
   // the second group on: 40 mm a group, static predictions, 0.04 m of growth per group.
   double far_fit = 0.5;
   int min_rigid_support = 2;
+  // Two views are refused beyond this fit whatever their support: a pair of blobs 30 mm off the
+  // path of a wrist measured one group before (fit 0.43, 10 rigid partners at the right distances,
+  // the offset across them) gave RWRB a 29 mm sample no camera drew (CMU walk, 0.2 px noise, 20%
+  // dropout, seed 11). 0.35 refused it and changed no lost sample seen apart in 14 recordings.
+  double two_view_far_fit = 0.35;
   // The marker set's bones count from the first groups on, with a tolerance of their own (a
   // bone between joint markers stretches a little as the joint turns). 15 mm let LMT5, lost in
   // the CMU walk's LTOE glitch, be found again on the blobs of an LTOE not named yet (auto-label,

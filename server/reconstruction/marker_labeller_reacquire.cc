@@ -125,7 +125,7 @@ void MarkerLabeller::ReleaseStarved(std::vector<ViewLabels>* views, uint64_t seq
 bool MarkerLabeller::Plausible(const Reacquisition& r) const {
   const bool two_views = r.points.size() < 3;
   const bool far = r.fit > options_.far_fit && !r.motion_unknown;
-  if (two_views && far) return false;
+  if (two_views && (far || (r.fit > options_.two_view_far_fit && !r.motion_unknown))) return false;
   if (two_views || far) return r.rigid_support >= options_.min_rigid_support;
   return true;
 }

@@ -504,6 +504,46 @@ TEST_F(LabellerTest, TwoViewsWithoutRigidPartnersDoNotReacquire) {
   EXPECT_FALSE(Step(group, 4).markers[3].position_m);
 }
 
+// Marker 3 hidden for a group, then back 42 mm off its path, across its rigid partners (their
+// distances change by 6-10 mm, within the rigid tolerance): fit 0.38 of the search radius.
+class FarPairTest : public LabellerTest {
+ protected:
+  static Eigen::Vector3d Off(int g) {
+    return Markers(g)[3] + 0.042 * Eigen::Vector3d(0, 0.9177546, -0.3971479);
+  }
+  // Marker 3's points in `views` cameras only, unlabelled, at Off(41).
+  bool Reacquired(size_t views) {
+    for (int g = 0; g < 40; ++g) Step(MakeGroup(g, Markers(g)), 4);
+    Group hidden = MakeGroup(40, Markers(40));
+    for (View& v : hidden.views) v.frame.points.pop_back();
+    Step(hidden, 4);
+    Group group = MakeGroup(41, Markers(41));
+    for (View& v : group.views) v.frame.points.pop_back();
+    for (size_t slot = 0; slot < views; ++slot) {
+      const auto pixel = pointers_[slot]->ProjectToPixel(Off(41));
+      group.views[slot].frame.points.push_back({protocol::kUnlabeled, pixel->x(), pixel->y(), 6});
+    }
+    const Frame3D frame = Step(group, 4);
+    if (frame.markers[3].position_m) {
+      EXPECT_LT((*frame.markers[3].position_m - Off(41)).norm(), 1e-6);
+    }
+    return frame.markers[3].position_m.has_value();
+  }
+};
+
+TEST_F(FarPairTest, TwoViewsFarOutInTheSearchRadiusAreRefusedWhateverTheirSupport) {
+  EXPECT_FALSE(Reacquired(2));
+}
+
+TEST_F(FarPairTest, ThreeViewsThereAreTaken) { EXPECT_TRUE(Reacquired(3)); }
+
+TEST_F(FarPairTest, TwoViewsThereAreTakenUpToFarFit) {
+  MarkerLabellerOptions options;
+  options.two_view_far_fit = options.far_fit;
+  labeller_ = MarkerLabeller(options);
+  EXPECT_TRUE(Reacquired(2));
+}
+
 TEST_F(LabellerTest, MarkerNamedByOneCameraIsFoundInTheOthersAlongItsEpipolarLines) {
   // Auto-labelling: camera 0 names the markers, the others send unlabelled blobs (shuffled).
   Group group = MakeGroup(0, Markers(0));

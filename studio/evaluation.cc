@@ -85,6 +85,21 @@ int NearestTruthMarker(const MarkerTake& truth, int f, const Eigen::Vector3d& p)
   return best;
 }
 
+// A marker other than m that >= 2 cameras drew in frame f, within `within_m` of m's truth
+// (the nearest), or -1; -1 too when the truth does not have m there.
+int OverlappingDrawnMarker(const MarkerTake& truth, int f, int m,
+                           const std::vector<DrawnMarker>& drawn, double within_m) {
+  if (!truth.IsVisible(f, m)) return -1;
+  int best = -1;
+  double best_d = within_m;
+  for (int n = 0; n < truth.marker_count(); ++n) {
+    if (n == m || !truth.IsVisible(f, n) || drawn[n].observations.size() < 2) continue;
+    const double d = (truth.positions[f][n] - truth.positions[f][m]).norm();
+    if (d < best_d) best_d = d, best = n;
+  }
+  return best;
+}
+
 }  // namespace
 
 Evaluation EvaluateTake(const MarkerTake& truth_in, const MarkerTake& result_in,
@@ -140,9 +155,10 @@ Evaluation EvaluateTake(const MarkerTake& truth_in, const MarkerTake& result_in,
       const Eigen::Vector3d& p = result.positions[row][r];
       const double e = (p - truth.positions[f][m]).norm();
       if (!observable) {
-        ++ev.invented;
+        const int overlapping = OverlappingDrawnMarker(truth, f, m, drawn, 2 * marker_radius_m);
+        ++(overlapping < 0 ? ev.invented : ev.invented_overlapping);
         ev.invented_samples.push_back(
-            {f, m, drawn[m].cameras_drawn, truth.IsVisible(f, m) ? 1000 * e : -1.0});
+            {f, m, drawn[m].cameras_drawn, truth.IsVisible(f, m) ? 1000 * e : -1.0, overlapping});
       }
       if (!truth.IsVisible(f, m)) continue;
       ours.Add(e);

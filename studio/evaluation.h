@@ -9,6 +9,9 @@
 // connected blob (grey > foreground_level, 8-connected) holding no other marker's centre. Where
 // all cameras but one merge it with a neighbour into one blob, no 2D tracker can see it on its
 // own; such a sample is lost in the first count only.
+// Invented samples: present in the result where fewer than 2 cameras drew the marker; not
+// counted (listed with the marker they overlap) where the recorded truth has another marker
+// that >= 2 cameras drew within one marker diameter of it (see the swaps below).
 // The ideal baseline triangulates those same drawn (noisy) centres directly with the N-view DLT:
 // what a perfect 2D tracker would give on this rig with this noise and dropout.
 //
@@ -62,6 +65,11 @@ struct InventedSample {
   int marker = 0;                  // truth marker index
   std::vector<int> cameras_drawn;  // rig indices (0 or 1 of them)
   double error_mm = 0;             // from the truth, when the truth has the marker; else -1
+  // A marker >= 2 cameras drew whose truth is within one marker diameter of this one's (two
+  // solid markers cannot be: the recorded truth is wrong there, as for swaps), or -1. Such a
+  // sample is on that marker's blobs, and which of the two it is cannot be judged: it is listed
+  // but not counted as invented.
+  int overlapping = -1;
 };
 
 struct Evaluation {
@@ -76,6 +84,7 @@ struct Evaluation {
   int observable_apart = 0;  // (frame, marker) pairs drawn apart from the others by >= 2 cameras
   int lost_apart = 0;        // of those, absent from the result
   int invented = 0;          // present in the result but drawn by < 2 cameras
+  int invented_overlapping = 0;  // such samples with InventedSample::overlapping: not counted
   int identity_swaps = 0;
   int mislabelled_samples = 0;
   int nearest_truth_swaps = 0;  // the strict count: onsets of runs nearer another true marker

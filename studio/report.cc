@@ -49,6 +49,7 @@ nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options
   j["observable_apart_samples"] = ev.observable_apart;
   j["markers_lost_apart_samples"] = ev.lost_apart;
   j["invented_samples"] = ev.invented;
+  j["invented_overlapping_samples"] = ev.invented_overlapping;
   j["identity_swaps"] = ev.identity_swaps;
   j["mislabelled_samples"] = ev.mislabelled_samples;
   j["nearest_truth_swaps"] = ev.nearest_truth_swaps;
@@ -93,7 +94,11 @@ nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options
          {"marker", s.marker < static_cast<int>(ev.per_marker.size()) ? ev.per_marker[s.marker].name
                                                                       : std::to_string(s.marker)},
          {"cameras_drawn", s.cameras_drawn},
-         {"error_mm", s.error_mm}});
+         {"error_mm", s.error_mm},
+         {"overlapping",
+          s.overlapping >= 0 && s.overlapping < static_cast<int>(ev.per_marker.size())
+              ? nlohmann::json(ev.per_marker[s.overlapping].name)
+              : nlohmann::json(nullptr)}});
   j["invented"] = invented;
   if (!run.server_stats.is_null()) j["server"] = run.server_stats;
   return j;
@@ -117,7 +122,12 @@ std::string ReportTable(const nlohmann::json& r) {
   out << Row("  of those seen apart by >= 2 cams",
              std::to_string(r.value("markers_lost_apart_samples", 0)) + " of " +
                  std::to_string(r.value("observable_apart_samples", 0)));
-  out << Row("invented (drawn by < 2 cams)", std::to_string(r.value("invented_samples", 0)));
+  const int overlapping = r.value("invented_overlapping_samples", 0);
+  out << Row("invented (drawn by < 2 cams)",
+             std::to_string(r.value("invented_samples", 0)) +
+                 (overlapping > 0 ? " (and " + std::to_string(overlapping) +
+                                        " where the truth overlaps a marker drawn)"
+                                  : ""));
   out << Row("identity swaps (strict)", std::to_string(r["identity_swaps"].get<int>()) + " (" +
                                             std::to_string(r.value("nearest_truth_swaps", 0)) +
                                             ")");

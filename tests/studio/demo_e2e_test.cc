@@ -34,7 +34,8 @@ TEST(DemoEndToEnd, OneSecondThreeCamerasNoiseFree) {
   EXPECT_EQ(report["markers"].get<int>(), 41);
   EXPECT_LT(report["rms_error_mm"].get<double>(), 1.0) << log_text;
   EXPECT_LT(report["markers_lost_samples"].get<int>(),
-            0.3 * report["observable_samples"].get<int>()) << log_text;
+            0.3 * report["observable_samples"].get<int>())
+      << log_text;
   EXPECT_EQ(report["identity_swaps"].get<int>(), 0);
   EXPECT_TRUE(std::filesystem::exists(out + "/take.csv"));
 }

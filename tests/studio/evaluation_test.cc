@@ -123,6 +123,39 @@ TEST(EvaluateTake, APointWhereFewerThanTwoCamerasDrewTheMarkerIsInvented) {
   EXPECT_EQ(ev.lost, 0);
 }
 
+// With half the markers hidden at random (the same draws whatever B's position), A or B is
+// drawn by fewer than 2 cameras in some frames. Where the truth has B 10 mm from A (a recording
+// glitch: impossible for 25 mm markers), a sample whose partner >= 2 cameras drew is on the
+// partner's blobs: listed, overlapping it, but not counted as invented; 100 mm apart, every
+// such sample is invented.
+Evaluation EvaluateHalfHiddenWithBAt(const Eigen::Vector3d& offset_mm) {
+  const MarkerTake truth = TruthWithBAt(offset_mm);
+  MarkerTake result = truth;
+  result.first_frame = 1;
+  EvaluationOptions options;
+  options.view.dropout = 0.5;
+  const Evaluation ev = EvaluateTake(truth, result, Rig(), options);
+  int listed_overlapping = 0;
+  for (const InventedSample& s : ev.invented_samples) {
+    listed_overlapping += s.overlapping >= 0;
+    if (s.overlapping >= 0) {
+      EXPECT_EQ(s.overlapping, 1 - s.marker);
+    }
+  }
+  EXPECT_EQ(listed_overlapping, ev.invented_overlapping);
+  EXPECT_EQ(static_cast<int>(ev.invented_samples.size()), ev.invented + ev.invented_overlapping);
+  return ev;
+}
+
+TEST(EvaluateTake, ASampleWhereTheTruthOverlapsADrawnMarkerIsNotInvented) {
+  const Evaluation overlapping = EvaluateHalfHiddenWithBAt({10, 0, 0});
+  const Evaluation apart = EvaluateHalfHiddenWithBAt({100, 0, 0});
+  EXPECT_GT(overlapping.invented_overlapping, 0);
+  EXPECT_EQ(apart.invented_overlapping, 0);
+  EXPECT_GT(apart.invented, overlapping.invented);
+  EXPECT_EQ(overlapping.invented + overlapping.invented_overlapping, apart.invented);
+}
+
 // The truth's B within 10 mm of A (a recording glitch: impossible for 25 mm markers); our A 7 mm
 // from its truth, 3 mm from B's: nearer B's, but on its own marker: not a swap (strictly, one).
 // Our A 20 mm off, past B: its truth overlaps B's, so which is which cannot be judged: not a

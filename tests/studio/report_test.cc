@@ -54,6 +54,22 @@ TEST(ReportJson, AnInventedSampleIsListedAndMissesItsTarget) {
   EXPECT_EQ(r["invented"][0]["marker"].get<std::string>(), "B");
   EXPECT_EQ(r["invented"][0]["cameras_drawn"], nlohmann::json::array({2}));
   EXPECT_EQ(r["invented"][0]["error_mm"].get<double>(), 5.5);
+  EXPECT_TRUE(r["invented"][0]["overlapping"].is_null());
+}
+
+TEST(ReportJson, OneOnATruthOverlappingADrawnMarkerIsListedAndMeetsItAllTheSame) {
+  Evaluation ev = NoiseFree();
+  ev.per_marker = {{"A"}, {"B"}};
+  ev.invented_overlapping = 1;
+  ev.invented_samples = {{7, 1, {2}, 9.5, 0}};
+  const nlohmann::json r = ReportJson(ev, {}, {});
+  EXPECT_TRUE(Met(r, "0 invented samples (present where < 2 cameras drew it)"));
+  EXPECT_EQ(r["invented_samples"].get<int>(), 0);
+  EXPECT_EQ(r["invented_overlapping_samples"].get<int>(), 1);
+  ASSERT_EQ(r["invented"].size(), 1u);
+  EXPECT_EQ(r["invented"][0]["overlapping"].get<std::string>(), "A");
+  EXPECT_NE(ReportTable(r).find("0 (and 1 where the truth overlaps a marker drawn)"),
+            std::string::npos);
 }
 
 // Every target is printed whole, each row on a line of its own, however long.

@@ -102,7 +102,9 @@ struct MarkerLabellerOptions {
   bool search_starved = true;
   // ... unless the blobs it left only for looking large (LooksMerged: no other prediction on
   // them, not flagged merged, no marker that is not live could be in them), within
-  // large_blob_max_offset_px of its prediction, make up 2 cameras: then it takes them.
+  // large_blob_max_offset_px of its prediction, make up 2 cameras with at least one it claimed
+  // clean: then it takes them. (Large blobs alone may all be other markers' merged blobs on a
+  // wrong prediction: LBHD was placed 66 mm off on two, with wrong points, seed 11.)
   double large_blob_max_offset_px = 0.5;
   // ... and, from every live marker it has so far moved rigidly with (the mean absolute deviation
   // of the distance between the two at most rigid_max_deviation_m over at least rigid_min_frames

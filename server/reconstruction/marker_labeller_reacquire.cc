@@ -107,7 +107,7 @@ void MarkerLabeller::ReleaseStarved(std::vector<ViewLabels>* views, uint64_t seq
   }
   for (int m = 0; m < marker_count; ++m) {
     if (merged[m] || claimed[m].size() >= 2 || !IsLive(tracks_[m], sequence)) continue;
-    if (claimed[m].size() + large[m].size() >= 2) {
+    if (!claimed[m].empty() && claimed[m].size() + large[m].size() >= 2) {
       for (const auto& [v, p] : large[m]) (*views)[v].label[p] = m;
       continue;
     }

@@ -355,10 +355,10 @@ TEST_F(LabellerTest, StartedReversedTheTracksKeepTheForwardNames) {
 // (a stray pixel, or a hidden neighbour), `offset_px` from where it is; hidden in camera 3.
 class LargeBlobTest : public LabellerTest {
  protected:
-  Frame3D Large(double offset_px) {
+  Frame3D Large(double offset_px, std::vector<int> large_slots = {1, 2}) {
     for (int g = 0; g < 40; ++g) Step(MakeGroup(g, Markers(g)), 4);
     Group group = MakeGroup(40, Markers(40));
-    for (int slot : {1, 2}) {
+    for (int slot : large_slots) {
       auto& p = group.views[slot].frame.points.back();
       p.area_px = 9;
       p.y += offset_px;
@@ -377,6 +377,13 @@ TEST_F(LargeBlobTest, ATrackWithOneCleanViewTakesLargeBlobsRightOnItsPrediction)
 
 TEST_F(LargeBlobTest, NotWhenTheyAreOffIt) {
   EXPECT_FALSE(Large(0.6).markers[3].position_m);  // half a neighbour's offset: merged
+}
+
+// Large in camera 0 too: every view may be other markers' merged blobs, on a prediction that
+// may be wrong (CMU walk, wrong points: LBHD 66 mm off on two such blobs in the take's last
+// frame, a swap).
+TEST_F(LargeBlobTest, NorWhenNoViewIsClean) {
+  EXPECT_FALSE(Large(0.1, {0, 1, 2}).markers[3].position_m);
 }
 
 // Marker 3 hidden for 8 groups, then back in camera 0 as a blob the client flags merged (two

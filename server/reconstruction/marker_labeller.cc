@@ -425,10 +425,15 @@ int MarkerLabeller::RigidViolations(const Frame3D& frame, size_t m, int* checked
   const Eigen::Vector3d& x = *frame.markers[m].position_m;
   for (size_t n = 0; n < frame.markers.size(); ++n) {
     if (n == m || !frame.markers[n].position_m) continue;
-    const auto fits = PairFits(m, n, (x - *frame.markers[n].position_m).norm());
+    const double d = (x - *frame.markers[n].position_m).norm();
+    const auto fits = PairFits(m, n, d);
     if (!fits) continue;
     ++*checked;
-    violations += !*fits;
+    const PairDistance& pair = pair_distances_[PairIndex(m, n)];
+    const bool stepped = options_.max_pair_step_m > 0 && pair.frames > 0 &&
+                         pair.last_sequence + 2 >= frame.sequence &&
+                         std::abs(d - pair.last_m) > options_.max_pair_step_m;
+    violations += !*fits || stepped;
   }
   return violations;
 }
@@ -609,6 +614,8 @@ void MarkerLabeller::UpdatePairDistances(const Frame3D& frame) {
         // (a few wrong measurements fade instead of widening it for good).
         const float weight = std::max(1.0f / static_cast<float>(p->frames), 0.02f);
         if (p->frames == 1) p->mean_m = d;
+        p->last_m = d;
+        p->last_sequence = frame.sequence;
         p->deviation_m += weight * (std::abs(d - p->mean_m) - p->deviation_m);
         p->mean_m += weight * (d - p->mean_m);
       }

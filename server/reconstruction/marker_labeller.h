@@ -134,6 +134,16 @@ struct MarkerLabellerOptions {
   int bone_min_frames = 3;
   double bone_tolerance_m = 0.012;
   double bone_max_deviation_m = 0.01;  // a bone that varies more is not used
+  // A bone or rigid pair (as PairFits knows it) whose distance changed by more than this since
+  // it was last measured, at most 2 groups before, is broken too: one of the two took another
+  // marker's blobs. The tolerance around the pair's mean cannot see it where noisy measurements
+  // widened it: in the CMU walk (0.2 px noise, 20% dropout, seed 31) LTOE, found again with a
+  // neighbour's velocity, took LMT5's blobs while LMT5 was lost (LHEE-LTOE fell by ~26 mm in 2
+  // groups, to the length of LHEE-LMT5, within the bone's 218 +- 26 mm): swapped for 250
+  // frames, 13.3 mm RMS, 3 swaps. 25 mm: 3.8 mm, 1 swap (one sample, at frame 45), and no other
+  // of 22 recordings (5 draws) changed; 18 mm mends it too but loses 19 more samples seen apart
+  // over the 22, 15 mm 161; 35 mm misses it. 0: off.
+  double max_pair_step_m = 0.025;
   // Measured vs predicted, one group on (Validate). Real takes jitter: the CMU walk has markers
   // accelerating 10-30 mm per frame squared for a frame or two (and a 84 mm glitch of LTOE).
   double max_jump_m = 0.05;
@@ -232,7 +242,8 @@ class MarkerLabeller {
   void SetPose(const std::vector<std::optional<Eigen::Vector3d>>& pose_m) { pose_m_ = pose_m; }
   // Drops (makes missing) the triangulated markers that cannot be right: a live track's marker
   // far from its prediction, or a marker at the wrong distance from the markers it moves
-  // rigidly with. Returns how many were dropped. Call between triangulation and Update().
+  // rigidly with (or whose distance to one changed by more than max_pair_step_m since the
+  // last groups). Returns how many were dropped. Call between triangulation and Update().
   int Validate(Frame3D* frame) const;
   // Takes the group's triangulated markers as the tracks' new measurements.
   void Update(const Frame3D& frame);
@@ -253,7 +264,9 @@ class MarkerLabeller {
   struct PairDistance {  // between two markers, over the groups where both were measured
     int frames = 0;
     float mean_m = 0, deviation_m = 0;
-    bool bone = false;  // a bone of the marker set
+    float last_m = 0;            // the latest measured distance
+    uint64_t last_sequence = 0;  // its group
+    bool bone = false;           // a bone of the marker set
   };
   struct Track {
     bool live = false;

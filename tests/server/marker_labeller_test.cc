@@ -626,6 +626,35 @@ TEST_F(LongLostTest, NotWhereAnotherMarkerNothingPlacesCouldBe) {
   EXPECT_FALSE(frame.markers[3].position_m);
 }
 
+// Marker 3 moved 30 mm away from the other three in one group (on another marker's blobs):
+// its distances to them grow by 27-29 mm, within a rigid tolerance made wide (50 mm, as noisy
+// measurements widen a pair's deviation) but beyond the step a pair may make in one group.
+class PairStepTest : public LabellerTest {
+ protected:
+  std::optional<Eigen::Vector3d> Stepped(double max_pair_step_m) {
+    MarkerLabellerOptions options;
+    options.rigid_tolerance_m = 0.05;
+    options.max_pair_step_m = max_pair_step_m;
+    labeller_ = MarkerLabeller(options);
+    for (int g = 0; g < 40; ++g) Step(MakeGroup(g, Markers(g)), 4);
+    std::vector<Eigen::Vector3d> markers = Markers(40);
+    markers[3] -= 0.03 * Eigen::Vector3d(0, 0.406, 0.914);
+    moved_ = markers[3];
+    const Frame3D frame = Step(MakeGroup(40, markers), 4);
+    for (int m = 0; m < 3; ++m) EXPECT_TRUE(frame.markers[m].position_m) << m;
+    return frame.markers[3].position_m;
+  }
+  Eigen::Vector3d moved_;
+};
+
+TEST_F(PairStepTest, AMarkerWhoseRigidDistancesJumpedIsDropped) { EXPECT_FALSE(Stepped(0.025)); }
+
+TEST_F(PairStepTest, WithoutTheStepBoundItIsTaken) {
+  const auto position = Stepped(0);
+  ASSERT_TRUE(position);
+  EXPECT_LT((*position - moved_).norm(), 1e-6);
+}
+
 TEST_F(LabellerTest, ValidateDropsAMarkerThatJumpedAwayFromItsTrack) {
   for (int g = 0; g < 10; ++g) Step(MakeGroup(g, Markers(g)), 4);
   Group group = MakeGroup(10, Markers(10));

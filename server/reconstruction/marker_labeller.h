@@ -106,6 +106,21 @@ struct MarkerLabellerOptions {
   // clean: then it takes them. (Large blobs alone may all be other markers' merged blobs on a
   // wrong prediction: LBHD was placed 66 mm off on two, with wrong points, seed 11.)
   double large_blob_max_offset_px = 0.5;
+  // A live track that claimed the clean points of exactly 2 cameras, one more than
+  // two_view_recheck_px from its prediction and the other within two_view_recheck_near_px of
+  // it, is searched for the same way when it has min_rigid_support live rigid partners (as a
+  // lost marker found again in two views must fit them): if nothing is found, it keeps only the
+  // nearer point and is not measured in this group. Two views cannot refuse each other's point:
+  // in the CMU walk (0.2 px noise, 20% dropout, seed 31) RWRB took a neighbour's blob 1.57 px
+  // off in one camera (its own 0.13 px off in the other) and was measured 29.7 mm off. Both far
+  // means the prediction is off: searching then too (near 1.0 px, or no bound) put LMT5 on
+  // LTOE's blobs at seed 31 (74 samples with 10% dropout, 13.3 mm RMS with 20%). A lone marker (no
+  // rigid partner) keeps both: nothing could confirm two views again. Over 22 recordings (5 draws),
+  // against off: invented 8 -> 5, lost samples seen apart 289 -> 282, swaps 6 the same; far 0.8-1.3
+  // px alike, 1.6 px misses RWRB; near 0.5 px 287 lost, 0.7 px 288. The 2-camera default rig
+  // (opposite, 0.2 px, 120 frames) loses 9 more samples seen apart of 3455 (424 -> 433). 0: off.
+  double two_view_recheck_px = 1.0;
+  double two_view_recheck_near_px = 0.3;
   // ... and, from every live marker it has so far moved rigidly with (the mean absolute deviation
   // of the distance between the two at most rigid_max_deviation_m over at least rigid_min_frames
   // groups: the same limb), at that mean distance +- (rigid_tolerance_m + 2 deviations).
@@ -340,11 +355,16 @@ class MarkerLabeller {
     bool Better(const Reacquisition& other) const;
   };
   void Reacquire(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
-  // The live tracks that claimed fewer than 2 cameras' points (search_starved): their points
-  // are released (`released`, per marker) and they join `lost`.
+  // The live tracks that claimed fewer than 2 cameras' points (search_starved), or 2 with one
+  // far from the prediction (two_view_recheck_px): their points are released, they join `lost`,
+  // and `released` (per marker) holds the points each keeps if it is not found elsewhere.
   void ReleaseStarved(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count,
                       std::vector<int>* lost,
                       std::vector<std::vector<std::pair<size_t, int>>>* released);
+  // Of the exactly 2 points marker m claimed (in view order), the one to give up
+  // (two_view_recheck_px), or nullopt.
+  std::optional<size_t> FartherOfTwoViews(const std::vector<ViewLabels>& views, int m,
+                                          uint64_t sequence) const;
   std::optional<Reacquisition> BestReacquisition(
       const std::vector<ViewLabels>& views, const Track& track, uint64_t sequence,
       const std::vector<std::optional<Eigen::Vector3d>>& live_positions,

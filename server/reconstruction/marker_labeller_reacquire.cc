@@ -106,8 +106,15 @@ void MarkerLabeller::ReleaseStarved(std::vector<ViewLabels>* views, uint64_t seq
     }
   }
   for (int m = 0; m < marker_count; ++m) {
-    if (merged[m] || claimed[m].size() >= 2 || !IsLive(tracks_[m], sequence)) continue;
-    if (!claimed[m].empty() && claimed[m].size() + large[m].size() >= 2) {
+    if (merged[m] || !IsLive(tracks_[m], sequence)) continue;
+    std::vector<std::pair<size_t, int>> kept = claimed[m];
+    if (claimed[m].size() == 2 && large[m].empty()) {
+      const auto far = FartherOfTwoViews(*views, m, sequence);
+      if (!far) continue;
+      kept.erase(kept.begin() + *far);
+    } else if (claimed[m].size() >= 2) {
+      continue;
+    } else if (!claimed[m].empty() && claimed[m].size() + large[m].size() >= 2) {
       for (const auto& [v, p] : large[m]) (*views)[v].label[p] = m;
       continue;
     }
@@ -117,9 +124,39 @@ void MarkerLabeller::ReleaseStarved(std::vector<ViewLabels>* views, uint64_t seq
       view.point_taken[p] = false;
       view.marker_taken[m] = false;
     }
-    (*released)[m] = claimed[m];
+    (*released)[m] = kept;
     lost->push_back(m);
   }
+}
+
+std::optional<size_t> MarkerLabeller::FartherOfTwoViews(const std::vector<ViewLabels>& views, int m,
+                                                        uint64_t sequence) const {
+  if (options_.two_view_recheck_px <= 0) return std::nullopt;
+  const Track& track = tracks_[m];
+  const Eigen::Vector3d predicted_m = Predict(track, sequence);
+  std::vector<double> offsets_px;
+  for (const ViewLabels& view : views) {
+    for (size_t p = 0; p < view.label.size(); ++p) {
+      if (view.label[p] != m) continue;
+      const auto pixel = view.camera->ProjectToPixel(predicted_m);
+      if (!pixel) return std::nullopt;
+      offsets_px.push_back((PixelOf(view, static_cast<int>(p)) - *pixel).norm());
+    }
+  }
+  if (offsets_px.size() != 2) return std::nullopt;
+  const size_t farther = offsets_px[1] > offsets_px[0] ? 1 : 0;
+  if (offsets_px[farther] <= options_.two_view_recheck_px) return std::nullopt;
+  // Both far: the prediction is off, not one of the points.
+  if (offsets_px[1 - farther] > options_.two_view_recheck_near_px) return std::nullopt;
+  // Only where two views can be found again: with rigid partners to confirm them.
+  int partners = 0;
+  for (size_t n = 0; n < tracks_.size(); ++n) {
+    if (static_cast<int>(n) == m || !IsLive(tracks_[n], sequence)) continue;
+    if (PairFits(m, n, (Predict(tracks_[n], sequence) - predicted_m).norm()).has_value())
+      ++partners;
+  }
+  if (partners < options_.min_rigid_support) return std::nullopt;
+  return farther;
 }
 
 bool MarkerLabeller::Plausible(const Reacquisition& r) const {

@@ -551,6 +551,59 @@ TEST_F(FarPairTest, TwoViewsThereAreTakenUpToFarFit) {
   EXPECT_TRUE(Reacquired(2));
 }
 
+// Marker 3 in cameras 0 and 1 only (hidden in 2 and 3): right in camera 0, and in camera 1 a
+// blob 1.5 px off (a neighbour's, with marker 3 hidden there), where a point on camera 0's ray
+// through marker 3 would be: the two views agree on a point 13 mm off. Its distance to marker
+// 1 changes by 7 mm, more than a rigid tolerance made narrow (5 mm), and to the other two by
+// 2-3 mm, so that Validate (which drops a marker breaking most of its distances) keeps it.
+class TwoViewRecheckTest : public LabellerTest {
+ protected:
+  // `groups_before`: groups seen whole before (rigid pairs are known after rigid_min_frames).
+  std::optional<Eigen::Vector3d> Measured(double two_view_recheck_px, int groups_before = 40) {
+    MarkerLabellerOptions options;
+    options.rigid_tolerance_m = 0.005;
+    options.two_view_recheck_px = two_view_recheck_px;
+    labeller_ = MarkerLabeller(options);
+    for (int g = 0; g < groups_before; ++g) Step(MakeGroup(g, Markers(g)), 4);
+    const int g = groups_before;
+    const Eigen::Vector3d truth = Markers(g)[3];
+    const Eigen::Vector3d along_ray0 = (truth - pointers_[0]->CenterInWorld()).normalized();
+    const auto offset_px = [&](double s) {
+      return (*pointers_[1]->ProjectToPixel(truth + s * along_ray0) -
+              *pointers_[1]->ProjectToPixel(truth))
+          .norm();
+    };
+    wrong_ = truth + 0.01 * 1.5 / offset_px(0.01) * along_ray0;
+    EXPECT_NEAR(offset_px((wrong_ - truth).norm()), 1.5, 0.01);
+    Group group = MakeGroup(g, Markers(g));
+    for (int slot : {2, 3}) group.views[slot].frame.points.pop_back();
+    const auto pixel = pointers_[1]->ProjectToPixel(wrong_);
+    group.views[1].frame.points.back().x = pixel->x();
+    group.views[1].frame.points.back().y = pixel->y();
+    const Frame3D frame = Step(group, 4);
+    for (int m = 0; m < 3; ++m) EXPECT_TRUE(frame.markers[m].position_m) << m;
+    return frame.markers[3].position_m;
+  }
+  Eigen::Vector3d wrong_;
+};
+
+TEST_F(TwoViewRecheckTest, TwoViewsOneFarFromThePredictionMustFitEveryRigidPartner) {
+  EXPECT_FALSE(Measured(1.0));
+}
+
+TEST_F(TwoViewRecheckTest, WithoutTheRecheckTheyAreTaken) {
+  const auto position = Measured(0);
+  ASSERT_TRUE(position);
+  EXPECT_LT((*position - wrong_).norm(), 1e-3);
+}
+
+TEST_F(TwoViewRecheckTest, NorWhenNoRigidPartnerIsKnownYet) {
+  // A lone marker (or one not followed long enough): nothing could confirm two views again.
+  const auto position = Measured(1.0, 20);
+  ASSERT_TRUE(position);
+  EXPECT_LT((*position - wrong_).norm(), 1e-3);
+}
+
 TEST_F(LabellerTest, MarkerNamedByOneCameraIsFoundInTheOthersAlongItsEpipolarLines) {
   // Auto-labelling: camera 0 names the markers, the others send unlabelled blobs (shuffled).
   Group group = MakeGroup(0, Markers(0));

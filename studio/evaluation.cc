@@ -25,7 +25,23 @@ struct DrawnMarker {
   std::vector<Observation> observations;  // the cameras' drawn centres
   std::vector<int> cameras_drawn;         // rig index of each observation
   std::vector<int> cameras_apart;         // cameras where its disc is a blob of its own
+  // Of cameras_apart, those where a marker hidden by dropout projects within coincident_px of
+  // its drawn centre.
+  int apart_ambiguous = 0;
+  // Cameras that did not draw it (dropout) but drew another marker within coincident_px of
+  // its projection.
+  int coincident = 0;
 };
+
+// Whether any marker other than m that `is_other(n)` accepts is within `within_px` of `at` in
+// the camera's views, by `pixel_of(n)`.
+template <typename Accept, typename PixelOf>
+bool AnotherWithin(const std::vector<SyntheticMarkerView>& views, size_t m,
+                   const Eigen::Vector2d& at, double within_px, Accept is_other, PixelOf pixel_of) {
+  for (size_t n = 0; n < views.size(); ++n)
+    if (n != m && is_other(views[n]) && (pixel_of(views[n]) - at).norm() <= within_px) return true;
+  return false;
+}
 
 // For each marker of `views`: drawn, and its disc a connected foreground blob (8-connected,
 // grey > foreground_level) that holds no other marker's centre. Renders the discs as the
@@ -63,11 +79,22 @@ std::vector<DrawnMarker> DrawnObservations(const std::vector<Camera>& cameras,
     view.seed = options.seed_base + c;
     const auto views = ObserveSyntheticFrame(cameras[c], frame, frame_index, view);
     const auto apart = DrawnApart(views, cameras[c], options.foreground_level, image);
+    const auto hidden = [](const SyntheticMarkerView& v) { return v.dropped; };
+    const auto shown = [](const SyntheticMarkerView& v) { return v.drawn; };
+    const auto true_pixel = [](const SyntheticMarkerView& v) { return v.true_pixel; };
+    const auto drawn_pixel = [](const SyntheticMarkerView& v) { return v.drawn_pixel; };
     for (size_t m = 0; m < views.size(); ++m) {
+      if (views[m].dropped) {
+        drawn[m].coincident +=
+            AnotherWithin(views, m, views[m].true_pixel, options.coincident_px, shown, drawn_pixel);
+      }
       if (!views[m].drawn) continue;
       drawn[m].observations.push_back({&cameras[c], views[m].drawn_pixel});
       drawn[m].cameras_drawn.push_back(static_cast<int>(c));
-      if (apart[m]) drawn[m].cameras_apart.push_back(static_cast<int>(c));
+      if (!apart[m]) continue;
+      drawn[m].cameras_apart.push_back(static_cast<int>(c));
+      drawn[m].apart_ambiguous +=
+          AnotherWithin(views, m, views[m].drawn_pixel, options.coincident_px, hidden, true_pixel);
     }
   }
   return drawn;
@@ -147,18 +174,33 @@ Evaluation EvaluateTake(const MarkerTake& truth_in, const MarkerTake& result_in,
       const bool present = has_row && r >= 0 && result.IsVisible(row, r);
       if (!present) {
         if (observable) ++ev.lost, ++lost_per_marker[m];
+        const bool ambiguous =
+            observable_apart &&
+            static_cast<int>(drawn[m].cameras_apart.size()) - drawn[m].apart_ambiguous < 2;
         if (observable_apart) ++ev.lost_apart, ++lost_apart_per_marker[m];
-        if (observable)
-          ev.lost_samples.push_back({f, m, drawn[m].cameras_drawn, drawn[m].cameras_apart});
+        ev.lost_apart_ambiguous += ambiguous;
+        if (observable) {
+          ev.lost_samples.push_back(
+              {f, m, drawn[m].cameras_drawn, drawn[m].cameras_apart, ambiguous});
+        }
         continue;
       }
       const Eigen::Vector3d& p = result.positions[row][r];
       const double e = (p - truth.positions[f][m]).norm();
       if (!observable) {
         const int overlapping = OverlappingDrawnMarker(truth, f, m, drawn, 2 * marker_radius_m);
-        ++(overlapping < 0 ? ev.invented : ev.invented_overlapping);
-        ev.invented_samples.push_back(
-            {f, m, drawn[m].cameras_drawn, truth.IsVisible(f, m) ? 1000 * e : -1.0, overlapping});
+        const bool coincident =
+            overlapping < 0 && drawn[m].observations.size() + drawn[m].coincident >= 2;
+        if (overlapping >= 0) {
+          ++ev.invented_overlapping;
+        } else if (coincident) {
+          ++ev.invented_coincident;
+        } else {
+          ++ev.invented;
+        }
+        ev.invented_samples.push_back({f, m, drawn[m].cameras_drawn,
+                                       truth.IsVisible(f, m) ? 1000 * e : -1.0, overlapping,
+                                       coincident});
       }
       if (!truth.IsVisible(f, m)) continue;
       ours.Add(e);

@@ -11,7 +11,10 @@
 // own; such a sample is lost in the first count only.
 // Invented samples: present in the result where fewer than 2 cameras drew the marker; not
 // counted (listed with the marker they overlap) where the recorded truth has another marker
-// that >= 2 cameras drew within one marker diameter of it (see the swaps below).
+// that >= 2 cameras drew within one marker diameter of it (see the swaps below), nor where a
+// camera that did not draw it drew another marker within coincident_px of where it would be,
+// making 2 cameras whose image shows it (InventedSample::coincident). The same coincidence
+// makes a lost sample seen apart ambiguous (LostSample::ambiguous), counted lost all the same.
 // The ideal baseline triangulates those same drawn (noisy) centres directly with the N-view DLT:
 // what a perfect 2D tracker would give on this rig with this noise and dropout.
 //
@@ -40,6 +43,10 @@ struct EvaluationOptions {
   // Foreground above this grey level: the client's automatic threshold on a noise-free render
   // (client/tracking/threshold.h: background 0 + the minimum margin 8).
   int foreground_level = 8;
+  // Where another marker is drawn this close (px) to where a marker would be, the camera's image
+  // is the same whether the marker is there or hidden by dropout: the blob is where both are,
+  // within 2.5 times the default noise (see LostSample::ambiguous, InventedSample::coincident).
+  double coincident_px = 0.5;
 };
 
 struct MarkerError {
@@ -56,6 +63,10 @@ struct LostSample {
   int marker = 0;                  // truth marker index
   std::vector<int> cameras_drawn;  // rig indices
   std::vector<int> cameras_apart;  // of those, where its disc was a blob of its own
+  // Fewer than 2 of cameras_apart remain where no marker hidden by dropout would be within
+  // coincident_px of its drawn centre: in the others the blob is the hidden one's as much as
+  // its own, and which it is cannot be seen. Still counted lost (Evaluation::lost_apart).
+  bool ambiguous = false;
 };
 
 // A marker the result has in a frame where fewer than 2 cameras drew it: a point no
@@ -70,6 +81,11 @@ struct InventedSample {
   // sample is on that marker's blobs, and which of the two it is cannot be judged: it is listed
   // but not counted as invented.
   int overlapping = -1;
+  // Not overlapping, but with the cameras where another marker is drawn within coincident_px of
+  // its projection (it is hidden there by dropout), >= 2 cameras show a blob where it is: the
+  // images are those of the marker seen by 2 cameras, and the sample is no invention (the truth
+  // is within a few noise-widths of it). Listed, not counted as invented.
+  bool coincident = false;
 };
 
 struct Evaluation {
@@ -83,8 +99,10 @@ struct Evaluation {
   int lost = 0;              // observable but absent from the result
   int observable_apart = 0;  // (frame, marker) pairs drawn apart from the others by >= 2 cameras
   int lost_apart = 0;        // of those, absent from the result
-  int invented = 0;          // present in the result but drawn by < 2 cameras
+  int lost_apart_ambiguous = 0;  // of those, LostSample::ambiguous
+  int invented = 0;              // present in the result but drawn by < 2 cameras
   int invented_overlapping = 0;  // such samples with InventedSample::overlapping: not counted
+  int invented_coincident = 0;   // such samples with InventedSample::coincident: not counted
   int identity_swaps = 0;
   int mislabelled_samples = 0;
   int nearest_truth_swaps = 0;  // the strict count: onsets of runs nearer another true marker

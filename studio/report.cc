@@ -48,8 +48,10 @@ nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options
   j["markers_lost_samples"] = ev.lost;
   j["observable_apart_samples"] = ev.observable_apart;
   j["markers_lost_apart_samples"] = ev.lost_apart;
+  j["markers_lost_apart_ambiguous_samples"] = ev.lost_apart_ambiguous;
   j["invented_samples"] = ev.invented;
   j["invented_overlapping_samples"] = ev.invented_overlapping;
+  j["invented_coincident_samples"] = ev.invented_coincident;
   j["identity_swaps"] = ev.identity_swaps;
   j["mislabelled_samples"] = ev.mislabelled_samples;
   j["nearest_truth_swaps"] = ev.nearest_truth_swaps;
@@ -98,7 +100,8 @@ nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options
          {"overlapping",
           s.overlapping >= 0 && s.overlapping < static_cast<int>(ev.per_marker.size())
               ? nlohmann::json(ev.per_marker[s.overlapping].name)
-              : nlohmann::json(nullptr)}});
+              : nlohmann::json(nullptr)},
+         {"coincident", s.coincident}});
   j["invented"] = invented;
   if (!run.server_stats.is_null()) j["server"] = run.server_stats;
   return j;
@@ -119,15 +122,24 @@ std::string ReportTable(const nlohmann::json& r) {
   out << Row("markers lost (samples)", std::to_string(r["markers_lost_samples"].get<int>()) +
                                            " of " +
                                            std::to_string(r["observable_samples"].get<int>()));
+  const int ambiguous = r.value("markers_lost_apart_ambiguous_samples", 0);
   out << Row("  of those seen apart by >= 2 cams",
              std::to_string(r.value("markers_lost_apart_samples", 0)) + " of " +
-                 std::to_string(r.value("observable_apart_samples", 0)));
-  const int overlapping = r.value("invented_overlapping_samples", 0);
+                 std::to_string(r.value("observable_apart_samples", 0)) +
+                 (ambiguous > 0 ? " (" + std::to_string(ambiguous) +
+                                      " where a hidden marker would be on the same blob)"
+                                : ""));
+  std::vector<std::string> not_counted;
+  if (const int n = r.value("invented_overlapping_samples", 0); n > 0)
+    not_counted.push_back(std::to_string(n) + " where the truth overlaps a marker drawn");
+  if (const int n = r.value("invented_coincident_samples", 0); n > 0)
+    not_counted.push_back(std::to_string(n) + " on another marker's blob at its place");
+  std::string and_not_counted;
+  for (const std::string& s : not_counted)
+    and_not_counted += (and_not_counted.empty() ? " (and " : ", ") + s;
+  if (!and_not_counted.empty()) and_not_counted += ")";
   out << Row("invented (drawn by < 2 cams)",
-             std::to_string(r.value("invented_samples", 0)) +
-                 (overlapping > 0 ? " (and " + std::to_string(overlapping) +
-                                        " where the truth overlaps a marker drawn)"
-                                  : ""));
+             std::to_string(r.value("invented_samples", 0)) + and_not_counted);
   out << Row("identity swaps (strict)", std::to_string(r["identity_swaps"].get<int>()) + " (" +
                                             std::to_string(r.value("nearest_truth_swaps", 0)) +
                                             ")");
@@ -154,13 +166,13 @@ std::string LostSamplesCsv(const Evaluation& ev, const std::vector<std::string>&
     }
     return out;
   };
-  std::string csv = "frame,marker,cameras_drawn,cameras_apart\n";
+  std::string csv = "frame,marker,cameras_drawn,cameras_apart,ambiguous\n";
   for (const LostSample& s : ev.lost_samples) {
     const std::string marker = s.marker < static_cast<int>(ev.per_marker.size())
                                    ? ev.per_marker[s.marker].name
                                    : std::to_string(s.marker);
     csv += std::to_string(s.frame) + ',' + marker + ',' + names(s.cameras_drawn) + ',' +
-           names(s.cameras_apart) + '\n';
+           names(s.cameras_apart) + ',' + (s.ambiguous ? '1' : '0') + '\n';
   }
   return csv;
 }

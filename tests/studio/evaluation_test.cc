@@ -97,8 +97,9 @@ TEST(EvaluateTake, TwoCamerasApartMakeItObservableApart) {
   EXPECT_EQ(ev.lost_samples[0].marker, 1);
   EXPECT_EQ(ev.lost_samples[0].cameras_drawn, (std::vector<int>{0, 1, 2, 3}));
   EXPECT_EQ(ev.lost_samples[0].cameras_apart, (std::vector<int>{1, 3}));
-  EXPECT_EQ(LostSamplesCsv(ev, {"cam0", "cam1", "cam2", "cam3"}),
-            "frame,marker,cameras_drawn,cameras_apart\n5,B,cam0 cam1 cam2 cam3,cam1 cam3\n");
+  EXPECT_EQ(
+      LostSamplesCsv(ev, {"cam0", "cam1", "cam2", "cam3"}),
+      "frame,marker,cameras_drawn,cameras_apart,ambiguous\n5,B,cam0 cam1 cam2 cam3,cam1 cam3,0\n");
 }
 
 // B where the result has it but fewer than 2 cameras drew it: in frame 5 behind cam0, in front
@@ -143,7 +144,8 @@ Evaluation EvaluateHalfHiddenWithBAt(const Eigen::Vector3d& offset_mm) {
     }
   }
   EXPECT_EQ(listed_overlapping, ev.invented_overlapping);
-  EXPECT_EQ(static_cast<int>(ev.invented_samples.size()), ev.invented + ev.invented_overlapping);
+  EXPECT_EQ(static_cast<int>(ev.invented_samples.size()),
+            ev.invented + ev.invented_overlapping + ev.invented_coincident);
   return ev;
 }
 
@@ -153,7 +155,82 @@ TEST(EvaluateTake, ASampleWhereTheTruthOverlapsADrawnMarkerIsNotInvented) {
   EXPECT_GT(overlapping.invented_overlapping, 0);
   EXPECT_EQ(apart.invented_overlapping, 0);
   EXPECT_GT(apart.invented, overlapping.invented);
-  EXPECT_EQ(overlapping.invented + overlapping.invented_overlapping, apart.invented);
+  EXPECT_EQ(
+      overlapping.invented + overlapping.invented_overlapping + overlapping.invented_coincident,
+      apart.invented + apart.invented_coincident);
+}
+
+// B 300 mm behind A on cam0's ray through A (`on_ray`), or as far beside it: in cam0 they are
+// one blob when both are drawn, and where either is hidden (half the markers are, at random)
+// the other's blob is exactly where it would be.
+MarkerTake TruthWithBBehindAInCam0(bool on_ray) {
+  MarkerTake take = Truth();
+  const Eigen::Vector3d cam0_mm(6000, 0, 2000);
+  for (auto& frame : take.positions) {
+    const Eigen::Vector3d ray = (frame[0] - cam0_mm).normalized();
+    const Eigen::Vector3d beside = ray.cross(Eigen::Vector3d::UnitZ()).normalized();
+    frame[1] = frame[0] + 300 * (on_ray ? ray : beside);
+  }
+  return take;
+}
+
+EvaluationOptions HalfHidden() {
+  EvaluationOptions options;
+  options.view.dropout = 0.5;
+  return options;
+}
+
+// A sample one camera drew, where cam0 shows the other marker's blob at its place: the images
+// are those of a marker seen by 2 cameras. Listed as coincident, not counted as invented.
+TEST(EvaluateTake, ASampleOnAnotherMarkersBlobAtItsPlaceIsNotInvented) {
+  for (const bool on_ray : {true, false}) {
+    const MarkerTake truth = TruthWithBBehindAInCam0(on_ray);
+    MarkerTake result = truth;
+    result.first_frame = 1;
+    const Evaluation ev = EvaluateTake(truth, result, Rig(), HalfHidden());
+    int coincident = 0;
+    for (const InventedSample& s : ev.invented_samples) {
+      if (!s.coincident) continue;
+      ++coincident;
+      EXPECT_EQ(s.cameras_drawn.size(), 1u);  // and hidden in cam0, where the other is drawn
+      EXPECT_NE(s.cameras_drawn[0], 0);
+      EXPECT_LT(s.error_mm, 1e-6);
+    }
+    EXPECT_EQ(coincident, ev.invented_coincident);
+    if (on_ray) {
+      EXPECT_GT(ev.invented_coincident, 0);
+    } else {
+      EXPECT_EQ(ev.invented_coincident, 0);
+      EXPECT_GT(ev.invented, 0);
+    }
+  }
+}
+
+// A lost everywhere: where it was seen apart by exactly 2 cameras, one of them cam0 with B
+// hidden there, cam0's blob is B's place as much as A's: ambiguous, still counted lost apart.
+TEST(EvaluateTake, ALostSampleSeenApartWhereAHiddenMarkerWouldBeOnItsBlobIsAmbiguous) {
+  for (const bool on_ray : {true, false}) {
+    const MarkerTake truth = TruthWithBBehindAInCam0(on_ray);
+    MarkerTake result = truth;
+    result.first_frame = 1;
+    for (auto& frame : result.positions) frame[0] = MarkerTake::Missing();
+    const Evaluation ev = EvaluateTake(truth, result, Rig(), HalfHidden());
+    int ambiguous = 0;
+    for (const LostSample& s : ev.lost_samples) {
+      if (!s.ambiguous) continue;
+      ++ambiguous;
+      EXPECT_EQ(s.marker, 0);
+      EXPECT_EQ(s.cameras_apart.size(), 2u);
+      EXPECT_EQ(s.cameras_apart[0], 0);
+    }
+    EXPECT_EQ(ambiguous, ev.lost_apart_ambiguous);
+    EXPECT_GT(ev.lost_apart, ev.lost_apart_ambiguous);
+    if (on_ray) {
+      EXPECT_GT(ev.lost_apart_ambiguous, 0);
+    } else {
+      EXPECT_EQ(ev.lost_apart_ambiguous, 0);
+    }
+  }
 }
 
 // The truth's B within 10 mm of A (a recording glitch: impossible for 25 mm markers); our A 7 mm

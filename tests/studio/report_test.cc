@@ -72,6 +72,31 @@ TEST(ReportJson, OneOnATruthOverlappingADrawnMarkerIsListedAndMeetsItAllTheSame)
             std::string::npos);
 }
 
+TEST(ReportJson, CoincidentAndAmbiguousSamplesAreListedApart) {
+  Evaluation ev = NoiseFree();
+  ev.per_marker = {{"A"}, {"B"}};
+  ev.invented_overlapping = 1;
+  ev.invented_coincident = 2;
+  ev.invented_samples = {
+      {7, 1, {2}, 9.5, 0}, {8, 1, {2}, 2.9, -1, true}, {9, 0, {1}, 3.1, -1, true}};
+  ev.lost_apart = 3;
+  ev.lost_apart_ambiguous = 1;
+  const nlohmann::json r = ReportJson(ev, {}, {});
+  EXPECT_TRUE(Met(r, "0 invented samples (present where < 2 cameras drew it)"));
+  EXPECT_FALSE(Met(r, "0 markers lost (seen apart by >= 2 cameras)"));  // ambiguous: lost too
+  EXPECT_EQ(r["invented_coincident_samples"].get<int>(), 2);
+  EXPECT_EQ(r["markers_lost_apart_ambiguous_samples"].get<int>(), 1);
+  EXPECT_FALSE(r["invented"][0]["coincident"].get<bool>());
+  EXPECT_TRUE(r["invented"][1]["coincident"].get<bool>());
+  const std::string table = ReportTable(r);
+  EXPECT_NE(table.find("0 (and 1 where the truth overlaps a marker drawn, 2 on another marker's "
+                       "blob at its place)"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("(1 where a hidden marker would be on the same blob)"), std::string::npos)
+      << table;
+}
+
 // Every target is printed whole, each row on a line of its own, however long.
 TEST(ReportTable, LongRowsArePrintedWhole) {
   Evaluation ev = NoiseFree();

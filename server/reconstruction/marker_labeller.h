@@ -134,7 +134,14 @@ struct MarkerLabellerOptions {
   // Not for a track whose velocity is not known yet (Track::velocity_known): where it could be
   // is only a sphere then. Without this, the OpenSim walk at 1280x960 lost its right foot from
   // the second group on: 40 mm a group, static predictions, 0.04 m of growth per group.
+  // A hypothesis beyond far_fit is refused too where another marker searched for fits two of
+  // its points better (AnotherLostMarkerFitsBetter), even if that marker's own hypothesis there
+  // was refused: in the CMU walk (0.2 px noise, 20% dropout, seed 31) LTOE, lost since the take's
+  // glitch, was found again at fit 0.69 in three views on LMT5's blobs (60.8 mm off), where LMT5
+  // fitted two of them at 0.48 (refused for two views beyond two_view_far_fit). Over 22
+  // recordings (5 draws): swaps 6 -> 4 (both of seed 31's), lost samples seen apart 282 -> 280.
   double far_fit = 0.5;
+  bool far_needs_best_fit = true;
   int min_rigid_support = 2;
   // Two views are refused beyond this fit whatever their support: a pair of blobs 30 mm off the
   // path of a wrist measured one group before (fit 0.43, 10 rigid partners at the right distances,
@@ -361,6 +368,17 @@ class MarkerLabeller {
   void ReleaseStarved(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count,
                       std::vector<int>* lost,
                       std::vector<std::vector<std::pair<size_t, int>>>* released);
+  // Where a lost track's last velocity would have carried it by `sequence` (at most
+  // max_extrapolation_groups on), and x's distance from the path there from its last position.
+  Eigen::Vector3d PathEnd(const Track& track, uint64_t sequence) const;
+  double PathDistance(const Track& track, uint64_t sequence, const Eigen::Vector3d& x) const;
+  // Whether another marker searched for (`searching`: lost or starved, not found yet in this
+  // group) fits two of r's points better than marker m does (a smaller fit, its rigid distances
+  // kept), even where its own hypothesis there was refused: for hypotheses beyond far_fit.
+  bool AnotherLostMarkerFitsBetter(
+      const Reacquisition& r, int m, uint64_t sequence,
+      const std::vector<std::optional<Eigen::Vector3d>>& live_positions,
+      const std::vector<bool>& searching, PairTriangulations* pairs) const;
   // Of the exactly 2 points marker m claimed (in view order), the one to give up
   // (two_view_recheck_px), or nullopt.
   std::optional<size_t> FartherOfTwoViews(const std::vector<ViewLabels>& views, int m,
@@ -368,7 +386,7 @@ class MarkerLabeller {
   std::optional<Reacquisition> BestReacquisition(
       const std::vector<ViewLabels>& views, const Track& track, uint64_t sequence,
       const std::vector<std::optional<Eigen::Vector3d>>& live_positions,
-      PairTriangulations* pairs) const;
+      const std::vector<bool>& searching, PairTriangulations* pairs) const;
   // nullopt: (m, n) not known to move rigidly; else whether `distance_m` fits their distance.
   std::optional<bool> PairFits(size_t m, size_t n, double distance_m) const;
   // nullopt: x is on a live marker or breaks a rigid distance; else how many rigid partners

@@ -35,6 +35,8 @@ void MarkerLabeller::Reacquire(std::vector<ViewLabels>* views, uint64_t sequence
     view_points.push_back({view.camera, &view.view->frame.points});
   PairTriangulations pairs(std::move(view_points), options_.reacquire_inlier_px);
   std::vector<bool> done(marker_count, false);
+  std::vector<bool> searching(marker_count, false);  // lost, not found yet
+  for (int m : lost) searching[m] = true;
   std::vector<std::optional<Reacquisition>> cached(marker_count);
   std::vector<bool> stale(marker_count, true);
   while (true) {
@@ -42,14 +44,16 @@ void MarkerLabeller::Reacquire(std::vector<ViewLabels>* views, uint64_t sequence
     for (int m : lost) {
       if (done[m]) continue;
       if (stale[m]) {
-        cached[m] = BestReacquisition(*views, tracks_[m], sequence, live_positions, &pairs);
+        cached[m] =
+            BestReacquisition(*views, tracks_[m], sequence, live_positions, searching, &pairs);
         stale[m] = false;
       } else if (cached[m]) {
         const auto support = RigidSupport(tracks_[m], cached[m]->position_m, live_positions);
         if (support) cached[m]->rigid_support = *support;
         if (!support || !Plausible(*cached[m])) stale[m] = true;
         if (stale[m]) {
-          cached[m] = BestReacquisition(*views, tracks_[m], sequence, live_positions, &pairs);
+          cached[m] =
+              BestReacquisition(*views, tracks_[m], sequence, live_positions, searching, &pairs);
           stale[m] = false;
         }
       }
@@ -69,6 +73,7 @@ void MarkerLabeller::Reacquire(std::vector<ViewLabels>* views, uint64_t sequence
     }
     live_positions[best_marker] = best.position_m;
     done[best_marker] = true;
+    searching[best_marker] = false;
     released[best_marker].clear();
     for (int m : lost) {  // hypotheses that used a point just taken must be searched again
       if (done[m] || !cached[m]) continue;
@@ -179,20 +184,13 @@ bool MarkerLabeller::Reacquisition::Better(const Reacquisition& other) const {
 std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
     const std::vector<ViewLabels>& views, const Track& track, uint64_t sequence,
     const std::vector<std::optional<Eigen::Vector3d>>& live_positions,
-    PairTriangulations* pairs) const {
-  // Where the marker can be: near the segment from its last position to where its last velocity
-  // would have carried it (it kept moving, or it stopped), within a radius growing with time.
+    const std::vector<bool>& searching, PairTriangulations* pairs) const {
   const double since = static_cast<double>(sequence - track.sequence);
   const double radius_m = ReacquireRadius(since);
   const Eigen::Vector3d from_m = track.position_m;
-  const Eigen::Vector3d to_m =
-      track.position_m + std::min(since, static_cast<double>(options_.max_extrapolation_groups)) *
-                             track.velocity_m_per_group;
+  const Eigen::Vector3d to_m = PathEnd(track, sequence);
   auto distance_to_path = [&](const Eigen::Vector3d& x) {
-    const Eigen::Vector3d d = to_m - from_m;
-    const double s =
-        d.squaredNorm() > 0 ? std::clamp((x - from_m).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
-    return (x - (from_m + s * d)).norm();
+    return PathDistance(track, sequence, x);
   };
   // Unclaimed points of each camera that could be this marker.
   std::vector<std::vector<int>> near(views.size());
@@ -246,12 +244,53 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
           AddSupport(views, near, x, &r.points);
           if (!DropMergedLooking(track, views, x, &r.points)) continue;
           if (!Plausible(r)) continue;
+          if (options_.far_needs_best_fit && r.fit > options_.far_fit && !r.motion_unknown &&
+              AnotherLostMarkerFitsBetter(r, m, sequence, live_positions, searching, pairs))
+            continue;
           if (!best || r.Better(*best)) best = std::move(r);
         }
       }
     }
   }
   return best;
+}
+
+Eigen::Vector3d MarkerLabeller::PathEnd(const Track& track, uint64_t sequence) const {
+  const double since = static_cast<double>(sequence - track.sequence);
+  return track.position_m +
+         std::min(since, static_cast<double>(options_.max_extrapolation_groups)) *
+             track.velocity_m_per_group;
+}
+
+double MarkerLabeller::PathDistance(const Track& track, uint64_t sequence,
+                                    const Eigen::Vector3d& x) const {
+  const Eigen::Vector3d& from_m = track.position_m;
+  const Eigen::Vector3d d = PathEnd(track, sequence) - from_m;
+  const double s =
+      d.squaredNorm() > 0 ? std::clamp((x - from_m).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (x - (from_m + s * d)).norm();
+}
+
+bool MarkerLabeller::AnotherLostMarkerFitsBetter(
+    const Reacquisition& r, int m, uint64_t sequence,
+    const std::vector<std::optional<Eigen::Vector3d>>& live_positions,
+    const std::vector<bool>& searching, PairTriangulations* pairs) const {
+  for (size_t n = 0; n < tracks_.size() && n < searching.size(); ++n) {
+    const Track& other = tracks_[n];
+    if (static_cast<int>(n) == m || !searching[n] || !other.velocity_known) continue;
+    if (Unplaced(other, sequence)) continue;
+    const double radius_m = ReacquireRadius(static_cast<double>(sequence - other.sequence));
+    for (size_t i = 0; i < r.points.size(); ++i) {
+      for (size_t j = i + 1; j < r.points.size(); ++j) {
+        const auto& [a, pa] = r.points[i];
+        const auto& [b, pb] = r.points[j];
+        const auto x = pairs->Get(a, pa, b, pb);
+        if (!x || PathDistance(other, sequence, *x) / radius_m >= r.fit) continue;
+        if (RigidSupport(other, *x, live_positions)) return true;
+      }
+    }
+  }
+  return false;
 }
 
 bool MarkerLabeller::ClientNamedUnplaced(const protocol::Point2D& point, int m,

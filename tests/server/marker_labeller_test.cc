@@ -604,6 +604,62 @@ TEST_F(TwoViewRecheckTest, NorWhenNoRigidPartnerIsKnownYet) {
   EXPECT_LT((*position - wrong_).norm(), 1e-3);
 }
 
+// Marker 2 (blobs of area 9) hidden from group 32 on; marker 3 (area 4) hidden in group 40 and
+// back in group 41 42 mm off its path (fit 0.38, as in FarPairTest) in cameras 0 and 1, and in
+// camera 2 as a blob of area 9: merged-looking for marker 3, which keeps two views beyond
+// two_view_far_fit and is refused. For marker 2, lost for 10 groups, the three views lie at fit
+// 0.65, far out, and with a rigid tolerance made wide (0.3 m) its partners support them: it
+// would be placed on marker 3's blobs, which marker 3 fits better.
+class FarBestFitTest : public FarPairTest {
+ protected:
+  Frame3D Back(bool far_needs_best_fit) {
+    MarkerLabellerOptions options;
+    options.rigid_tolerance_m = 0.3;
+    options.far_needs_best_fit = far_needs_best_fit;
+    labeller_ = MarkerLabeller(options);
+    const auto sized = [](Group group) {
+      for (View& v : group.views) {
+        for (auto& p : v.frame.points) {
+          if (p.marker_index == 2) p.area_px = 9;
+          if (p.marker_index == 3) p.area_px = 4;
+        }
+      }
+      return group;
+    };
+    const auto without = [](Group group, int marker) {
+      for (View& v : group.views) {
+        auto& points = v.frame.points;
+        points.erase(std::remove_if(points.begin(), points.end(),
+                                    [&](const auto& p) { return p.marker_index == marker; }),
+                     points.end());
+      }
+      return group;
+    };
+    for (int g = 0; g < 32; ++g) Step(sized(MakeGroup(g, Markers(g))), 4);
+    for (int g = 32; g < 40; ++g) Step(without(sized(MakeGroup(g, Markers(g))), 2), 4);
+    Step(without(without(MakeGroup(40, Markers(40)), 2), 3), 4);
+    Group group = without(without(MakeGroup(41, Markers(41)), 2), 3);
+    for (int slot : {0, 1, 2}) {
+      const auto pixel = pointers_[slot]->ProjectToPixel(Off(41));
+      group.views[slot].frame.points.push_back(
+          {protocol::kUnlabeled, pixel->x(), pixel->y(), slot == 2 ? 9.0f : 4.0f});
+    }
+    const Frame3D frame = Step(group, 4);
+    EXPECT_FALSE(frame.markers[3].position_m);
+    return frame;
+  }
+};
+
+TEST_F(FarBestFitTest, AFarHypothesisOnBlobsAnotherSearchedMarkerFitsBetterIsRefused) {
+  EXPECT_FALSE(Back(true).markers[2].position_m);
+}
+
+TEST_F(FarBestFitTest, WithoutTheRuleTheWrongMarkerTakesThem) {
+  const Frame3D frame = Back(false);
+  ASSERT_TRUE(frame.markers[2].position_m);
+  EXPECT_LT((*frame.markers[2].position_m - Off(41)).norm(), 1e-6);
+}
+
 TEST_F(LabellerTest, MarkerNamedByOneCameraIsFoundInTheOthersAlongItsEpipolarLines) {
   // Auto-labelling: camera 0 names the markers, the others send unlabelled blobs (shuffled).
   Group group = MakeGroup(0, Markers(0));

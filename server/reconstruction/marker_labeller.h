@@ -142,6 +142,13 @@ struct MarkerLabellerOptions {
   // recordings (5 draws): swaps 6 -> 4 (both of seed 31's), lost samples seen apart 282 -> 280.
   double far_fit = 0.5;
   bool far_needs_best_fit = true;
+  // Hypotheses whose fits differ by at most 0.05 are as near, and the one with more views wins,
+  // unless their distances from where the marker could be differ by more than this: for a
+  // marker lost long, 0.05 of its search radius is tens of mm. In the CMU walk (auto-labelled,
+  // 0.2 px, 20% dropout, seed 31) LTOE, lost for 14 frames (0.59 m), took three views of LMT5's
+  // blobs 25 mm farther than two of its own (fit 0.19 against 0.15): 63 mm off, a swap. 3-20 mm
+  // mend it and change nothing else in 44 recordings (two sets of 22).
+  double same_distance_m = 0.01;
   int min_rigid_support = 2;
   // Two views are refused beyond this fit whatever their support: a pair of blobs 30 mm off the
   // path of a wrist measured one group before (fit 0.43, 10 rigid partners at the right distances,
@@ -359,7 +366,8 @@ class MarkerLabeller {
     double fit = 0;               // distance from where the marker could be / the search radius
     bool motion_unknown = false;  // the track's velocity is not known: any fit is near
     int rigid_support = 0;        // live rigid partners at the right distance
-    bool Better(const Reacquisition& other) const;
+    double distance_m = 0;        // from where the marker could be
+    bool Better(const Reacquisition& other, double same_distance_m) const;
   };
   void Reacquire(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
   // The live tracks that claimed fewer than 2 cameras' points (search_starved), or 2 with one

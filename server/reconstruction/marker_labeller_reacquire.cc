@@ -61,7 +61,8 @@ void MarkerLabeller::Reacquire(std::vector<ViewLabels>* views, uint64_t sequence
         done[m] = true;  // nothing now; taking points away will not make one appear
         continue;
       }
-      if (best_marker < 0 || cached[m]->Better(*cached[best_marker])) best_marker = m;
+      if (best_marker < 0 || cached[m]->Better(*cached[best_marker], options_.same_distance_m))
+        best_marker = m;
     }
     if (best_marker < 0) break;
     const Reacquisition best = *cached[best_marker];
@@ -172,11 +173,15 @@ bool MarkerLabeller::Plausible(const Reacquisition& r) const {
   return true;
 }
 
-bool MarkerLabeller::Reacquisition::Better(const Reacquisition& other) const {
+bool MarkerLabeller::Reacquisition::Better(const Reacquisition& other,
+                                           double same_distance_m) const {
   // Nearest to where the marker should be first: two lost neighbours then each take their own
-  // blob (a greedy approximation of the assignment with the smallest total distance).
+  // blob (a greedy approximation of the assignment with the smallest total distance). Nearly
+  // as near (relatively, and in metres): the one more cameras confirm.
   constexpr double kSameFit = 0.05;
-  if (std::abs(fit - other.fit) > kSameFit) return fit < other.fit;
+  if (std::abs(fit - other.fit) > kSameFit ||
+      std::abs(distance_m - other.distance_m) > same_distance_m)
+    return fit < other.fit;
   if (points.size() != other.points.size()) return points.size() > other.points.size();
   return fit < other.fit;
 }
@@ -239,15 +244,15 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
           const auto rigid_support = RigidSupport(track, x, live_positions);
           if (!rigid_support) continue;
           // Support: the nearest unclaimed point of every other camera within the inlier bound.
-          Reacquisition r{
-              {{a, pa}, {b, pb}}, x, distance / radius_m, !track.velocity_known, *rigid_support};
+          Reacquisition r{{{a, pa}, {b, pb}}, x,       distance / radius_m, !track.velocity_known,
+                          *rigid_support,     distance};
           AddSupport(views, near, x, &r.points);
           if (!DropMergedLooking(track, views, x, &r.points)) continue;
           if (!Plausible(r)) continue;
           if (options_.far_needs_best_fit && r.fit > options_.far_fit && !r.motion_unknown &&
               AnotherLostMarkerFitsBetter(r, m, sequence, live_positions, searching, pairs))
             continue;
-          if (!best || r.Better(*best)) best = std::move(r);
+          if (!best || r.Better(*best, options_.same_distance_m)) best = std::move(r);
         }
       }
     }

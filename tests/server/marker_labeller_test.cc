@@ -660,6 +660,51 @@ TEST_F(FarBestFitTest, WithoutTheRuleTheWrongMarkerTakesThem) {
   EXPECT_LT((*frame.markers[2].position_m - Off(41)).norm(), 1e-6);
 }
 
+// Marker 3 hidden for 14 groups (search radius 0.63 m), then back on its path in cameras 0 and
+// 1, with a decoy 20 mm off it in cameras 1, 2 and 3 (a neighbour's blobs; the rigid tolerance
+// made wide enough for it): fits 0 and 0.03, within 0.05 of each other, where more views win.
+class SameFitTest : public LabellerTest {
+ protected:
+  std::optional<Eigen::Vector3d> Back(double same_distance_m) {
+    MarkerLabellerOptions options;
+    options.rigid_tolerance_m = 0.05;
+    options.same_distance_m = same_distance_m;
+    labeller_ = MarkerLabeller(options);
+    for (int g = 0; g < 40; ++g) Step(MakeGroup(g, Markers(g)), 4);
+    for (int g = 40; g < 54; ++g) {
+      Group hidden = MakeGroup(g, Markers(g));
+      for (View& v : hidden.views) v.frame.points.pop_back();
+      Step(hidden, 4);
+    }
+    Group group = MakeGroup(54, Markers(54));
+    for (View& v : group.views) v.frame.points.pop_back();
+    truth_ = Markers(54)[3];
+    decoy_ = truth_ + Eigen::Vector3d(0, 0, 0.02);
+    for (int slot : {0, 1}) {
+      const auto pixel = pointers_[slot]->ProjectToPixel(truth_);
+      group.views[slot].frame.points.push_back({protocol::kUnlabeled, pixel->x(), pixel->y(), 6});
+    }
+    for (int slot : {1, 2, 3}) {
+      const auto pixel = pointers_[slot]->ProjectToPixel(decoy_);
+      group.views[slot].frame.points.push_back({protocol::kUnlabeled, pixel->x(), pixel->y(), 6});
+    }
+    return Step(group, 4).markers[3].position_m;
+  }
+  Eigen::Vector3d truth_, decoy_;
+};
+
+TEST_F(SameFitTest, ANearlyAsNearHypothesisWithMoreViewsWinsOnlyWithinSameDistance) {
+  const auto position = Back(0.01);
+  ASSERT_TRUE(position);
+  EXPECT_LT((*position - truth_).norm(), 1e-6);
+}
+
+TEST_F(SameFitTest, WithoutTheBoundTheDecoysThreeViewsWin) {
+  const auto position = Back(1.0);
+  ASSERT_TRUE(position);
+  EXPECT_LT((*position - decoy_).norm(), 1e-6);
+}
+
 TEST_F(LabellerTest, MarkerNamedByOneCameraIsFoundInTheOthersAlongItsEpipolarLines) {
   // Auto-labelling: camera 0 names the markers, the others send unlabelled blobs (shuffled).
   Group group = MakeGroup(0, Markers(0));

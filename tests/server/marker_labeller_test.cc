@@ -57,6 +57,12 @@ class LabellerTest : public ::testing::Test {
     return frame;
   }
 
+  // A labeller with `options` that has followed every marker for `groups` groups.
+  void Learn(const MarkerLabellerOptions& options, int groups = 40) {
+    labeller_ = MarkerLabeller(options);
+    for (int g = 0; g < groups; ++g) Step(MakeGroup(g, Markers(g)), 4);
+  }
+
   static int LabelOfPointNear(const View& view, const Eigen::Vector2d& pixel) {
     for (const auto& p : view.frame.points)
       if ((Eigen::Vector2d(p.x, p.y) - pixel).norm() < 1e-6) return p.marker_index;
@@ -563,8 +569,7 @@ class TwoViewRecheckTest : public LabellerTest {
     MarkerLabellerOptions options;
     options.rigid_tolerance_m = 0.005;
     options.two_view_recheck_px = two_view_recheck_px;
-    labeller_ = MarkerLabeller(options);
-    for (int g = 0; g < groups_before; ++g) Step(MakeGroup(g, Markers(g)), 4);
+    Learn(options, groups_before);
     const int g = groups_before;
     const Eigen::Vector3d truth = Markers(g)[3];
     const Eigen::Vector3d along_ray0 = (truth - pointers_[0]->CenterInWorld()).normalized();
@@ -669,8 +674,7 @@ class SameFitTest : public LabellerTest {
     MarkerLabellerOptions options;
     options.rigid_tolerance_m = 0.05;
     options.same_distance_m = same_distance_m;
-    labeller_ = MarkerLabeller(options);
-    for (int g = 0; g < 40; ++g) Step(MakeGroup(g, Markers(g)), 4);
+    Learn(options);
     for (int g = 40; g < 54; ++g) {
       Group hidden = MakeGroup(g, Markers(g));
       for (View& v : hidden.views) v.frame.points.pop_back();
@@ -789,8 +793,7 @@ class PairStepTest : public LabellerTest {
     MarkerLabellerOptions options;
     options.rigid_tolerance_m = 0.05;
     options.max_pair_step_m = max_pair_step_m;
-    labeller_ = MarkerLabeller(options);
-    for (int g = 0; g < 40; ++g) Step(MakeGroup(g, Markers(g)), 4);
+    Learn(options);
     std::vector<Eigen::Vector3d> markers = Markers(40);
     markers[3] -= 0.03 * Eigen::Vector3d(0, 0.406, 0.914);
     moved_ = markers[3];

@@ -214,8 +214,13 @@ Evaluation EvaluateTake(const MarkerTake& truth_in, const MarkerTake& result_in,
       const bool indistinct =
           nearer_another &&
           (truth.positions[f][nearest] - truth.positions[f][m]).norm() < 2 * marker_radius_m;
-      const bool mislabelled = nearer_another && e > marker_radius_m && !indistinct;
+      // Within a diameter of its own truth, of a marker no 2 cameras drew apart: a biased
+      // measurement on blobs it shares with its neighbours, not another marker's blobs.
+      const bool on_shared_blobs = drawn[m].cameras_apart.size() < 2 && e <= 2 * marker_radius_m;
+      const bool wrong_side = nearer_another && e > marker_radius_m && !indistinct;
+      const bool mislabelled = wrong_side && !on_shared_blobs;
       ev.mislabelled_samples += mislabelled;
+      ev.nearer_another_on_shared_blobs += wrong_side && on_shared_blobs;
       if (mislabelled && !was_mislabelled[m]) ++ev.identity_swaps;
       was_mislabelled[m] = mislabelled;
     }

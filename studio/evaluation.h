@@ -24,8 +24,12 @@
 // CMU 07_01's LTOE glitching to 10 mm of LMT5: physically impossible for solid markers), nor
 // when that other true marker is within one marker diameter of its own (the recorded truth has
 // two solid markers overlapping: the same glitch, where the two are one blob in every camera and
-// which is which cannot be seen); a swap is the onset of a run of mislabelled samples of one
-// marker. The strict count (nearest truth only, whatever the distance) is reported beside it.
+// which is which cannot be seen), nor when it is within one marker diameter of its own truth
+// and fewer than 2 cameras drew its marker apart (every view of it is a blob it shares: a
+// biased measurement, counted in the RMS, not another marker's blobs; CMU 07_01 frame 31, LMT5
+// 16 mm off between its truth and the glitching LTOE's, 25.6 mm apart, merged in every camera);
+// a swap is the onset of a run of mislabelled samples of one marker. The strict count (nearest
+// truth only, whatever the distance) is reported beside it.
 #pragma once
 
 #include <string>
@@ -105,6 +109,9 @@ struct Evaluation {
   int invented_coincident = 0;   // such samples with InventedSample::coincident: not counted
   int identity_swaps = 0;
   int mislabelled_samples = 0;
+  // Samples nearer another marker's truth beyond a radius of their own, but within a diameter
+  // of it, of a marker no 2 cameras drew apart in that frame: not counted as mislabelled.
+  int nearer_another_on_shared_blobs = 0;
   int nearest_truth_swaps = 0;  // the strict count: onsets of runs nearer another true marker
   double ideal_rms_mm = 0;      // ideal DLT of the drawn centres
   double ideal_max_mm = 0;

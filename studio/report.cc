@@ -54,6 +54,7 @@ nlohmann::json ReportJson(const Evaluation& ev, const EvaluationOptions& options
   j["invented_coincident_samples"] = ev.invented_coincident;
   j["identity_swaps"] = ev.identity_swaps;
   j["mislabelled_samples"] = ev.mislabelled_samples;
+  j["nearer_another_on_shared_blobs_samples"] = ev.nearer_another_on_shared_blobs;
   j["nearest_truth_swaps"] = ev.nearest_truth_swaps;
   j["latency_p50_ms"] = NumberOr(run.server_stats, "latency_p50_ms", -1);
   j["latency_p99_ms"] = NumberOr(run.server_stats, "latency_p99_ms", -1);
@@ -140,9 +141,13 @@ std::string ReportTable(const nlohmann::json& r) {
   if (!and_not_counted.empty()) and_not_counted += ")";
   out << Row("invented (drawn by < 2 cams)",
              std::to_string(r.value("invented_samples", 0)) + and_not_counted);
-  out << Row("identity swaps (strict)", std::to_string(r["identity_swaps"].get<int>()) + " (" +
-                                            std::to_string(r.value("nearest_truth_swaps", 0)) +
-                                            ")");
+  const int shared = r.value("nearer_another_on_shared_blobs_samples", 0);
+  out << Row("identity swaps (strict)",
+             std::to_string(r["identity_swaps"].get<int>()) + " (" +
+                 std::to_string(r.value("nearest_truth_swaps", 0)) + ")" +
+                 (shared > 0 ? "; " + std::to_string(shared) +
+                                   " samples nearer a neighbour on blobs shared in every camera"
+                             : ""));
   out << Row("latency p50 / p99 (ms)", Fixed(r["latency_p50_ms"].get<double>(), 3) + " / " +
                                            Fixed(r["latency_p99_ms"].get<double>(), 3));
   out << Row("wall time (s)", Fixed(r["wall_time_s"].get<double>(), 1));

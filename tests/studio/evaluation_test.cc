@@ -261,6 +261,29 @@ TEST(EvaluateTake, ASampleOnAnotherMarkerApartIsASwap) {
   EXPECT_EQ(ev.nearest_truth_swaps, 1);
 }
 
+// B 28 mm from A along y (more than a diameter, but one blob with A in every camera): our A 16
+// mm off towards B, 12 mm from B's truth, is a biased measurement on their shared blobs, not a
+// swap; 27 mm off (beyond a diameter from its own truth) it is one.
+TEST(EvaluateTake, ASampleWithinADiameterOnBlobsSharedEverywhereIsNotASwap) {
+  const MarkerTake truth = TruthWithBAt({0, 28, 0});
+  for (const double off_mm : {16.0, 27.0}) {
+    MarkerTake result = truth;
+    result.first_frame = 1;
+    result.positions[8][0].y() += off_mm;
+    const Evaluation ev = EvaluateTake(truth, result, Rig(), {});
+    EXPECT_EQ(ev.observable_apart, 0);  // merged in every camera
+    EXPECT_EQ(ev.nearest_truth_swaps, 1);
+    if (off_mm < 25) {
+      EXPECT_EQ(ev.identity_swaps, 0);
+      EXPECT_EQ(ev.mislabelled_samples, 0);
+      EXPECT_EQ(ev.nearer_another_on_shared_blobs, 1);
+    } else {
+      EXPECT_EQ(ev.identity_swaps, 1);
+      EXPECT_EQ(ev.nearer_another_on_shared_blobs, 0);
+    }
+  }
+}
+
 TEST(EvaluateTake, ResultInMetresWithOffsetFrameNumbers) {
   const MarkerTake truth = Truth();
   MarkerTake result = truth;

@@ -81,6 +81,7 @@ TEST(ReportJson, CoincidentAndAmbiguousSamplesAreListedApart) {
       {7, 1, {2}, 9.5, 0}, {8, 1, {2}, 2.9, -1, true}, {9, 0, {1}, 3.1, -1, true}};
   ev.lost_apart = 3;
   ev.lost_apart_ambiguous = 1;
+  ev.nearer_another_on_shared_blobs = 1;
   const nlohmann::json r = ReportJson(ev, {}, {});
   EXPECT_TRUE(Met(r, "0 invented samples (present where < 2 cameras drew it)"));
   EXPECT_FALSE(Met(r, "0 markers lost (seen apart by >= 2 cameras)"));  // ambiguous: lost too
@@ -94,6 +95,10 @@ TEST(ReportJson, CoincidentAndAmbiguousSamplesAreListedApart) {
             std::string::npos)
       << table;
   EXPECT_NE(table.find("(1 where a hidden marker would be on the same blob)"), std::string::npos)
+      << table;
+  EXPECT_EQ(r["nearer_another_on_shared_blobs_samples"].get<int>(), 1);
+  EXPECT_NE(table.find("0 (0); 1 samples nearer a neighbour on blobs shared in every camera"),
+            std::string::npos)
       << table;
 }
 

@@ -190,13 +190,12 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
     const std::vector<ViewLabels>& views, const Track& track, uint64_t sequence,
     const std::vector<std::optional<Eigen::Vector3d>>& live_positions,
     const std::vector<bool>& searching, PairTriangulations* pairs) const {
+  // Where the marker can be: near the segment from its last position to where its last velocity
+  // would have carried it (it kept moving, or it stopped), within a radius growing with time.
   const double since = static_cast<double>(sequence - track.sequence);
   const double radius_m = ReacquireRadius(since);
   const Eigen::Vector3d from_m = track.position_m;
   const Eigen::Vector3d to_m = PathEnd(track, sequence);
-  auto distance_to_path = [&](const Eigen::Vector3d& x) {
-    return PathDistance(track, sequence, x);
-  };
   // Unclaimed points of each camera that could be this marker.
   std::vector<std::vector<int>> near(views.size());
   const int m = static_cast<int>(&track - tracks_.data());
@@ -239,7 +238,7 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
           const auto pair = pairs->Get(a, pa, b, pb);  // within reacquire_inlier_px
           if (!pair) continue;
           const Eigen::Vector3d& x = *pair;
-          const double distance = distance_to_path(x);
+          const double distance = PathDistance(track, sequence, x);
           if (distance > radius_m) continue;
           const auto rigid_support = RigidSupport(track, x, live_positions);
           if (!rigid_support) continue;

@@ -1,5 +1,7 @@
 #include "server/reconstruction/group_reconstructor.h"
 
+#include <algorithm>
+
 #include "server/reconstruction/group_triangulation.h"
 
 namespace mocap {
@@ -8,6 +10,11 @@ Frame3D GroupReconstructor::Pass(const Group& group,
                                  const std::vector<const Camera*>& cameras_by_slot,
                                  int marker_count, const std::vector<bool>& distrusted) {
   Group labelled = group;
+  // The labeller's choices between equal candidates follow the views' order; views come in
+  // arrival order and slots in connection order, which change from run to run.
+  std::stable_sort(labelled.views.begin(), labelled.views.end(), [](const View& a, const View& b) {
+    return a.frame.camera_id < b.frame.camera_id;
+  });
   labeller_.Relabel(&labelled, cameras_by_slot, marker_count, distrusted);
   Frame3D frame = TriangulateGroup(labelled, cameras_by_slot, marker_count);
   if (options_.use_merged_blobs) {

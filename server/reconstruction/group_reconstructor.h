@@ -4,7 +4,9 @@
 // merged blobs refine the markers they hide (merged_blobs.h), impossible results are dropped
 // (MarkerLabeller::Validate), and the result updates the tracks. When Validate dropped a marker,
 // the group is labelled once more with that marker's track treated as lost, so that the blobs it
-// had wrongly claimed can go to their own markers.
+// had wrongly claimed can go to their own markers. The views are taken in the order of their
+// cameras' ids (Frame2D::camera_id), not of arrival or slot, so that a journal gives the same
+// result whichever order its clients connected in.
 //
 // Units: metres, pixels. Threading: one thread at a time (it keeps the tracks). Failure: a
 // marker that cannot be reconstructed is missing in the result.

@@ -7,6 +7,8 @@
 
 #include <memory>
 
+#include "common/formats/c3d_reader.h"
+#include "common/synth/synthetic_view.h"
 #include "tests/testing/synthetic_cameras.h"
 
 namespace mocap {
@@ -166,6 +168,68 @@ TEST_F(ClientMergedTest, TrustingEveryFlagLosesTwoCameras) {
   options.labeller.client_merged_needs_lost_marker = false;
   GroupReconstructor reconstructor(options);
   EXPECT_EQ(CamerasOfA(&reconstructor), std::make_pair(size_t{2}, size_t{2}));
+}
+
+// The CMU walk's first 120 frames through five cameras on a 6 m circle, 0.2 px noise and 20%
+// dropout, every marker labelled (discs that touch stay two points here). Reconstructed once with
+// the views in slot order and once with the slots rotated and the views reversed, as another
+// connection and arrival order would give them: the same result (before the views were sorted by
+// camera id, a live auto-labelled run of the demo at seed 31 lost 7 or 211 samples seen apart
+// depending on the order the clients connected in).
+TEST(GroupReconstructorOrder, TheResultDoesNotDependOnTheOrderOfTheViews) {
+  const auto take = ReadC3dFile(MOCAP_SOURCE_DIR "/data/takes/07_01.c3d");
+  ASSERT_TRUE(take.ok()) << take.error();
+  const MarkerTake walk = TakeToWorldMetres(*take);
+  const Eigen::Vector3d target(walk.positions[0][0].x(), walk.positions[0][0].y(), 1.0);
+  std::vector<Camera> cameras;
+  for (int k = 0; k < 5; ++k) {
+    const double a = 2 * M_PI * k / 5;
+    cameras.push_back(testing::LookAtCamera(
+        target + Eigen::Vector3d(6 * std::cos(a), 6 * std::sin(a), 1.0), target, 457));
+  }
+  const int markers = walk.marker_count();
+  const auto run = [&](bool reordered) {
+    std::vector<const Camera*> by_slot(5);
+    for (int k = 0; k < 5; ++k) by_slot[reordered ? (k + 2) % 5 : k] = &cameras[k];
+    GroupReconstructor reconstructor;
+    std::vector<Frame3D> frames;
+    for (int f = 0; f < 120; ++f) {
+      Group group;
+      group.sequence = static_cast<uint64_t>(f);
+      for (int k = 0; k < 5; ++k) {
+        SyntheticViewOptions options;
+        options.noise_px = 0.2;
+        options.dropout = 0.2;
+        options.seed = static_cast<uint64_t>(k + 1);
+        View view;
+        view.camera_slot = reordered ? (k + 2) % 5 : k;
+        view.frame.camera_id = static_cast<uint32_t>(k);
+        const auto seen = ObserveSyntheticFrame(cameras[k], walk.positions[f], f, options);
+        for (int m = 0; m < markers; ++m) {
+          if (!seen[m].drawn) continue;
+          const float area = static_cast<float>(M_PI * std::pow(seen[m].radius_px + 0.5, 2));
+          view.frame.points.push_back({m, seen[m].drawn_pixel.x(), seen[m].drawn_pixel.y(), area});
+        }
+        group.views.push_back(view);
+      }
+      if (reordered) std::reverse(group.views.begin(), group.views.end());
+      frames.push_back(reconstructor.Reconstruct(group, by_slot, markers));
+    }
+    return frames;
+  };
+  const auto in_order = run(false), reordered = run(true);
+  int measured = 0;
+  for (int f = 0; f < 120; ++f) {
+    for (int m = 0; m < markers; ++m) {
+      const auto& a = in_order[f].markers[m].position_m;
+      const auto& b = reordered[f].markers[m].position_m;
+      ASSERT_EQ(a.has_value(), b.has_value()) << "frame " << f << " marker " << m;
+      if (!a) continue;
+      ++measured;
+      EXPECT_LT((*a - *b).norm(), 1e-9) << "frame " << f << " marker " << m;
+    }
+  }
+  EXPECT_GT(measured, 120 * markers * 3 / 4);
 }
 
 }  // namespace

@@ -63,6 +63,12 @@ class LabellerTest : public ::testing::Test {
     for (int g = 0; g < groups; ++g) Step(MakeGroup(g, Markers(g)), 4);
   }
 
+  // An unlabelled point where camera `slot` sees `x` (a lone marker's blob).
+  void AddUnlabelled(Group* group, int slot, const Eigen::Vector3d& x) const {
+    const auto pixel = pointers_[slot]->ProjectToPixel(x);
+    group->views[slot].frame.points.push_back({protocol::kUnlabeled, pixel->x(), pixel->y(), 6});
+  }
+
   static int LabelOfPointNear(const View& view, const Eigen::Vector2d& pixel) {
     for (const auto& p : view.frame.points)
       if ((Eigen::Vector2d(p.x, p.y) - pixel).norm() < 1e-6) return p.marker_index;
@@ -510,10 +516,7 @@ TEST_F(LabellerTest, TwoViewsWithoutRigidPartnersDoNotReacquire) {
   // Back in two cameras only, unlabelled: two views alone can agree on wrong blobs.
   Group group = MakeGroup(12, Markers(12));
   for (View& v : group.views) v.frame.points.pop_back();
-  for (int slot : {0, 1}) {
-    const auto pixel = pointers_[slot]->ProjectToPixel(Markers(12)[3]);
-    group.views[slot].frame.points.push_back({protocol::kUnlabeled, pixel->x(), pixel->y(), 6});
-  }
+  for (int slot : {0, 1}) AddUnlabelled(&group, slot, Markers(12)[3]);
   EXPECT_FALSE(Step(group, 4).markers[3].position_m);
 }
 
@@ -532,10 +535,8 @@ class FarPairTest : public LabellerTest {
     Step(hidden, 4);
     Group group = MakeGroup(41, Markers(41));
     for (View& v : group.views) v.frame.points.pop_back();
-    for (size_t slot = 0; slot < views; ++slot) {
-      const auto pixel = pointers_[slot]->ProjectToPixel(Off(41));
-      group.views[slot].frame.points.push_back({protocol::kUnlabeled, pixel->x(), pixel->y(), 6});
-    }
+    for (size_t slot = 0; slot < views; ++slot)
+      AddUnlabelled(&group, static_cast<int>(slot), Off(41));
     const Frame3D frame = Step(group, 4);
     if (frame.markers[3].position_m) {
       EXPECT_LT((*frame.markers[3].position_m - Off(41)).norm(), 1e-6);
@@ -684,14 +685,8 @@ class SameFitTest : public LabellerTest {
     for (View& v : group.views) v.frame.points.pop_back();
     truth_ = Markers(54)[3];
     decoy_ = truth_ + Eigen::Vector3d(0, 0, 0.02);
-    for (int slot : {0, 1}) {
-      const auto pixel = pointers_[slot]->ProjectToPixel(truth_);
-      group.views[slot].frame.points.push_back({protocol::kUnlabeled, pixel->x(), pixel->y(), 6});
-    }
-    for (int slot : {1, 2, 3}) {
-      const auto pixel = pointers_[slot]->ProjectToPixel(decoy_);
-      group.views[slot].frame.points.push_back({protocol::kUnlabeled, pixel->x(), pixel->y(), 6});
-    }
+    for (int slot : {0, 1}) AddUnlabelled(&group, slot, truth_);
+    for (int slot : {1, 2, 3}) AddUnlabelled(&group, slot, decoy_);
     return Step(group, 4).markers[3].position_m;
   }
   Eigen::Vector3d truth_, decoy_;

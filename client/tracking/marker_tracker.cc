@@ -154,6 +154,7 @@ void MarkerTracker::Fix(int i, const Blob& blob) {
   const int gap = t.frames_since_fix + 1;
   if (!m.measured && !initializing_)
     t.identity_sure = t.identity_sure && (blob.centroid_px - m.given_px).norm() <= init_radius_px_;
+  if (m.measured && t.state == TrackState::kMerged) t.identity_sure = false;
   m.has_velocity = (m.measured || m.has_velocity) && gap <= options_.max_coast_frames + 1;
   if (m.has_velocity) m.velocity_px = (blob.centroid_px - m.last_fix_px) / gap;
   m.last_fix_px = blob.centroid_px;
@@ -251,6 +252,7 @@ void MarkerTracker::SecondChance(const cv::Mat& grey, const std::vector<int>& lo
     if (b < 0 || claimed_[b] || !TrackableBlob(blobs_[b])) continue;
     claimed_[b] = 1;
     FixOnBlob(i, b);
+    markers_[i].identity_sure = false;
   }
 }
 

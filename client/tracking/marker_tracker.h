@@ -60,7 +60,12 @@ struct TrackedMarker {
   // Tracked from its given position without a break in identity: never re-acquired by the
   // detector (the nearest new blob to where it was lost is a guess, often a neighbour's), and,
   // if hidden when initialized, first found within the init radius of where it was given (not
-  // where a merged blob it rode on took it).
+  // where a merged blob it rode on took it). Nor once it has ridden a merged blob after being
+  // measured (which of two markers leaves a merge is a guess), or taken a blob in a second search
+  // after another marker nearer that blob won its first (SecondChance: most often a neighbour's
+  // blob while its own is hidden). On the CMU walk through the default rig (5 cameras, 640x480,
+  // seed 51), labels said sure but on another marker's blob: noise-free 5863 of 41558 -> 5 of
+  // 17145; with 0.2 px noise and 20% dropout 7113 of 17396 -> 117 of 5593.
   bool identity_sure = true;
 };
 

@@ -6,9 +6,9 @@
 #include <functional>
 #include <random>
 
-#include "common/synth/disc_renderer.h"
 #include "client/tracking/marker_tracker.h"
 #include "client/tracking/threshold.h"
+#include "common/synth/disc_renderer.h"
 
 namespace mocap {
 namespace {
@@ -162,6 +162,52 @@ TEST(MarkerTracker, VanishedMarkerDoesNotStealItsNeighboursBlob) {
     EXPECT_EQ(markers[1].state, TrackState::kTracked) << f;
     EXPECT_LT((markers[1].position_px - b(f)).norm(), 0.05) << f;
   }
+}
+
+// Which of two crossing markers leaves the merge is the constant-velocity guess: right here (see
+// CrossingMarkersKeepIdentityAndMergeIsFlagged), but in a real take often not, so from the merge
+// on neither is sure of its name.
+TEST(MarkerTracker, MarkersLeavingAMergeAreNoLongerSure) {
+  const Path a = [](int f) { return Eigen::Vector2d(100.3 + 4 * f, 100.2 + 2 * f); };
+  const Path b = [](int f) { return Eigen::Vector2d(300.1 - 4 * f, 100.7 + 2 * f); };
+  const std::vector<Path> paths = {a, b};
+  MarkerTracker tracker({}, 8);
+  tracker.Initialize(RenderFrame(paths, 0, 4, 0), InitialPositions(paths));
+  bool merged_yet = false;
+  for (int f = 1; f <= 50; ++f) {
+    const auto& markers = tracker.Track(RenderFrame(paths, f, 4, 0));
+    merged_yet = merged_yet || markers[0].state == TrackState::kMerged;
+    for (int i = 0; i < 2; ++i) {
+      if (markers[i].state != TrackState::kTracked) continue;
+      EXPECT_EQ(markers[i].identity_sure, !merged_yet) << "frame " << f << " m" << i;
+    }
+  }
+  EXPECT_TRUE(merged_yet);
+}
+
+// A marker hidden next to a neighbour searches from where it was, finds the neighbour's blob
+// (nearer the neighbour, which keeps it) and searches again: the next blob out is taken, but
+// not as surely its own (it is another marker nobody tracks here).
+TEST(MarkerTracker, ABlobFoundInASecondSearchIsNotSurelyTheMarkers) {
+  const Eigen::Vector2d at(200.4, 150.2);
+  const Path hidden_from_5 = [&](int f) { return f >= 5 ? Eigen::Vector2d(kHidden, 0) : at; };
+  const Path neighbour = [&](int) { return Eigen::Vector2d(at.x() + 5.5, at.y()); };
+  const Path untracked = [&](int) { return Eigen::Vector2d(at.x() - 6.1, at.y()); };
+  const std::vector<Path> paths = {hidden_from_5, neighbour, untracked};
+  MarkerTracker tracker({}, 8);
+  tracker.Initialize(RenderFrame(paths, 0, 2, 0), {{"hidden", at}, {"neighbour", neighbour(0)}});
+  for (int f = 1; f < 5; ++f) {
+    const auto& markers = tracker.Track(RenderFrame(paths, f, 2, 0));
+    ASSERT_EQ(markers[0].state, TrackState::kTracked) << "frame " << f;
+    EXPECT_TRUE(markers[0].identity_sure) << "frame " << f;
+  }
+  const auto& markers = tracker.Track(RenderFrame(paths, 5, 2, 0));
+  EXPECT_EQ(markers[1].state, TrackState::kTracked);
+  EXPECT_TRUE(markers[1].identity_sure);
+  EXPECT_LT((markers[1].position_px - neighbour(5)).norm(), 0.05);
+  ASSERT_EQ(markers[0].state, TrackState::kTracked);  // on the untracked marker's blob
+  EXPECT_LT((markers[0].position_px - untracked(5)).norm(), 0.05);
+  EXPECT_FALSE(markers[0].identity_sure);
 }
 
 // A marker hidden when initialized takes no other marker's blob that passes near its given

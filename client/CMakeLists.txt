@@ -24,6 +24,7 @@ target_sources(mocap_client PRIVATE
 target_sources(mocap_client PRIVATE
   app/client_app.cc
   app/init_file.cc
+  app/label_audit.cc
   app/streamer.cc
   gui/init_window.cc
 )

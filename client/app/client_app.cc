@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "client/app/init_file.h"
+#include "client/app/label_audit.h"
 #include "client/gui/init_window.h"
 #include "client/tracking/threshold.h"
 #include "common/camera/camera_io.h"
@@ -83,8 +84,12 @@ int RunHeadless(ClientContext* context, Frame frame) {
       std::chrono::duration<double>(paced ? 1.0 / context->options.fps : 0));
   const Clock::time_point start = Clock::now();
   uint64_t processed = 0;
+  std::optional<LabelAudit> audit;  // synthetic sources: the sure labels against the truth
+  if (!context->options.auto_init && !context->source->MarkerNames().empty())
+    audit.emplace(context->source->MarkerNames());
   do {
     if (processed > 0) context->tracker.Track(frame.image);
+    if (audit) audit->Add(context->tracker.markers(), context->source->TruePixels());
     streaming.Send(frame);
     ++processed;
     streaming.Tick(Clock::now());
@@ -92,6 +97,10 @@ int RunHeadless(ClientContext* context, Frame frame) {
   } while (!g_stop && ReadNextFrame(context, &frame));
   std::cerr << "mocap-client " << context->name << ": " << (g_stop ? "stopped" : "end of source")
             << " after " << processed << " frames" << std::endl;
+  if (audit) {
+    std::cerr << "mocap-client " << context->name << ": label audit " << audit->Summary()
+              << std::endl;
+  }
   return streaming.Finish() ? 0 : 1;
 }
 

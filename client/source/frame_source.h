@@ -61,6 +61,10 @@ class FrameSource {
   virtual std::optional<std::vector<NamedPixel>> TrueInitialMarkers() const { return std::nullopt; }
   // Synthetic sources: every marker name of the take, in take order. Others: empty.
   virtual std::vector<std::string> MarkerNames() const { return {}; }
+  // Synthetic sources: the exact projection of every take marker (MarkerNames order) in the frame
+  // the last Read returned, nullopt where not in the image; whether it was drawn or hidden by the
+  // dropout draw does not matter. Others, or before the first Read: empty.
+  virtual std::vector<std::optional<Eigen::Vector2d>> TruePixels() const { return {}; }
   // Fault injection, a test path: called with each Frame2D just before it is sent. The synthetic
   // camera's wrong=P replaces some labelled points by wrong ones. Others: nothing.
   virtual void InjectFaults(protocol::Frame2D* /*frame*/) {}

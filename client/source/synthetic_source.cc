@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
-#include "common/synth/disc_renderer.h"
 #include "common/formats/take_reader.h"
+#include "common/synth/disc_renderer.h"
 
 namespace mocap {
 namespace {
@@ -192,6 +192,15 @@ std::optional<std::vector<NamedPixel>> SyntheticSource::TrueInitialMarkers() con
     }
   }
   return markers;
+}
+
+std::vector<std::optional<Eigen::Vector2d>> SyntheticSource::TruePixels() const {
+  std::vector<std::optional<Eigen::Vector2d>> pixels(last_truth_.size());
+  for (std::size_t m = 0; m < last_truth_.size(); ++m) {
+    const SyntheticMarkerView& view = last_truth_[m];
+    if (view.radius_px > 0 && camera_m_.InImage(view.true_pixel)) pixels[m] = view.true_pixel;
+  }
+  return pixels;
 }
 
 }  // namespace mocap

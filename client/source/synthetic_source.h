@@ -81,6 +81,7 @@ class SyntheticSource : public FrameSource {
   // the image, whatever the dropout draw, with their take names, in take order.
   std::optional<std::vector<NamedPixel>> TrueInitialMarkers() const override;
   std::vector<std::string> MarkerNames() const override { return take_.marker_names; }
+  std::vector<std::optional<Eigen::Vector2d>> TruePixels() const override;
   // wrong=P: InjectWrongPoints on the frame about to be sent, counted.
   void InjectFaults(protocol::Frame2D* frame) override;
   // "wrong=0.05: 612 of 12040 labelled points replaced (3-30 px off)"; empty when wrong=0.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "client/app/init_file.h"
+#include "client/app/label_audit.h"
 #include "client/app/streamer.h"
 
 namespace mocap {
@@ -129,6 +130,43 @@ TEST(ReadInitFile, RoundTripsWhatWriteInitFileWrites) {
   EXPECT_EQ((*markers)[1].name, "T10");
   EXPECT_DOUBLE_EQ((*markers)[1].pixel.y(), 400.125);
   EXPECT_FALSE(ReadInitFile("/nonexistent/init.yaml").ok());
+}
+
+}  // namespace
+}  // namespace mocap
+
+namespace mocap {
+namespace {
+
+TrackedMarker Tracked(const std::string& name, Eigen::Vector2d at, bool sure = true) {
+  TrackedMarker m;
+  m.name = name;
+  m.state = TrackState::kTracked;
+  m.position_px = at;
+  m.identity_sure = sure;
+  return m;
+}
+
+// Sure labels on their own marker (within 1.5 px, or nearer it than any other), on another
+// marker's, and unsure ones; markers the truth does not name, or not tracked, are not counted.
+TEST(LabelAudit, CountsSureLabelsOnAnotherMarkersBlob) {
+  LabelAudit audit({"A", "B", "C"});
+  const std::vector<std::optional<Eigen::Vector2d>> truth = {
+      Eigen::Vector2d(100, 100), Eigen::Vector2d(104, 100), std::nullopt};
+  TrackedMarker lost = Tracked("B", {0, 0});
+  lost.state = TrackState::kMissing;
+  audit.Add({Tracked("A", {101.4, 100}), Tracked("B", {100.2, 100}), lost, Tracked("X", {104, 100}),
+             Tracked("A", {50, 50}, /*sure=*/false)},
+            truth);
+  EXPECT_EQ(audit.counts().sure, 2u);
+  EXPECT_EQ(audit.counts().sure_wrong, 1u);  // B on A's blob
+  EXPECT_EQ(audit.counts().unsure, 1u);
+  // Far from its own projection, but nearer it than any other: a bad centroid, not a wrong name.
+  audit.Add({Tracked("A", {97, 100}), Tracked("B", {104, 100}), Tracked("C", {103, 100})}, truth);
+  EXPECT_EQ(audit.counts().sure, 5u);
+  EXPECT_EQ(audit.counts().sure_wrong, 2u);  // C, out of the image, on B's blob
+  EXPECT_EQ(audit.Summary(),
+            "5 sure labels, 2 on another marker's blob (40.00%), 1 tracked unsure");
 }
 
 }  // namespace

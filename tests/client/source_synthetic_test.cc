@@ -144,6 +144,24 @@ TEST(SyntheticSource, TrueInitialMarkersAreFirstFrameProjections) {
   }
 }
 
+// The truth of the frame last read: every marker's exact projection, dropped out or not.
+TEST(SyntheticSource, TruePixelsAreTheLastFramesProjections) {
+  const Camera camera = SideCamera();
+  const auto source = OpenSynth("?dropout=0.5&noise=1", camera);
+  ASSERT_NE(source, nullptr);
+  EXPECT_TRUE(source->TruePixels().empty());  // before the first Read
+  Frame frame;
+  std::string error;
+  for (int f = 0; f < 3; ++f) ASSERT_EQ(source->Read(&frame, &error), ReadResult::kFrame) << error;
+  const auto pixels = source->TruePixels();
+  ASSERT_EQ(pixels.size(), 41u);
+  const auto& world = source->take_in_world_m().positions[2];
+  for (size_t m = 0; m < pixels.size(); ++m) {
+    ASSERT_TRUE(pixels[m].has_value()) << m;
+    EXPECT_LT((*pixels[m] - *camera.ProjectToPixel(world[m])).norm(), 1e-9) << m;
+  }
+}
+
 TEST(SyntheticSource, DropoutAndNoiseStatistics) {
   const auto source = OpenSynth("?dropout=0.25&noise=0.5&seed=3", SideCamera());
   ASSERT_NE(source, nullptr);

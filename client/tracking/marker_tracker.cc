@@ -155,6 +155,9 @@ void MarkerTracker::Fix(int i, const Blob& blob) {
   if (!m.measured && !initializing_)
     t.identity_sure = t.identity_sure && (blob.centroid_px - m.given_px).norm() <= init_radius_px_;
   if (m.measured && t.state == TrackState::kMerged) t.identity_sure = false;
+  if (m.has_velocity && !initializing_ &&
+      (blob.centroid_px - predicted_[i]).norm() > options_.sure_innovation_px)
+    t.identity_sure = false;
   m.has_velocity = (m.measured || m.has_velocity) && gap <= options_.max_coast_frames + 1;
   if (m.has_velocity) m.velocity_px = (blob.centroid_px - m.last_fix_px) / gap;
   m.last_fix_px = blob.centroid_px;

@@ -42,6 +42,7 @@ struct TrackerOptions {
   double init_radius_px = 30;       // Initialize: distance from the given position
   double merge_area_ratio = 1.5;    // a blob this much larger than usual holds two markers
   double max_innovation_px = 6.0;   // centroid vs constant-velocity prediction, else suspect
+  double sure_innovation_px = 3.0;  // ... beyond this, taken but not surely its own
   bool detect_every_frame = false;  // run the detector each frame (for unclaimed blobs)
   DetectorOptions detector;
 };
@@ -63,9 +64,15 @@ struct TrackedMarker {
   // where a merged blob it rode on took it). Nor once it has ridden a merged blob after being
   // measured (which of two markers leaves a merge is a guess), or taken a blob in a second search
   // after another marker nearer that blob won its first (SecondChance: most often a neighbour's
-  // blob while its own is hidden). On the CMU walk through the default rig (5 cameras, 640x480,
-  // seed 51), labels said sure but on another marker's blob: noise-free 5863 of 41558 -> 5 of
-  // 17145; with 0.2 px noise and 20% dropout 7113 of 17396 -> 117 of 5593.
+  // blob while its own is hidden), or a blob beyond sure_innovation_px of its prediction. On the
+  // CMU walk through the default rig (5 cameras, 640x480), labels said sure but on another
+  // marker's blob (the demo's label audit): seed 51 noise-free 5863 of 41558 -> 5 of 17145;
+  // seeds 1-71 (8 draws) with 0.2 px noise and 20% dropout 1463 of 42510 -> 416 of 38547, with
+  // 10% dropout 1325 of 62828 -> 409 of 60384, for the innovation bound alone. The client sends
+  // a name only while sure: a name it does not send is one the server must find by itself
+  // (MarkerLabeller), which needs a name per marker once. More rules (a merge before a gap
+  // counts too; so does a merge at init) gave 0 wrong of 4556 at seed 51 with 20% dropout, but
+  // then auto-labelled runs failed on all 8 draws: 5 with swaps, 3 losing 635-2872 samples.
   bool identity_sure = true;
 };
 

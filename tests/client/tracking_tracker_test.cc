@@ -210,6 +210,20 @@ TEST(MarkerTracker, ABlobFoundInASecondSearchIsNotSurelyTheMarkers) {
   EXPECT_FALSE(markers[0].identity_sure);
 }
 
+// A fix 4 px from where a still marker was predicted is plausible (max_innovation_px 6) and
+// taken, but beyond sure_innovation_px (3): at 120 Hz that is most often a neighbour's blob.
+TEST(MarkerTracker, AFixFarFromThePredictionIsNotSure) {
+  const Path jumps = [](int f) { return Eigen::Vector2d(f < 10 ? 200.4 : 204.4, 150.2); };
+  MarkerTracker tracker({}, 8);
+  tracker.Initialize(RenderFrame({jumps}, 0, 2, 0), InitialPositions({jumps}));
+  for (int f = 1; f <= 12; ++f) {
+    const auto& marker = tracker.Track(RenderFrame({jumps}, f, 2, 0))[0];
+    ASSERT_EQ(marker.state, TrackState::kTracked) << "frame " << f;
+    EXPECT_LT((marker.position_px - jumps(f)).norm(), 0.05) << "frame " << f;
+    EXPECT_EQ(marker.identity_sure, f < 10) << "frame " << f;
+  }
+}
+
 // A marker hidden when initialized takes no other marker's blob that passes near its given
 // position later; it is taken when it shows up where it was given.
 TEST(MarkerTracker, MarkerHiddenAtInitTakesOnlyItsOwnBlob) {

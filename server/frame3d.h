@@ -34,10 +34,10 @@ struct EarlierMeasurement {
 struct Frame3D {
   // seq sync: the group's sequence number; time sync: the sequence of the group's first view.
   uint64_t sequence = 0;
-  int64_t t_ns = 0;              // capture time of the group (server clock)
-  int64_t last_view_t_ns = 0;    // capture time (server clock) of the last-arriving view
-  int64_t available_t_ns = 0;    // when this result was ready (server clock)
-  int views = 0;                 // cameras that contributed a view
+  int64_t t_ns = 0;               // capture time of the group's earliest view (server clock)
+  int64_t last_view_t_ns = 0;     // capture time (server clock) of its latest view
+  int64_t available_t_ns = 0;     // when this result was ready (server clock)
+  int views = 0;                  // cameras that contributed a view
   std::vector<Marker3D> markers;  // indexed like the marker set
   // Markers named in this group, measured in groups before it.
   std::vector<EarlierMeasurement> earlier;

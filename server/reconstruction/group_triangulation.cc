@@ -1,5 +1,7 @@
 #include "server/reconstruction/group_triangulation.h"
 
+#include <algorithm>
+
 #include "common/geometry/robust_triangulation.h"
 
 namespace mocap {
@@ -19,10 +21,14 @@ Frame3D TriangulateGroup(const Group& group, const std::vector<const Camera*>& c
                          int marker_count) {
   Frame3D result;
   result.sequence = group.sequence;
-  if (!group.views.empty()) result.t_ns = group.views.front().capture_server_t_ns;
   result.views = static_cast<int>(group.views.size());
-  if (!group.views.empty()) result.last_view_t_ns = group.views.back().capture_server_t_ns;
   if (group.views.empty()) return result;
+  // Whatever order the views are in (GroupReconstructor sorts them by camera id).
+  const auto [earliest, latest] = std::minmax_element(
+      group.views.begin(), group.views.end(),
+      [](const View& a, const View& b) { return a.capture_server_t_ns < b.capture_server_t_ns; });
+  result.t_ns = earliest->capture_server_t_ns;
+  result.last_view_t_ns = latest->capture_server_t_ns;
   if (marker_count <= 0) return result;
   result.markers.resize(marker_count);
 

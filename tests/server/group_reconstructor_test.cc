@@ -232,5 +232,35 @@ TEST(GroupReconstructorOrder, TheResultDoesNotDependOnTheOrderOfTheViews) {
   EXPECT_GT(measured, 120 * markers * 3 / 4);
 }
 
+// The latency is measured from the group's latest view and the take's time is its earliest,
+// whichever order the views arrive in and the labeller sorts them into (by camera id): camera 1
+// captured last here and camera 2 first, and they arrived in another order still.
+TEST(GroupReconstructorOrder, TheGroupsTimesAreThoseOfItsEarliestAndLatestViews) {
+  std::vector<Camera> cameras;
+  for (int k = 0; k < 3; ++k) {
+    const double a = 2 * M_PI * k / 3;
+    cameras.push_back(testing::LookAtCamera({6 * std::cos(a), 6 * std::sin(a), 2},
+                                            Eigen::Vector3d(0, 0, 1), 457));
+  }
+  const std::vector<const Camera*> by_slot = {&cameras[0], &cameras[1], &cameras[2]};
+  Group group;
+  group.sequence = 7;
+  for (const auto& [id, t_ns] : {std::pair{1, 300}, std::pair{2, 100}, std::pair{0, 200}}) {
+    View view;
+    view.camera_slot = id;
+    view.frame.camera_id = static_cast<uint32_t>(id);
+    view.capture_server_t_ns = t_ns;
+    const auto pixel = cameras[id].ProjectToPixel(Eigen::Vector3d(0, 0, 1));
+    ASSERT_TRUE(pixel.has_value());
+    view.frame.points.push_back({0, pixel->x(), pixel->y(), 4.0f});
+    group.views.push_back(view);
+  }
+  GroupReconstructor reconstructor;
+  const Frame3D frame = reconstructor.Reconstruct(group, by_slot, 1);
+  EXPECT_EQ(frame.t_ns, 100);
+  EXPECT_EQ(frame.last_view_t_ns, 300);
+  EXPECT_EQ(frame.views, 3);
+}
+
 }  // namespace
 }  // namespace mocap

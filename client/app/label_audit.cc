@@ -6,20 +6,18 @@
 namespace mocap {
 
 LabelAudit::LabelAudit(const std::vector<std::string>& truth_names, double max_offset_px)
-    : truth_names_(truth_names), max_offset_px_(max_offset_px) {}
-
-int LabelAudit::TruthIndex(const std::string& name) const {
-  for (size_t t = 0; t < truth_names_.size(); ++t)
-    if (truth_names_[t] == name) return static_cast<int>(t);
-  return -1;
+    : max_offset_px_(max_offset_px) {
+  for (size_t t = 0; t < truth_names.size(); ++t)
+    truth_index_.emplace(truth_names[t], static_cast<int>(t));
 }
 
 void LabelAudit::Add(const std::vector<TrackedMarker>& markers,
                      const std::vector<std::optional<Eigen::Vector2d>>& true_pixels) {
   for (const TrackedMarker& m : markers) {
     if (m.state != TrackState::kTracked) continue;
-    const int own = TruthIndex(m.name);
-    if (own < 0) continue;
+    const auto found = truth_index_.find(m.name);
+    if (found == truth_index_.end()) continue;
+    const int own = found->second;
     if (!m.identity_sure) {
       ++counts_.unsure;
       continue;

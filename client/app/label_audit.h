@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "client/tracking/marker_tracker.h"
@@ -36,9 +37,7 @@ class LabelAudit {
   std::string Summary() const;
 
  private:
-  int TruthIndex(const std::string& name) const;
-
-  std::vector<std::string> truth_names_;
+  std::unordered_map<std::string, int> truth_index_;  // by name
   double max_offset_px_;
   LabelAuditCounts counts_;
 };

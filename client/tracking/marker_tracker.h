@@ -66,7 +66,7 @@ struct TrackedMarker {
   // after another marker nearer that blob won its first (SecondChance: most often a neighbour's
   // blob while its own is hidden), or a blob beyond sure_innovation_px of its prediction. On the
   // CMU walk through the default rig (5 cameras, 640x480), labels said sure but on another
-  // marker's blob (the demo's label audit): seed 51 noise-free 5863 of 41558 -> 5 of 17145;
+  // marker's blob (the demo's label audit): seed 51 noise-free 5863 of 41558 -> 4 of 17144;
   // seeds 1-71 (8 draws) with 0.2 px noise and 20% dropout 1463 of 42510 -> 416 of 38547, with
   // 10% dropout 1325 of 62828 -> 409 of 60384, for the innovation bound alone. The client sends
   // a name only while sure: a name it does not send is one the server must find by itself

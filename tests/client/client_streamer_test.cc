@@ -132,12 +132,6 @@ TEST(ReadInitFile, RoundTripsWhatWriteInitFileWrites) {
   EXPECT_FALSE(ReadInitFile("/nonexistent/init.yaml").ok());
 }
 
-}  // namespace
-}  // namespace mocap
-
-namespace mocap {
-namespace {
-
 TrackedMarker Tracked(const std::string& name, Eigen::Vector2d at, bool sure = true) {
   TrackedMarker m;
   m.name = name;

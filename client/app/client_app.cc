@@ -157,7 +157,8 @@ void Streaming::Send(const Frame& frame) {
   protocol::Frame2D frame_2d =
       MakeFrame2D(context_->options.camera_id, frame, tracker.markers(), server_index_,
                   unlabeled ? &tracker.unclaimed_blobs() : nullptr,
-                  unlabeled ? &tracker.merged_blobs() : nullptr);
+                  unlabeled ? &tracker.merged_blobs() : nullptr,
+                  /*naming_frame=*/frames_queued_ == 0 && tracker.just_initialized());
   context_->source->InjectFaults(&frame_2d);  // a test path: synth:...&wrong=P only
   link_->SendFrame(std::move(frame_2d));
   ++frames_queued_;

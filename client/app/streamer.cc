@@ -18,26 +18,30 @@ std::vector<int32_t> MapNamesToServerIndices(const std::vector<TrackedMarker>& m
 protocol::Frame2D MakeFrame2D(uint32_t camera_id, const Frame& frame,
                               const std::vector<TrackedMarker>& markers,
                               const std::vector<int32_t>& server_index,
-                              const std::vector<Blob>* unclaimed,
-                              const std::vector<Blob>* merged) {
+                              const std::vector<Blob>* unclaimed, const std::vector<Blob>* merged,
+                              bool naming_frame) {
   protocol::Frame2D out;
   out.camera_id = camera_id;
   out.sequence = frame.sequence;
   out.capture_t_ns = frame.capture_t_ns;
   for (size_t i = 0; i < markers.size(); ++i) {
-    if (markers[i].state != TrackState::kTracked) continue;
     // A label only where the tracker is sure of it (the server names blobs from its 3D tracks).
     const bool sure = markers[i].identity_sure && i < server_index.size();
     const int32_t index = sure ? server_index[i] : protocol::kUnlabeled;
+    if (naming_frame && markers[i].state == TrackState::kMerged && index >= 0) {
+      out.points.push_back({index, markers[i].position_px.x(), markers[i].position_px.y(), 0.0f});
+      continue;
+    }
+    if (markers[i].state != TrackState::kTracked) continue;
     out.points.push_back({index, markers[i].position_px.x(), markers[i].position_px.y(),
                           static_cast<float>(markers[i].area_px)});
   }
   for (const auto& [blobs, index] : {std::make_pair(unclaimed, protocol::kUnlabeled),
-                                      std::make_pair(merged, protocol::kMerged)}) {
+                                     std::make_pair(merged, protocol::kMerged)}) {
     if (blobs == nullptr) continue;
     for (const Blob& blob : *blobs) {
-      out.points.push_back({index, blob.centroid_px.x(), blob.centroid_px.y(),
-                            static_cast<float>(blob.area_px)});
+      out.points.push_back(
+          {index, blob.centroid_px.x(), blob.centroid_px.y(), static_cast<float>(blob.area_px)});
     }
   }
   return out;

@@ -27,12 +27,18 @@ std::vector<int32_t> MapNamesToServerIndices(const std::vector<TrackedMarker>& m
 // Every kTracked marker (labelled through `server_index` while its identity is sure, else
 // unlabelled), then, when given, the blobs no marker
 // was fixed on (unlabelled) and the blobs markers merged on (kMerged). Merged and missing
-// markers themselves are not sent.
+// markers themselves are not sent, but in the `naming_frame` (the frame the markers were named
+// in): there, a named marker that shares its blob with another (kMerged, still sure) is sent
+// labelled at the position it was given, with area 0. The user's click (or the synthetic
+// truth) is the only word this camera has on which of them is where; the server names the
+// markers from these labels, and a marker hidden in a blob at the start would otherwise take
+// its name from the first blob the tracker finds it on later, often a neighbour's (the CMU walk
+// at seed 51: RWRA on RFIN's).
 protocol::Frame2D MakeFrame2D(uint32_t camera_id, const Frame& frame,
                               const std::vector<TrackedMarker>& markers,
                               const std::vector<int32_t>& server_index,
                               const std::vector<Blob>* unclaimed,
-                              const std::vector<Blob>* merged = nullptr);
+                              const std::vector<Blob>* merged = nullptr, bool naming_frame = false);
 
 // Counts over the last status interval.
 class FrameStats {

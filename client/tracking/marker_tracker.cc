@@ -245,7 +245,8 @@ void MarkerTracker::RideMergedBlob(int i, const Blob& blob) {
   const Eigen::Vector2d on_blob(std::clamp(p.x(), blob.min_x - 1.0, blob.max_x + 1.0),
                                 std::clamp(p.y(), blob.min_y - 1.0, blob.max_y + 1.0));
   motion_[i].last_fix_px = on_blob;
-  markers_[i].position_px = on_blob;
+  // Merged from the start: shown (and sent in the naming frame) where it was given.
+  markers_[i].position_px = initializing_ ? motion_[i].given_px : on_blob;
   markers_[i].frames_since_fix = 0;
 }
 
@@ -305,6 +306,7 @@ void MarkerTracker::DetectAndReacquire(const cv::Mat& grey, double radius_px) {
 }
 
 const std::vector<TrackedMarker>& MarkerTracker::Track(const cv::Mat& grey) {
+  just_initialized_ = false;
   return TrackWithin(grey, options_.search_radius_px);
 }
 
@@ -362,6 +364,7 @@ const std::vector<TrackedMarker>& MarkerTracker::Initialize(
   init_radius_px_ = static_cast<int>(std::ceil(radius_px.value_or(options_.init_radius_px)));
   TrackWithin(grey, radius_px.value_or(options_.init_radius_px));
   initializing_ = false;
+  just_initialized_ = true;
   for (auto& t : markers_) t.reacquired = false;
   return markers_;
 }

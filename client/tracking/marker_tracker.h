@@ -111,6 +111,9 @@ class MarkerTracker {
   // Blobs of the last frame that two or more markers merged on (each once).
   const std::vector<Blob>& merged_blobs() const { return merged_; }
   bool detector_ran() const { return detector_ran_; }
+  // The markers are those of the Initialize frame (no Track since): merged ones at their given
+  // positions.
+  bool just_initialized() const { return just_initialized_; }
   int NumTracked() const;
 
  private:
@@ -164,6 +167,7 @@ class MarkerTracker {
   std::vector<Blob> detected_;              // this frame's detector output
   std::vector<Blob> unclaimed_;
   std::vector<Blob> merged_;
+  bool just_initialized_ = false;
   bool detector_ran_ = false;
   int search_radius_px_ = 0;  // this frame's ring-search bound
   bool initializing_ = false;

@@ -53,13 +53,21 @@ constexpr int32_t kMerged = -2;
 struct Point2D {
   int32_t marker_index = kUnlabeled;  // index into the marker set, kUnlabeled or kMerged
   double x = 0, y = 0;                // pixels (distorted, as measured)
-  float area_px = 0;                  // blob area in pixels
+  float area_px = 0;                  // blob area in pixels; 0: a given position (below)
 };
+
+// A labelled point of area 0 is where the marker was given (the user's click, or the synthetic
+// truth), not a blob: a naming camera sends one, in the frame it was named in, for each named
+// marker that shares a blob with another (the blob itself comes as kMerged). It names the
+// marker; it measures nothing.
+inline bool IsGivenPosition(const Point2D& point) {
+  return point.marker_index >= 0 && point.area_px == 0.0f;
+}
 
 struct Frame2D {
   uint32_t camera_id = 0;
-  uint64_t sequence = 0;       // frame number at the source, from 0
-  int64_t capture_t_ns = 0;    // capture time on the client's steady clock
+  uint64_t sequence = 0;     // frame number at the source, from 0
+  int64_t capture_t_ns = 0;  // capture time on the client's steady clock
   std::vector<Point2D> points;
 };
 

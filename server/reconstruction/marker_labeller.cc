@@ -168,6 +168,7 @@ MarkerLabeller::ViewLabels MarkerLabeller::LabelByLiveTracks(View* view, const C
                                [&](int p, double x) { return points[p].x < x; });
     for (; it != by_x.end() && points[*it].x <= predicted[m].x() + reach_px; ++it) {
       const int p = *it;
+      if (protocol::IsGivenPosition(points[p])) continue;  // a name, not a blob
       const double d = (predicted[m] - Eigen::Vector2d(points[p].x, points[p].y)).norm();
       if (d > reach_px) continue;
       if (d < nearest_px[m] || (d == nearest_px[m] && p < nearest_point[m]))

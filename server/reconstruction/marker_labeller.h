@@ -85,6 +85,10 @@ struct MarkerLabellerOptions {
   double max_reacquire_radius_m = 0.6;
   int max_extrapolation_groups = 30;  // the last velocity carries it this far at most
   double reacquire_inlier_px = 1.0;
+  // Markers given on one blob (LabelNewMarkers) are told apart only when the best assignment of
+  // found points to given pixels misses by this much less in all than the next best.
+  double given_order_margin_px = 1.0;
+  double given_fit_px = 1.0;  // and each point projects this near its marker's given pixel
   double min_marker_separation_m = 0.012;  // closer to a live marker than this: that marker
   // A lost marker is not searched for on a point a client labelled as another marker that
   // nothing places (Unplaced): most likely that marker's own blob, seen apart by too few
@@ -414,7 +418,38 @@ class MarkerLabeller {
   // than max_extrapolation_groups (nothing says where it is any more) is named again the same
   // way when one camera names it (with two or more, Reacquire decides): LBHD, seen once early in
   // the CMU walk, was lost from frame 44 to 56 with cam3 naming it and cam2 seeing it apart.
+  // Markers a camera gave on one blob in its naming frame (points of area 0 next to a kMerged
+  // blob, protocol::IsGivenPosition) are named all together or not at all: named alone, the
+  // first found tracks on and takes its unnamed neighbours' points in the next frames (LTOE on
+  // LMT5's, the CMU walk at seed 41).
   void LabelNewMarkers(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
+  // The first point per view labelled m by its client that nothing took, in views where m has
+  // none yet.
+  std::vector<std::pair<size_t, int>> NamedPoints(const std::vector<ViewLabels>& views,
+                                                  int m) const;
+  // Unplaced marker m's points from its clients' labels (found by MatchAcrossCameras when one
+  // camera names it, with where it is), or nullopt.
+  struct NewMarkerMatch {
+    std::vector<std::pair<size_t, int>> points;
+    std::optional<Eigen::Vector3d> position_m;
+  };
+  std::optional<NewMarkerMatch> FindNewMarker(
+      const std::vector<ViewLabels>& views, int m, uint64_t sequence,
+      const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
+  static void ApplyNewMarker(std::vector<ViewLabels>* views, int m,
+                             const std::vector<std::pair<size_t, int>>& points);
+  // Per marker, the unplaced markers one camera gave on one blob (their given points nearest
+  // the same kMerged blob), listed at the first of them; empty elsewhere.
+  std::vector<std::vector<int>> GivenOnOneBlob(const std::vector<ViewLabels>& views,
+                                               uint64_t sequence, int marker_count) const;
+  // Which of `members` each of `found` is: the one whose given pixel the point (triangulated
+  // from its measured views only) projects nearest to in the naming camera, over the whole
+  // group (the assignment of least total miss). nullopt when another assignment misses by less
+  // than given_order_margin_px more, a point misses its marker's given pixel by more than
+  // given_fit_px, or a point cannot be placed without its given view.
+  std::optional<std::vector<int>> GivenOrder(const std::vector<ViewLabels>& views,
+                                             const std::vector<int>& members,
+                                             const std::vector<NewMarkerMatch>& found) const;
   // The views' points that are the named marker m, and where it is.
   std::optional<std::pair<std::vector<std::pair<size_t, int>>, Eigen::Vector3d>> MatchAcrossCameras(
       const std::vector<ViewLabels>& views, std::pair<size_t, int> named, int m,

@@ -1,54 +1,179 @@
 // MarkerLabeller::LabelNewMarkers and MatchAcrossCameras: markers never measured (or lost for
-// longer than they are extrapolated), named by the clients (see marker_labeller.h). Units: pixels
-// (distorted image), metres; groups are counted by sequence number.
+// longer than they are extrapolated), named by the clients (see marker_labeller.h); markers a
+// naming camera gave on one blob, named together (GivenOrder). Units: pixels (distorted image),
+// metres; groups are counted by sequence number.
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "common/geometry/triangulation.h"
 #include "server/reconstruction/marker_labeller.h"
 
 namespace mocap {
 
+namespace {
+
+// The merged blob nearest a given position (protocol::IsGivenPosition) in its view, or -1.
+int NearestMergedBlob(const std::vector<protocol::Point2D>& points, int given) {
+  int nearest = -1;
+  double nearest_px = INFINITY;
+  for (size_t p = 0; p < points.size(); ++p) {
+    if (points[p].marker_index != protocol::kMerged) continue;
+    const double d = std::hypot(points[p].x - points[given].x, points[p].y - points[given].y);
+    if (d < nearest_px) nearest_px = d, nearest = static_cast<int>(p);
+  }
+  return nearest;
+}
+
+}  // namespace
+
+std::vector<std::pair<size_t, int>> MarkerLabeller::NamedPoints(
+    const std::vector<ViewLabels>& views, int m) const {
+  std::vector<std::pair<size_t, int>> named;
+  for (size_t v = 0; v < views.size(); ++v) {
+    const ViewLabels& view = views[v];
+    if (view.marker_taken[m]) continue;
+    const auto& points = view.view->frame.points;
+    for (size_t p = 0; p < points.size(); ++p) {
+      if (points[p].marker_index != m || view.point_taken[p]) continue;
+      named.push_back({v, static_cast<int>(p)});
+      break;
+    }
+  }
+  return named;
+}
+
+std::optional<MarkerLabeller::NewMarkerMatch> MarkerLabeller::FindNewMarker(
+    const std::vector<ViewLabels>& views, int m, uint64_t sequence,
+    const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const {
+  const bool long_lost = tracks_[m].ever_measured;
+  NewMarkerMatch match{NamedPoints(views, m), std::nullopt};
+  if (match.points.empty() || (long_lost && match.points.size() != 1)) return std::nullopt;
+  if (match.points.size() > 1) return match;
+  // One camera named it: find it in the others.
+  const auto found = MatchAcrossCameras(views, match.points[0], m, live_positions);
+  if (!found) return std::nullopt;
+  // A client's name for a marker it lost long ago may be on a neighbour's blob that its
+  // tracker followed (LTOE's on LMT5's in the 3-camera demo, after the take's LTOE glitch):
+  // not where another marker nothing places could be, nor breaking a rigid distance.
+  if (long_lost && (OtherUnplacedMarkerCouldBeAt(m, found->second, sequence) ||
+                    !RigidSupport(tracks_[m], found->second, live_positions)))
+    return std::nullopt;
+  return NewMarkerMatch{found->first, found->second};
+}
+
+void MarkerLabeller::ApplyNewMarker(std::vector<ViewLabels>* views, int m,
+                                    const std::vector<std::pair<size_t, int>>& points) {
+  for (const auto& [v, p] : points) {
+    ViewLabels& view = (*views)[v];
+    // A given position names the marker but is no measurement: the camera sees it merged.
+    view.label[p] =
+        protocol::IsGivenPosition(view.view->frame.points[p]) ? protocol::kUnlabeled : m;
+    view.point_taken[p] = true;
+    view.marker_taken[m] = true;
+  }
+}
+
+std::optional<std::vector<int>> MarkerLabeller::GivenOrder(
+    const std::vector<ViewLabels>& views, const std::vector<int>& members,
+    const std::vector<NewMarkerMatch>& found) const {
+  const size_t n = members.size();
+  std::vector<std::vector<double>> miss_px(n, std::vector<double>(n));  // [found k][given j]
+  for (size_t k = 0; k < n; ++k) {
+    std::vector<Observation> measured;
+    std::pair<size_t, int> given{0, -1};
+    for (const auto& [v, p] : found[k].points) {
+      if (protocol::IsGivenPosition(views[v].view->frame.points[p]))
+        given = {v, p};
+      else
+        measured.push_back({views[v].camera, PixelOf(views[v], p)});
+    }
+    const auto x = TriangulateDlt(measured);
+    if (given.second < 0 || !x) return std::nullopt;
+    const auto seen = views[given.first].camera->ProjectToPixel(x->point_in_world);
+    if (!seen) return std::nullopt;
+    for (size_t j = 0; j < n; ++j) {
+      const auto named = NamedPoints(views, members[j]);
+      if (named.size() != 1) return std::nullopt;
+      miss_px[k][j] = (*seen - PixelOf(views[named[0].first], named[0].second)).norm();
+    }
+  }
+  std::vector<int> order(n), best;
+  for (size_t k = 0; k < n; ++k) order[k] = static_cast<int>(k);
+  double best_px = INFINITY, second_px = INFINITY;
+  do {
+    double total_px = 0;
+    for (size_t k = 0; k < n; ++k) total_px += miss_px[k][order[k]];
+    if (total_px < best_px) {
+      second_px = best_px;
+      best_px = total_px;
+      best = order;
+    } else {
+      second_px = std::min(second_px, total_px);
+    }
+  } while (std::next_permutation(order.begin(), order.end()));
+  if (second_px - best_px < options_.given_order_margin_px) return std::nullopt;
+  for (size_t k = 0; k < n; ++k)
+    if (miss_px[k][best[k]] > options_.given_fit_px) return std::nullopt;
+  return best;
+}
+
 void MarkerLabeller::LabelNewMarkers(std::vector<ViewLabels>* views, uint64_t sequence,
                                      int marker_count) {
   std::vector<std::optional<Eigen::Vector3d>> live_positions(marker_count);
   for (int m = 0; m < marker_count; ++m)
     if (IsLive(tracks_[m], sequence)) live_positions[m] = Predict(tracks_[m], sequence);
+  const std::vector<std::vector<int>> together = GivenOnOneBlob(*views, sequence, marker_count);
+  std::vector<bool> done(marker_count, false);
   for (int m = 0; m < marker_count; ++m) {
-    if (!Unplaced(tracks_[m], sequence)) continue;
-    const bool long_lost = tracks_[m].ever_measured;
-    // The clients' labels for it on points nothing else claimed (the first per camera).
-    std::vector<std::pair<size_t, int>> named;
-    for (size_t v = 0; v < views->size(); ++v) {
-      const ViewLabels& view = (*views)[v];
-      if (view.marker_taken[m]) continue;
-      const auto& points = view.view->frame.points;
-      for (size_t p = 0; p < points.size(); ++p) {
-        if (points[p].marker_index != m || view.point_taken[p]) continue;
-        named.push_back({v, static_cast<int>(p)});
-        break;
-      }
-    }
-    if (long_lost && named.size() != 1) continue;
-    if (named.size() == 1) {  // one camera named it: find it in the others
-      const auto found = MatchAcrossCameras(*views, named[0], m, live_positions);
+    if (done[m] || !Unplaced(tracks_[m], sequence)) continue;
+    if (together[m].size() < 2) {
+      const auto found = FindNewMarker(*views, m, sequence, live_positions);
       if (!found) continue;
-      // A client's name for a marker it lost long ago may be on a neighbour's blob that its
-      // tracker followed (LTOE's on LMT5's in the 3-camera demo, after the take's LTOE glitch):
-      // not where another marker nothing places could be, nor breaking a rigid distance.
-      if (long_lost && (OtherUnplacedMarkerCouldBeAt(m, found->second, sequence) ||
-                        !RigidSupport(tracks_[m], found->second, live_positions)))
-        continue;
-      named = found->first;
-      live_positions[m] = found->second;  // no other new marker on the same spot
+      ApplyNewMarker(views, m, found->points);
+      if (found->position_m) live_positions[m] = found->position_m;  // no other on the spot
+      continue;
     }
-    for (const auto& [v, p] : named) {
-      ViewLabels& view = (*views)[v];
-      view.label[p] = m;
-      view.point_taken[p] = true;
-      view.marker_taken[m] = true;
+    // Each found in turn (each taking its points from the next), then told apart by the given
+    // positions: the one the other cameras put nearest a marker's given pixel is that marker.
+    std::vector<ViewLabels> tried = *views;
+    auto tried_positions = live_positions;
+    std::vector<NewMarkerMatch> found;
+    for (const int n : together[m]) done[n] = true;
+    for (const int n : together[m]) {
+      auto match = FindNewMarker(tried, n, sequence, tried_positions);
+      if (!match) break;
+      ApplyNewMarker(&tried, n, match->points);
+      tried_positions[n] = match->position_m;
+      found.push_back(std::move(*match));
+    }
+    if (found.size() != together[m].size()) continue;
+    const auto order = GivenOrder(*views, together[m], found);
+    if (!order) continue;
+    for (size_t k = 0; k < found.size(); ++k) {
+      const int named = together[m][(*order)[k]];
+      ApplyNewMarker(views, named, found[k].points);
+      live_positions[named] = found[k].position_m;
     }
   }
+}
+
+std::vector<std::vector<int>> MarkerLabeller::GivenOnOneBlob(const std::vector<ViewLabels>& views,
+                                                             uint64_t sequence,
+                                                             int marker_count) const {
+  std::vector<std::vector<int>> together(marker_count);
+  std::map<std::pair<size_t, int>, int> first_on_blob;
+  for (int m = 0; m < marker_count; ++m) {
+    if (!Unplaced(tracks_[m], sequence) || tracks_[m].ever_measured) continue;
+    const auto named = NamedPoints(views, m);
+    if (named.size() != 1) continue;
+    const auto& points = views[named[0].first].view->frame.points;
+    if (!protocol::IsGivenPosition(points[named[0].second])) continue;
+    const std::pair<size_t, int> blob{named[0].first, NearestMergedBlob(points, named[0].second)};
+    const auto [it, first] = first_on_blob.emplace(blob, m);
+    together[it->second].push_back(m);
+  }
+  return together;
 }
 
 std::optional<std::pair<std::vector<std::pair<size_t, int>>, Eigen::Vector3d>>

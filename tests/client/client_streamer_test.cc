@@ -72,6 +72,27 @@ TEST(MakeFrame2D, SendsTrackedMarkersThenUnclaimedBlobs) {
   EXPECT_EQ(unsure.points[1].marker_index, 2);
 }
 
+// In the naming frame a named marker merged with another is sent labelled where it was given
+// (area 0); in any other frame, or unnamed, it is not sent.
+TEST(MakeFrame2D, TheNamingFrameSendsMergedMarkersWhereTheyWereGiven) {
+  Frame frame;
+  frame.sequence = 0;
+  const std::vector<int32_t> index = {1, 0, protocol::kUnlabeled};
+  std::vector<TrackedMarker> markers = ThreeMarkers();  // RFHD merged
+  markers[1].position_px = {50.5, 60.25};
+  markers[2].state = TrackState::kMerged;  // EXTRA: not in the server's set
+  const auto naming = MakeFrame2D(4, frame, markers, index, nullptr, nullptr, true);
+  ASSERT_EQ(naming.points.size(), 2u);
+  EXPECT_EQ(naming.points[0].marker_index, 1);  // LFHD, tracked
+  EXPECT_EQ(naming.points[1].marker_index, 0);  // RFHD, merged, at its given position
+  EXPECT_DOUBLE_EQ(naming.points[1].x, 50.5);
+  EXPECT_DOUBLE_EQ(naming.points[1].y, 60.25);
+  EXPECT_FLOAT_EQ(naming.points[1].area_px, 0.0f);
+  EXPECT_EQ(MakeFrame2D(4, frame, markers, index, nullptr, nullptr, false).points.size(), 1u);
+  markers[1].identity_sure = false;
+  EXPECT_EQ(MakeFrame2D(4, frame, markers, index, nullptr, nullptr, true).points.size(), 1u);
+}
+
 TEST(StatusLine, CountsMarkersAndShowsTheLink) {
   ServerLinkStats link;
   link.state = LinkState::kConnecting;

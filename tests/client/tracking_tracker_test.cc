@@ -224,6 +224,26 @@ TEST(MarkerTracker, AFixFarFromThePredictionIsNotSure) {
   }
 }
 
+// Two markers given on one blob start merged, shown where they were given (the naming frame
+// sends them there); the next Track carries them on the blob.
+TEST(MarkerTracker, MarkersGivenOnOneBlobStartMergedAtTheirGivenPositions) {
+  // b was given 3.2 px below its disc (a click off by that much), past the blob's box.
+  const Eigen::Vector2d a(200.4, 150.2), b_drawn(201.4, 151.2), b(201.4, 154.4);
+  const std::vector<Path> paths = {[&](int) { return a; }, [&](int) { return b_drawn; }};
+  MarkerTracker tracker({}, 8);
+  const auto& markers = tracker.Initialize(RenderFrame(paths, 0, 2, 0), {{"a", a}, {"b", b}}, 3.0);
+  ASSERT_EQ(markers.size(), 2u);
+  EXPECT_TRUE(tracker.just_initialized());
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(markers[i].state, TrackState::kMerged) << i;
+    EXPECT_TRUE(markers[i].identity_sure) << i;
+    EXPECT_LT((markers[i].position_px - (i == 0 ? a : b)).norm(), 1e-9) << i;
+  }
+  tracker.Track(RenderFrame(paths, 1, 2, 0));
+  EXPECT_FALSE(tracker.just_initialized());
+  EXPECT_EQ(tracker.markers()[0].state, TrackState::kMerged);
+}
+
 // A marker hidden when initialized takes no other marker's blob that passes near its given
 // position later; it is taken when it shows up where it was given.
 TEST(MarkerTracker, MarkerHiddenAtInitTakesOnlyItsOwnBlob) {

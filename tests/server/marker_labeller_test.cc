@@ -729,6 +729,73 @@ TEST_F(LabellerTest, OneNamedViewAndOneOtherCameraIsNotEnoughToName) {
   for (int m = 0; m < 4; ++m) EXPECT_FALSE(frame.markers[m].position_m) << m;
 }
 
+// Camera 0 names the markers, the others send unlabelled blobs. Markers 1 and 2 share one blob
+// in camera 0: its client sends them at the positions they were given (`area` 0) and the blob
+// as merged. Marker 2 is seen by one other camera only, so it cannot be found.
+class OneBlobNamingTest : public LabellerTest {
+ protected:
+  Frame3D NamedOnOneBlob(float area) {
+    Group group = MakeGroup(0, Markers(0));
+    auto& named = group.views[0].frame.points;
+    const Eigen::Vector2d blob =
+        (Eigen::Vector2d(named[1].x, named[1].y) + Eigen::Vector2d(named[2].x, named[2].y)) / 2;
+    named[1].area_px = area;
+    named[2].area_px = area;
+    named.push_back({protocol::kMerged, blob.x(), blob.y(), 12});
+    for (size_t v = 1; v < group.views.size(); ++v) {
+      auto& points = group.views[v].frame.points;
+      for (auto& p : points) p.marker_index = protocol::kUnlabeled;
+      if (v >= 2) points.erase(points.begin() + 2);
+    }
+    return Step(group, 4);
+  }
+};
+
+TEST_F(OneBlobNamingTest, MarkersGivenOnOneBlobAreNamedTogetherOrNotAtAll) {
+  const Frame3D frame = NamedOnOneBlob(0.0f);
+  EXPECT_FALSE(frame.markers[1].position_m);
+  EXPECT_FALSE(frame.markers[2].position_m);
+  for (const int m : {0, 3}) {
+    ASSERT_TRUE(frame.markers[m].position_m) << m;
+    EXPECT_LT((*frame.markers[m].position_m - Markers(0)[m]).norm(), 1e-6) << m;
+  }
+}
+
+TEST_F(OneBlobNamingTest, MeasuredOnesAreNamedAlone) {
+  const Frame3D frame = NamedOnOneBlob(6.0f);
+  ASSERT_TRUE(frame.markers[1].position_m);
+  EXPECT_LT((*frame.markers[1].position_m - Markers(0)[1]).norm(), 1e-6);
+  EXPECT_FALSE(frame.markers[2].position_m);
+}
+
+// Marker 1 given 2 px from where the other cameras put it (found there all the same): which one
+// is which is not sure.
+TEST_F(OneBlobNamingTest, MarkersGivenOffWhereTheOthersSeeThemAreNotNamed) {
+  Group group = MakeGroup(0, Markers(0));
+  for (const int m : {1, 2}) group.views[0].frame.points[m].area_px = 0.0f;
+  group.views[0].frame.points[1].x += 2.0;
+  group.views[0].frame.points.push_back({protocol::kMerged, 320, 240, 12});
+  for (size_t v = 1; v < group.views.size(); ++v)
+    for (auto& p : group.views[v].frame.points) p.marker_index = protocol::kUnlabeled;
+  const Frame3D frame = Step(group, 4);
+  EXPECT_FALSE(frame.markers[1].position_m);
+  EXPECT_FALSE(frame.markers[2].position_m);
+  EXPECT_TRUE(frame.markers[0].position_m);
+}
+
+TEST_F(OneBlobNamingTest, MarkersGivenOnOneBlobAllFoundAreNamed) {
+  Group group = MakeGroup(0, Markers(0));
+  for (const int m : {1, 2}) group.views[0].frame.points[m].area_px = 0.0f;
+  group.views[0].frame.points.push_back({protocol::kMerged, 320, 240, 12});
+  for (size_t v = 1; v < group.views.size(); ++v)
+    for (auto& p : group.views[v].frame.points) p.marker_index = protocol::kUnlabeled;
+  const Frame3D frame = Step(group, 4);
+  for (int m = 0; m < 4; ++m) {
+    ASSERT_TRUE(frame.markers[m].position_m) << m;
+    EXPECT_LT((*frame.markers[m].position_m - Markers(0)[m]).norm(), 1e-6) << m;
+  }
+}
+
 // Marker 3 seen for 5 groups, hidden for 40 (longer than it is extrapolated), then back 35 cm
 // from where it would be (re-taped): too far out in the search radius to be re-acquired
 // without rigid partners, which it never had time to get. Camera 0's client names it; the

@@ -442,6 +442,10 @@ class MarkerLabeller {
   // the same kMerged blob), listed at the first of them; empty elsewhere.
   std::vector<std::vector<int>> GivenOnOneBlob(const std::vector<ViewLabels>& views,
                                                uint64_t sequence, int marker_count) const;
+  // Where the given view (the one of `points` that is a given position) sees the point the
+  // others triangulate to; nullopt without a given view or two others that place it.
+  static std::optional<Eigen::Vector2d> SeenFromGivenView(
+      const std::vector<ViewLabels>& views, const std::vector<std::pair<size_t, int>>& points);
   // Which of `members` each of `found` is: the one whose given pixel the point (triangulated
   // from its measured views only) projects nearest to in the naming camera, over the whole
   // group (the assignment of least total miss). nullopt when another assignment misses by less
@@ -450,7 +454,9 @@ class MarkerLabeller {
   std::optional<std::vector<int>> GivenOrder(const std::vector<ViewLabels>& views,
                                              const std::vector<int>& members,
                                              const std::vector<NewMarkerMatch>& found) const;
-  // The views' points that are the named marker m, and where it is.
+  // The views' points that are the named marker m, and where it is: along the named point's
+  // epipolar lines, the match the most cameras confirm (min_views_to_name at least); a rival as
+  // well confirmed (not near it, nor on the same points) refuses it.
   std::optional<std::pair<std::vector<std::pair<size_t, int>>, Eigen::Vector3d>> MatchAcrossCameras(
       const std::vector<ViewLabels>& views, std::pair<size_t, int> named, int m,
       const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;

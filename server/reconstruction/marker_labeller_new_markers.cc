@@ -1,7 +1,6 @@
 // MarkerLabeller::LabelNewMarkers and MatchAcrossCameras: markers never measured (or lost for
-// longer than they are extrapolated), named by the clients (see marker_labeller.h); markers a
-// naming camera gave on one blob, named together (GivenOrder). Units: pixels (distorted image),
-// metres; groups are counted by sequence number.
+// longer than they are extrapolated), named by the clients (see marker_labeller.h). Units: pixels
+// (distorted image), metres; groups are counted by sequence number.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -74,23 +73,28 @@ void MarkerLabeller::ApplyNewMarker(std::vector<ViewLabels>* views, int m,
   }
 }
 
+std::optional<Eigen::Vector2d> MarkerLabeller::SeenFromGivenView(
+    const std::vector<ViewLabels>& views, const std::vector<std::pair<size_t, int>>& points) {
+  std::vector<Observation> measured;
+  std::optional<size_t> given_view;
+  for (const auto& [v, p] : points) {
+    if (protocol::IsGivenPosition(views[v].view->frame.points[p]))
+      given_view = v;
+    else
+      measured.push_back({views[v].camera, PixelOf(views[v], p)});
+  }
+  const auto x = TriangulateDlt(measured);
+  if (!given_view || !x) return std::nullopt;
+  return views[*given_view].camera->ProjectToPixel(x->point_in_world);
+}
+
 std::optional<std::vector<int>> MarkerLabeller::GivenOrder(
     const std::vector<ViewLabels>& views, const std::vector<int>& members,
     const std::vector<NewMarkerMatch>& found) const {
   const size_t n = members.size();
   std::vector<std::vector<double>> miss_px(n, std::vector<double>(n));  // [found k][given j]
   for (size_t k = 0; k < n; ++k) {
-    std::vector<Observation> measured;
-    std::pair<size_t, int> given{0, -1};
-    for (const auto& [v, p] : found[k].points) {
-      if (protocol::IsGivenPosition(views[v].view->frame.points[p]))
-        given = {v, p};
-      else
-        measured.push_back({views[v].camera, PixelOf(views[v], p)});
-    }
-    const auto x = TriangulateDlt(measured);
-    if (given.second < 0 || !x) return std::nullopt;
-    const auto seen = views[given.first].camera->ProjectToPixel(x->point_in_world);
+    const auto seen = SeenFromGivenView(views, found[k].points);
     if (!seen) return std::nullopt;
     for (size_t j = 0; j < n; ++j) {
       const auto named = NamedPoints(views, members[j]);
@@ -215,8 +219,11 @@ MarkerLabeller::MatchAcrossCameras(
       if (!DropMergedLooking(Track{}, views, x, &h.points)) continue;
       h.cameras = static_cast<int>(h.points.size()) +
                   MergedConfirmations(views, m, x, h.points, v0, live_positions, &merged_centres);
-      // The same 3D point found again from another of its views is not a rival.
-      if (best.cameras > 0 && (x - best.position_m).norm() < options_.min_marker_separation_m)
+      // The same 3D point found again from another of its views is not a rival: near it, or on
+      // the same points (two noisy pairs of views can place it farther apart).
+      std::sort(h.points.begin(), h.points.end());
+      if (best.cameras > 0 && ((x - best.position_m).norm() < options_.min_marker_separation_m ||
+                               h.points == best.points))
         continue;
       if (h.cameras > best.cameras) {
         second = std::move(best);

@@ -796,6 +796,31 @@ TEST_F(OneBlobNamingTest, MarkersGivenOnOneBlobAllFoundAreNamed) {
   }
 }
 
+// Camera 0 names a marker that cameras 1 (near camera 0: a short baseline) and 2 (far off to the
+// side) see unlabelled, camera 1's point 0.12 px off. The pairs 0-1 and 0-2 place it 13 mm apart
+// along camera 0's ray, each on the same three points: one match, not two rivals.
+TEST(MatchAcrossCameras, OneMarkerFoundFromTwoPairsOfViewsIsNoRivalToItself) {
+  const Eigen::Vector3d target(0, 0, 1), marker(0.05, 0.02, 1.1);
+  const std::vector<Camera> cameras = {testing::LookAtCamera({4, 0, 2}, target),
+                                       testing::LookAtCamera({4, 0.3, 2}, target),
+                                       testing::LookAtCamera({0, 8, 2}, target)};
+  const std::vector<const Camera*> pointers = {&cameras[0], &cameras[1], &cameras[2]};
+  Group group;
+  for (int slot = 0; slot < 3; ++slot) {
+    View view;
+    view.camera_slot = slot;
+    const Eigen::Vector2d pixel = *cameras[slot].ProjectToPixel(marker);
+    const double off_px = slot == 1 ? 0.12 : 0.0;
+    view.frame.points.push_back(
+        {slot == 0 ? 0 : protocol::kUnlabeled, pixel.x() + off_px, pixel.y(), 6.0f});
+    group.views.push_back(view);
+  }
+  MarkerLabeller labeller;
+  labeller.Relabel(&group, pointers, 1);
+  for (int slot = 0; slot < 3; ++slot)
+    EXPECT_EQ(group.views[slot].frame.points[0].marker_index, 0) << slot;
+}
+
 // Marker 3 seen for 5 groups, hidden for 40 (longer than it is extrapolated), then back 35 cm
 // from where it would be (re-taped): too far out in the search radius to be re-acquired
 // without rigid partners, which it never had time to get. Camera 0's client names it; the

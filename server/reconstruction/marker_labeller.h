@@ -89,6 +89,9 @@ struct MarkerLabellerOptions {
   // found points to given pixels misses by this much less in all than the next best.
   double given_order_margin_px = 1.0;
   double given_fit_px = 1.0;  // and each point projects this near its marker's given pixel
+  // ... and there are at most this many: every assignment is tried (n!), and more on one blob
+  // is an untrusted client's doing.
+  int max_given_on_one_blob = 5;
   double min_marker_separation_m = 0.012;  // closer to a live marker than this: that marker
   // A lost marker is not searched for on a point a client labelled as another marker that
   // nothing places (Unplaced): most likely that marker's own blob, seen apart by too few
@@ -450,7 +453,8 @@ class MarkerLabeller {
   // from its measured views only) projects nearest to in the naming camera, over the whole
   // group (the assignment of least total miss). nullopt when another assignment misses by less
   // than given_order_margin_px more, a point misses its marker's given pixel by more than
-  // given_fit_px, or a point cannot be placed without its given view.
+  // given_fit_px, a point cannot be placed without its given view, or there are more than
+  // max_given_on_one_blob members.
   std::optional<std::vector<int>> GivenOrder(const std::vector<ViewLabels>& views,
                                              const std::vector<int>& members,
                                              const std::vector<NewMarkerMatch>& found) const;

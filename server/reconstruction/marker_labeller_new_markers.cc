@@ -92,6 +92,7 @@ std::optional<std::vector<int>> MarkerLabeller::GivenOrder(
     const std::vector<ViewLabels>& views, const std::vector<int>& members,
     const std::vector<NewMarkerMatch>& found) const {
   const size_t n = members.size();
+  if (n > static_cast<size_t>(options_.max_given_on_one_blob)) return std::nullopt;
   std::vector<std::vector<double>> miss_px(n, std::vector<double>(n));  // [found k][given j]
   for (size_t k = 0; k < n; ++k) {
     const auto seen = SeenFromGivenView(views, found[k].points);

@@ -821,6 +821,36 @@ TEST(MatchAcrossCameras, OneMarkerFoundFromTwoPairsOfViewsIsNoRivalToItself) {
     EXPECT_EQ(group.views[slot].frame.points[0].marker_index, 0) << slot;
 }
 
+// n markers given on one blob in camera 0 (each seen apart by the others): at most
+// max_given_on_one_blob are told apart (every assignment is tried), more are named none.
+class ManyGivenTest : public LabellerTest {
+ protected:
+  int NamedOfGivenOnOneBlob(int n) {
+    labeller_ = MarkerLabeller();
+    std::vector<Eigen::Vector3d> markers;
+    for (int m = 0; m < n; ++m) markers.push_back({0.15 * m - 0.4, 0.1 * (m % 2), 1.0 + 0.07 * m});
+    Group group = MakeGroup(0, markers);
+    for (auto& p : group.views[0].frame.points) p.area_px = 0.0f;
+    group.views[0].frame.points.push_back({protocol::kMerged, 320, 240, 40});
+    for (size_t v = 1; v < group.views.size(); ++v)
+      for (auto& p : group.views[v].frame.points) p.marker_index = protocol::kUnlabeled;
+    const Frame3D frame = Step(group, n);
+    int named = 0;
+    for (int m = 0; m < n; ++m) {
+      if (!frame.markers[m].position_m) continue;
+      EXPECT_LT((*frame.markers[m].position_m - markers[m]).norm(), 1e-6) << m;
+      ++named;
+    }
+    return named;
+  }
+};
+
+TEST_F(ManyGivenTest, AtMostAFewMarkersGivenOnOneBlobAreToldApart) {
+  const int most = MarkerLabellerOptions{}.max_given_on_one_blob;
+  EXPECT_EQ(NamedOfGivenOnOneBlob(most), most);
+  EXPECT_EQ(NamedOfGivenOnOneBlob(most + 1), 0);
+}
+
 // Marker 3 seen for 5 groups, hidden for 40 (longer than it is extrapolated), then back 35 cm
 // from where it would be (re-taped): too far out in the search radius to be re-acquired
 // without rigid partners, which it never had time to get. Camera 0's client names it; the

@@ -453,8 +453,8 @@ class MarkerLabeller {
   // from its measured views only) projects nearest to in the naming camera, over the whole
   // group (the assignment of least total miss). nullopt when another assignment misses by less
   // than given_order_margin_px more, a point misses its marker's given pixel by more than
-  // given_fit_px, a point cannot be placed without its given view, or there are more than
-  // max_given_on_one_blob members.
+  // given_fit_px, or a point cannot be placed without its given view. LabelNewMarkers asks it
+  // for at most max_given_on_one_blob members (n! assignments).
   std::optional<std::vector<int>> GivenOrder(const std::vector<ViewLabels>& views,
                                              const std::vector<int>& members,
                                              const std::vector<NewMarkerMatch>& found) const;

@@ -92,16 +92,17 @@ std::optional<std::vector<int>> MarkerLabeller::GivenOrder(
     const std::vector<ViewLabels>& views, const std::vector<int>& members,
     const std::vector<NewMarkerMatch>& found) const {
   const size_t n = members.size();
-  if (n > static_cast<size_t>(options_.max_given_on_one_blob)) return std::nullopt;
+  std::vector<Eigen::Vector2d> given_px(n);
+  for (size_t j = 0; j < n; ++j) {
+    const auto named = NamedPoints(views, members[j]);
+    if (named.size() != 1) return std::nullopt;
+    given_px[j] = PixelOf(views[named[0].first], named[0].second);
+  }
   std::vector<std::vector<double>> miss_px(n, std::vector<double>(n));  // [found k][given j]
   for (size_t k = 0; k < n; ++k) {
     const auto seen = SeenFromGivenView(views, found[k].points);
     if (!seen) return std::nullopt;
-    for (size_t j = 0; j < n; ++j) {
-      const auto named = NamedPoints(views, members[j]);
-      if (named.size() != 1) return std::nullopt;
-      miss_px[k][j] = (*seen - PixelOf(views[named[0].first], named[0].second)).norm();
-    }
+    for (size_t j = 0; j < n; ++j) miss_px[k][j] = (*seen - given_px[j]).norm();
   }
   std::vector<int> order(n), best;
   for (size_t k = 0; k < n; ++k) order[k] = static_cast<int>(k);
@@ -141,10 +142,12 @@ void MarkerLabeller::LabelNewMarkers(std::vector<ViewLabels>* views, uint64_t se
     }
     // Each found in turn (each taking its points from the next), then told apart by the given
     // positions: the one the other cameras put nearest a marker's given pixel is that marker.
+    for (const int n : together[m]) done[n] = true;
+    // Every assignment is tried (GivenOrder): more than a few is an untrusted client's doing.
+    if (together[m].size() > static_cast<size_t>(options_.max_given_on_one_blob)) continue;
     std::vector<ViewLabels> tried = *views;
     auto tried_positions = live_positions;
     std::vector<NewMarkerMatch> found;
-    for (const int n : together[m]) done[n] = true;
     for (const int n : together[m]) {
       auto match = FindNewMarker(tried, n, sequence, tried_positions);
       if (!match) break;

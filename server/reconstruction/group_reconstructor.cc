@@ -34,11 +34,13 @@ Frame3D GroupReconstructor::Reconstruct(const Group& group,
     measured[m] = frame.markers[m].position_m.has_value();
   // A track whose measurement cannot be right took another marker's blobs: give them back (the
   // track is searched for like a lost marker) and label the group again.
+  labeller_.ExchangeSwapped(&frame);
   if (labeller_.Validate(&frame) > 0 && options_.relabel_after_rejection) {
     std::vector<bool> rejected(frame.markers.size());
     for (size_t m = 0; m < frame.markers.size(); ++m)
       rejected[m] = measured[m] && !frame.markers[m].position_m.has_value();
     frame = Pass(group, cameras_by_slot, marker_count, rejected);
+    labeller_.ExchangeSwapped(&frame);
     labeller_.Validate(&frame);
   }
   labeller_.Update(frame);

@@ -1,7 +1,8 @@
 // One synchronized group of 2D views to one Frame3D, the same way live (pipeline) and offline
 // (export from the journal): the labeller names every camera's blobs from the 3D tracks
 // (marker_labeller.h), every marker is triangulated from its clean views (group_triangulation.h),
-// merged blobs refine the markers they hide (merged_blobs.h), impossible results are dropped
+// merged blobs refine the markers they hide (merged_blobs.h), two markers measured on each
+// other's blobs are exchanged (MarkerLabeller::ExchangeSwapped), impossible results are dropped
 // (MarkerLabeller::Validate), and the result updates the tracks. When Validate dropped a marker,
 // the group is labelled once more with that marker's track treated as lost, so that the blobs it
 // had wrongly claimed can go to their own markers. The views are taken in the order of their

@@ -406,7 +406,7 @@ bool MarkerLabeller::DropMergedLooking(const Track& track, const std::vector<Vie
   return kept(first) && kept(second);
 }
 
-std::optional<bool> MarkerLabeller::PairFits(size_t m, size_t n, double distance_m) const {
+std::optional<double> MarkerLabeller::PairTolerance(size_t m, size_t n) const {
   if (m >= pair_stride_ || n >= pair_stride_) return std::nullopt;
   const PairDistance& pair = pair_distances_[PairIndex(m, n)];
   double tolerance_m = options_.rigid_tolerance_m;
@@ -417,7 +417,13 @@ std::optional<bool> MarkerLabeller::PairFits(size_t m, size_t n, double distance
              pair.deviation_m > options_.rigid_max_deviation_m) {
     return std::nullopt;  // not known to move together
   }
-  return std::abs(distance_m - pair.mean_m) <= tolerance_m + 2 * pair.deviation_m;
+  return tolerance_m + 2 * pair.deviation_m;
+}
+
+std::optional<bool> MarkerLabeller::PairFits(size_t m, size_t n, double distance_m) const {
+  const auto tolerance_m = PairTolerance(m, n);
+  if (!tolerance_m) return std::nullopt;
+  return std::abs(distance_m - pair_distances_[PairIndex(m, n)].mean_m) <= *tolerance_m;
 }
 
 int MarkerLabeller::RigidViolations(const Frame3D& frame, size_t m, int* checked) const {

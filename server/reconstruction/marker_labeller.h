@@ -22,7 +22,8 @@
 //
 // Files: marker_labeller.cc (labelling by the live tracks, Validate, Update), _reacquire.cc (lost
 // markers), _new_markers.cc (markers never measured, named by a client), _bone_naming.cc (named
-// by no client), _merged_support.cc (merged blobs confirming a marker).
+// by no client), _merged_support.cc (merged blobs confirming a marker), _swaps.cc (two markers
+// measured on each other's blobs, ExchangeSwapped).
 // Units: pixels (distorted image), metres; groups are counted by sequence number.
 // Threading: bound to one thread (the pipeline). Failure: none; a marker no camera confirms
 // simply coasts and then falls back to the clients' labels.
@@ -180,6 +181,18 @@ struct MarkerLabellerOptions {
   // of 22 recordings (5 draws) changed; 18 mm mends it too but loses 19 more samples seen apart
   // over the 22, 15 mm 161; 35 mm misses it. 0: off.
   double max_pair_step_m = 0.025;
+  // ExchangeSwapped: two markers measured at most swap_max_distance_m apart are exchanged when
+  // each, put where the other was measured, is at least swap_min_gain_m nearer in all to the
+  // distances it always had from its rigid partners (bones included), and breaks none. In the
+  // CMU walk (auto-labelled, 0.2 px noise, 20% dropout, seed 61) LTOE and LMT5 merge in every
+  // camera for five frames (the take's LTOE glitch, 10 mm apart), and LMT5's track came out of
+  // it on LTOE's blobs, LTOE found again on LMT5's: swapped in the first labelling pass from
+  // frame 33 on. That pass's distances then refused the right LMT5 in the second (LHEE-LMT5
+  // learnt as 222 mm, LHEE-LTOE's length; it is 192): 13.5 mm RMS, 4 swaps. Exchanged (gains
+  // 29.8 and 10.4 mm, LHEE their one partner known by then): 3.761 mm, 1 swap (1 sample); no
+  // other of 34 recordings changed, with 5 or 10 mm alike (15 mm misses it). 0: off.
+  double swap_min_gain_m = 0.005;
+  double swap_max_distance_m = 0.15;
   // Measured vs predicted, one group on (Validate). Real takes jitter: the CMU walk has markers
   // accelerating 10-30 mm per frame squared for a frame or two (and a 84 mm glitch of LTOE).
   double max_jump_m = 0.05;
@@ -281,6 +294,11 @@ class MarkerLabeller {
   // rigidly with (or whose distance to one changed by more than max_pair_step_m since the
   // last groups). Returns how many were dropped. Call between triangulation and Update().
   int Validate(Frame3D* frame) const;
+  // Exchanges the measurements of two markers at most swap_max_distance_m apart that each fit
+  // the other's rigid partners better, by swap_min_gain_m in all, and break none of them: they
+  // took each other's blobs (two neighbours merged in the cameras and split again). Returns how
+  // many pairs were exchanged. Call before Validate().
+  int ExchangeSwapped(Frame3D* frame);
   // Takes the group's triangulated markers as the tracks' new measurements.
   void Update(const Frame3D& frame);
   // Marker m's track segment: a number that changes whenever its track starts again (first
@@ -404,6 +422,17 @@ class MarkerLabeller {
       const std::vector<bool>& searching, PairTriangulations* pairs) const;
   // nullopt: (m, n) not known to move rigidly; else whether `distance_m` fits their distance.
   std::optional<bool> PairFits(size_t m, size_t n, double distance_m) const;
+  // nullopt: (m, n) not known to move rigidly; else how far from their mean distance a distance
+  // fits (PairFits).
+  std::optional<double> PairTolerance(size_t m, size_t n) const;
+  struct SwapCost {  // of one marker's measurement against its rigid partners' (ExchangeSwapped)
+    int partners = 0;
+    double as_is_m = 0, exchanged_m = 0;  // sum of |distance - mean|
+    bool exchanged_breaks = false;
+  };
+  SwapCost CostAgainstPartners(const Frame3D& frame, size_t m, size_t other,
+                               const Eigen::Vector3d& as_is_m,
+                               const Eigen::Vector3d& exchanged_m) const;
   // nullopt: x is on a live marker or breaks a rigid distance; else how many rigid partners
   // confirm it.
   std::optional<int> RigidSupport(

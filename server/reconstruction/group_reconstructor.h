@@ -42,7 +42,9 @@ class GroupReconstructor {
     labeller_.SetPose(set.pose_m);
   }
   // Starts knowing what a first pass over the same take learnt (MarkerLabeller::PrimeFrom).
-  void PrimeFrom(const GroupReconstructor& first_pass) { labeller_.PrimeFrom(first_pass.labeller_); }
+  void PrimeFrom(const GroupReconstructor& first_pass) {
+    labeller_.PrimeFrom(first_pass.labeller_);
+  }
   // The same take played backwards (MarkerLabeller::StartReversed).
   void StartReversed(const GroupReconstructor& forward, uint64_t mirror_sequence) {
     labeller_.StartReversed(forward.labeller_, mirror_sequence);

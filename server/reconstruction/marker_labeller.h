@@ -78,6 +78,22 @@ struct MarkerLabellerOptions {
   int max_coast_groups = 5;    // a track predicts this many groups past its last measurement
   int min_views_to_start = 2;  // inlier views needed to start a track
   int min_views_to_name = 3;   // a marker named by one camera: cameras that must agree
+  // ... or two (clean points both) that put it at the distances it keeps from this many rigid
+  // partners, all of them (RigidSupport): known only where a first pass learnt them, as for
+  // a lost marker found again in two views. With name_on_client_merged, over 34 recordings of
+  // the CMU walk (8 draws of 0.2 px noise x {10%, 20% dropout, 20% and 5% wrong points,
+  // auto-labelled}, and two noise-free): lost samples seen apart 427 -> 393, invented (7) and
+  // swaps (3) the same. 0: never.
+  int two_view_naming_support = 2;
+  // The other cameras' points that may be a marker one camera names (MatchAcrossCameras): the
+  // unlabelled ones, and, with this, the ones their client flagged merged (two of its 2D
+  // tracks on the blob), unless their area is two markers' (DropMergedLooking). The client's
+  // second track is most often one whose marker is hidden there and whose search found this
+  // blob: the CMU walk's LBHD, named by one client in the take's first 24 frames, was lost
+  // while another camera saw it apart on a blob flagged merged (RBHD's track on it, RBHD
+  // hidden). Over the 34 recordings (above): lost samples seen apart 448 -> 427 (10% dropout
+  // 46 -> 42), nothing else changed.
+  bool name_on_client_merged = true;
   // Re-acquisition of a lost marker: unclaimed points of two cameras that triangulate within
   // reacquire_inlier_px, within a radius of its last position growing with the time lost, not on
   // a live marker; the pair that the most other cameras confirm (then the nearest) wins.

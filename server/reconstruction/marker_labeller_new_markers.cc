@@ -190,8 +190,10 @@ MarkerLabeller::MatchAcrossCameras(
     const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const {
   auto pixel_of = [&](size_t v, int p) { return PixelOf(views[v], p); };
   auto free_unlabelled = [&](size_t v, int p) {
+    const int label = views[v].view->frame.points[p].marker_index;
     return !views[v].point_taken[p] &&
-           views[v].view->frame.points[p].marker_index == protocol::kUnlabeled;
+           (label == protocol::kUnlabeled ||
+            (options_.name_on_client_merged && label == protocol::kMerged));
   };
   const auto [v0, p0] = named;
   std::vector<std::vector<int>> free(views.size());
@@ -239,8 +241,13 @@ MarkerLabeller::MatchAcrossCameras(
   }
   // Along the named point's epipolar lines, the match the most cameras confirm; at least three
   // cameras in all, and no rival as well confirmed elsewhere.
-  if (best.cameras < options_.min_views_to_name) return std::nullopt;
   if (second.cameras == best.cameras) return std::nullopt;
+  if (best.cameras < options_.min_views_to_name) {
+    // Two cameras alone: where a first pass learnt how far the marker keeps from its neighbours.
+    if (options_.two_view_naming_support <= 0 || best.points.size() < 2) return std::nullopt;
+    const auto support = RigidSupport(tracks_[m], best.position_m, live_positions);
+    if (!support || *support < options_.two_view_naming_support) return std::nullopt;
+  }
   return std::make_pair(best.points, best.position_m);
 }
 

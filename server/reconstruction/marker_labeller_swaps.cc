@@ -2,6 +2,7 @@
 // partners (bones included) better than their own took each other's blobs (see
 // marker_labeller.h). Units: metres.
 #include <cmath>
+#include <utility>
 
 #include "server/reconstruction/marker_labeller.h"
 

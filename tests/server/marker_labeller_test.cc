@@ -729,6 +729,72 @@ TEST_F(LabellerTest, OneNamedViewAndOneOtherCameraIsNotEnoughToName) {
   for (int m = 0; m < 4; ++m) EXPECT_FALSE(frame.markers[m].position_m) << m;
 }
 
+// Camera 0 names the markers; in the others, marker 0's blob (one marker's size) comes flagged
+// merged by its client (a hidden neighbour's 2D track found it), the rest unlabelled.
+class ClientMergedNamingTest : public LabellerTest {
+ protected:
+  Frame3D NameMarker0(bool name_on_client_merged) {
+    MarkerLabellerOptions options;
+    options.name_on_client_merged = name_on_client_merged;
+    labeller_ = MarkerLabeller(options);
+    Group group = MakeGroup(0, Markers(0));
+    for (size_t v = 1; v < group.views.size(); ++v) {
+      auto& points = group.views[v].frame.points;
+      for (auto& p : points) p.marker_index = protocol::kUnlabeled;
+      points[0].marker_index = protocol::kMerged;
+    }
+    return Step(group, 4);
+  }
+};
+
+TEST_F(ClientMergedNamingTest, AMarkerOneCameraNamesIsFoundOnBlobsTheOthersFlaggedMerged) {
+  const Frame3D frame = NameMarker0(true);
+  ASSERT_TRUE(frame.markers[0].position_m);
+  EXPECT_LT((*frame.markers[0].position_m - Markers(0)[0]).norm(), 1e-6);
+  EXPECT_EQ(frame.markers[0].camera_slots.size(), 4u);
+}
+
+TEST_F(ClientMergedNamingTest, WithoutTheRuleItIsNot) {
+  EXPECT_FALSE(NameMarker0(false).markers[0].position_m);
+}
+
+// Markers 0-2 labelled by every camera from the take's start; marker 3, hidden from all of them
+// for 3 groups, then named by camera 0 and seen by camera 1 only (unlabelled there).
+class TwoViewNamingTest : public LabellerTest {
+ protected:
+  // Whether marker 3 is measured there, by a labeller primed by a first pass over 40 groups
+  // (`primed`) or not.
+  bool NamedInTwoViews(bool primed, int support = MarkerLabellerOptions{}.two_view_naming_support) {
+    MarkerLabellerOptions options;
+    options.two_view_naming_support = support;
+    Learn(options);
+    const MarkerLabeller first = labeller_;
+    labeller_ = MarkerLabeller(options);
+    if (primed) labeller_.PrimeFrom(first);
+    for (int g = 0; g < 3; ++g) {
+      Group group = MakeGroup(g, Markers(g));
+      for (View& view : group.views) view.frame.points.pop_back();
+      Step(group, 4);
+    }
+    Group group = MakeGroup(3, Markers(3));
+    group.views[1].frame.points[3].marker_index = protocol::kUnlabeled;
+    for (size_t v = 2; v < group.views.size(); ++v) group.views[v].frame.points.pop_back();
+    const auto position = Step(group, 4).markers[3].position_m;
+    if (position) {
+      EXPECT_LT((*position - Markers(3)[3]).norm(), 1e-6);
+    }
+    return position.has_value();
+  }
+};
+
+TEST_F(TwoViewNamingTest, TwoCamerasNameAMarkerAtTheDistancesAFirstPassLearnt) {
+  EXPECT_TRUE(NamedInTwoViews(true));
+}
+
+TEST_F(TwoViewNamingTest, NotWithoutAFirstPass) { EXPECT_FALSE(NamedInTwoViews(false)); }
+
+TEST_F(TwoViewNamingTest, NotWhenOff) { EXPECT_FALSE(NamedInTwoViews(true, 0)); }
+
 // Camera 0 names the markers, the others send unlabelled blobs. Markers 1 and 2 share one blob
 // in camera 0: its client sends them at the positions they were given (`area` 0) and the blob
 // as merged. Marker 2 is seen by one other camera only, so it cannot be found.

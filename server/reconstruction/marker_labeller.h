@@ -82,7 +82,7 @@ struct MarkerLabellerOptions {
   // partners, all of them (RigidSupport): known only where a first pass learnt them, as for
   // a lost marker found again in two views. With name_on_client_merged, over 34 recordings of
   // the CMU walk (8 draws of 0.2 px noise x {10%, 20% dropout, 20% and 5% wrong points,
-  // auto-labelled}, and two noise-free): lost samples seen apart 427 -> 393, invented (7) and
+  // auto-labelled}, and two noise-free): lost samples seen apart 448 -> 411, invented (7) and
   // swaps (3) the same. 0: never.
   int two_view_naming_support = 2;
   // The other cameras' points that may be a marker one camera names (MatchAcrossCameras): the
@@ -91,8 +91,9 @@ struct MarkerLabellerOptions {
   // second track is most often one whose marker is hidden there and whose search found this
   // blob: the CMU walk's LBHD, named by one client in the take's first 24 frames, was lost
   // while another camera saw it apart on a blob flagged merged (RBHD's track on it, RBHD
-  // hidden). Over the 34 recordings (above): lost samples seen apart 448 -> 427 (10% dropout
-  // 46 -> 42), nothing else changed.
+  // hidden). Its area is judged against the marker's own size once a first pass learnt it
+  // (MatchAcrossCameras): against any marker's, a 3-camera noise-free run named LBHD 11.9 mm
+  // off on a blob LFHD and LBHD merged into (393 lost samples seen apart over the 34, not 411).
   bool name_on_client_merged = true;
   // Re-acquisition of a lost marker: unclaimed points of two cameras that triangulate within
   // reacquire_inlier_px, within a radius of its last position growing with the time lost, not on

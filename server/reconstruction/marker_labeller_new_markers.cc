@@ -222,7 +222,7 @@ MarkerLabeller::MatchAcrossCameras(
       if (on_live) continue;
       Hypothesis h{{named, {v, p}}, 0, x};
       AddSupport(views, free, x, &h.points);
-      if (!DropMergedLooking(Track{}, views, x, &h.points)) continue;
+      if (!DropMergedLooking(tracks_[m], views, x, &h.points)) continue;
       h.cameras = static_cast<int>(h.points.size()) +
                   MergedConfirmations(views, m, x, h.points, v0, live_positions, &merged_centres);
       // The same 3D point found again from another of its views is not a rival: near it, or on

@@ -32,9 +32,9 @@ Frame3D GroupReconstructor::Reconstruct(const Group& group,
   std::vector<bool> measured(frame.markers.size());
   for (size_t m = 0; m < frame.markers.size(); ++m)
     measured[m] = frame.markers[m].position_m.has_value();
+  labeller_.ExchangeSwapped(&frame);
   // A track whose measurement cannot be right took another marker's blobs: give them back (the
   // track is searched for like a lost marker) and label the group again.
-  labeller_.ExchangeSwapped(&frame);
   if (labeller_.Validate(&frame) > 0 && options_.relabel_after_rejection) {
     std::vector<bool> rejected(frame.markers.size());
     for (size_t m = 0; m < frame.markers.size(); ++m)

@@ -239,8 +239,8 @@ MarkerLabeller::MatchAcrossCameras(
       }
     }
   }
-  // Along the named point's epipolar lines, the match the most cameras confirm; at least three
-  // cameras in all, and no rival as well confirmed elsewhere.
+  // Along the named point's epipolar lines, the match the most cameras confirm, with no rival as
+  // well confirmed elsewhere; at least three cameras in all, or two at known rigid distances.
   if (second.cameras == best.cameras) return std::nullopt;
   if (best.cameras < options_.min_views_to_name) {
     // Two cameras alone: where a first pass learnt how far the marker keeps from its neighbours.

@@ -21,6 +21,7 @@ add_library(mocap_server
   take_recorder.cc
   take/journal_file.cc
   take/journal_format.cc
+  take/journal_records.cc
   take/journal_scan.cc
   take/take_folder.cc
   export/export_command.cc

@@ -75,12 +75,12 @@ int64_t FrameSynchronizer::SequenceKey(const View& view) {
   return static_cast<int64_t>(view.frame.sequence + c.sequence_offset);
 }
 
-std::map<int64_t, Group>::iterator FrameSynchronizer::FindOrCreate(const View& view, bool* late) {
-  *late = false;
+std::map<int64_t, Group>::iterator FrameSynchronizer::FindOrCreate(const View& view,
+                                                                   int64_t* late_key) {
   if (options_.mode == SyncMode::kSequence) {
     const int64_t key = SequenceKey(view);
     if (released_any_ && key <= last_released_key_) {
-      *late = true;
+      *late_key = key;
       return groups_.end();
     }
     auto it = groups_.try_emplace(key).first;
@@ -98,7 +98,7 @@ std::map<int64_t, Group>::iterator FrameSynchronizer::FindOrCreate(const View& v
   }
   if (best != groups_.end()) return best;
   if (released_any_ && t <= last_released_key_ + half) {
-    *late = true;
+    *late_key = t;
     return groups_.end();
   }
   auto it = groups_.try_emplace(t).first;
@@ -108,10 +108,11 @@ std::map<int64_t, Group>::iterator FrameSynchronizer::FindOrCreate(const View& v
 }
 
 bool FrameSynchronizer::Add(View view, int64_t now_ns) {
-  bool late = false;
-  auto it = FindOrCreate(view, &late);
-  if (late) {
+  int64_t late_key = 0;
+  auto it = FindOrCreate(view, &late_key);
+  if (it == groups_.end()) {
     ++late_;
+    KeepLate(std::move(view), late_key);
     return false;
   }
   Group& group = it->second;
@@ -162,6 +163,7 @@ std::vector<Group> FrameSynchronizer::TakeReady(int64_t now_ns) {
   groups_.erase(groups_.begin(), end);
   released_any_ = true;
   last_released_key_ = ready.back().key;
+  Remember(ready);
   return ready;
 }
 
@@ -173,7 +175,45 @@ std::vector<Group> FrameSynchronizer::TakeAll() {
     released_any_ = true;
     last_released_key_ = all.back().key;
   }
+  Remember(all);
   return all;
+}
+
+void FrameSynchronizer::Remember(const std::vector<Group>& released) {
+  for (const Group& g : released) released_keys_.push_back(g.key);
+  while (released_keys_.size() > kRememberedGroups) released_keys_.pop_front();
+}
+
+std::optional<int64_t> FrameSynchronizer::ReleasedGroupOf(const View& view,
+                                                          int64_t late_key) const {
+  if (options_.mode == SyncMode::kSequence) {
+    if (std::binary_search(released_keys_.begin(), released_keys_.end(), late_key)) return late_key;
+    return std::nullopt;
+  }
+  const int64_t t = view.capture_server_t_ns;
+  const int64_t half = HalfPeriod();
+  std::optional<int64_t> best;
+  for (auto it = std::lower_bound(released_keys_.begin(), released_keys_.end(), t - half);
+       it != released_keys_.end() && *it <= t + half; ++it) {
+    if (!best || std::llabs(*it - t) < std::llabs(*best - t)) best = *it;
+  }
+  return best;
+}
+
+void FrameSynchronizer::KeepLate(View view, int64_t late_key) {
+  const std::optional<int64_t> group_key = ReleasedGroupOf(view, late_key);
+  if (!group_key) return;
+  if (late_kept_.size() >= kMaxLateKept) {
+    ++late_not_kept_;
+    return;
+  }
+  late_kept_.push_back({std::move(view), *group_key});
+}
+
+std::vector<LateView> FrameSynchronizer::TakeLate() {
+  std::vector<LateView> late;
+  late.swap(late_kept_);
+  return late;
 }
 
 std::optional<int64_t> FrameSynchronizer::NextDeadline() const {

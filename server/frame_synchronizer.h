@@ -4,7 +4,9 @@
 // mapped to the server clock (`--sync time`): a view joins the open group whose time is within
 // half a frame period. A group is ready as soon as every active camera has either contributed to
 // it or already sent a later frame, or when its timeout (from its creation) runs out. Groups are
-// released in order; a view for a group already released is late: counted, never mixed in.
+// released in order; a view for a group already released is late: counted, never mixed in live.
+// A late view of one of the last kRememberedGroups groups released (seq: its key; time: the
+// nearest within half a period) is kept with that group's key for the recording (TakeLate).
 // With `expect_cameras` N set, groups are not ready early while fewer cameras are active than N
 // minus the cameras that dropped or ended after sending frames (a camera that comes back is
 // waited for again; one that left before its first frame does not count): N is for clients
@@ -17,11 +19,12 @@
 // a restarted source cannot be re-aligned with the others frame for frame, so it joins them "now".
 // A return whose numbering still fits (a client that carried on counting) is not shifted.
 //
-// Units: ns (server steady clock). Threading: not thread-safe; the pipeline guards it with its mutex.
-// Pure logic: no clock of its own, the caller passes `now_ns`.
+// Units: ns (server steady clock). Threading: not thread-safe; the pipeline guards it with its
+// mutex. Pure logic: no clock of its own, the caller passes `now_ns`.
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <optional>
 #include <vector>
@@ -46,6 +49,11 @@ struct View {
   int64_t arrival_t_ns = 0;
 };
 
+struct LateView {
+  View view;
+  int64_t group_key = 0;  // Group::key of the released group it belongs to
+};
+
 struct Group {
   int64_t key = 0;  // sequence (seq mode) or time of the first view (time mode)
   uint64_t sequence = 0;
@@ -58,9 +66,13 @@ class FrameSynchronizer {
   explicit FrameSynchronizer(SyncOptions options) : options_(options) {}
 
   void AddCamera(int slot);
-  void RemoveCamera(int slot);  // ended or disconnected: no longer waited for
+  void RemoveCamera(int slot);                       // ended or disconnected: no longer waited for
+  static constexpr size_t kRememberedGroups = 1024;  // about 8 s at 120 Hz
+  static constexpr size_t kMaxLateKept = 4096;       // late views waiting for TakeLate
   // Returns false (and counts it) when the view is late or a duplicate.
   bool Add(View view, int64_t now_ns);
+  // The late views of remembered groups since the last call, in arrival order.
+  std::vector<LateView> TakeLate();
   // Whether TakeReady(now_ns) would return a group.
   bool AnyReady(int64_t now_ns) const;
   // Every group ready at `now_ns`, in order.
@@ -72,6 +84,7 @@ class FrameSynchronizer {
 
   int64_t frame_period_ns() const;
   uint64_t late_frames() const { return late_; }
+  uint64_t late_not_kept() const { return late_not_kept_; }  // beyond kMaxLateKept
   size_t open_groups() const { return groups_.size(); }
 
  private:
@@ -91,8 +104,14 @@ class FrameSynchronizer {
   bool IsReady(const Group& group, int64_t now_ns) const;  // complete or timed out
   // The group key of a view in seq mode, with its camera's offset (chosen here after a return).
   int64_t SequenceKey(const View& view);
-  std::map<int64_t, Group>::iterator FindOrCreate(const View& view, bool* late);
+  // The view's group (created if need be), or end() when it is late: then *late_key is its
+  // sequence key (seq) or capture time (time).
+  std::map<int64_t, Group>::iterator FindOrCreate(const View& view, int64_t* late_key);
   void UpdateCamera(const View& view, int64_t key);
+  void Remember(const std::vector<Group>& released);
+  // The key of the remembered released group a late view belongs to, if any.
+  std::optional<int64_t> ReleasedGroupOf(const View& view, int64_t late_key) const;
+  void KeepLate(View view, int64_t late_key);
   int ActiveCameras() const;
   int ExpectedCameras() const;  // expect_cameras minus the streaming cameras gone (not below 0)
 
@@ -102,6 +121,9 @@ class FrameSynchronizer {
   bool released_any_ = false;
   int64_t last_released_key_ = 0;
   uint64_t late_ = 0;
+  std::deque<int64_t> released_keys_;  // the last kRememberedGroups released, increasing
+  std::vector<LateView> late_kept_;
+  uint64_t late_not_kept_ = 0;
 };
 
 }  // namespace mocap

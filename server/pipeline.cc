@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 
-
 namespace mocap {
 
 int64_t SteadyNowNs() {
@@ -31,7 +30,9 @@ Pipeline::Pipeline(PipelineOptions options) : options_(options), sync_(options.s
 
 Pipeline::~Pipeline() { Stop(); }
 
-void Pipeline::Start() { worker_ = std::thread([this] { Run(); }); }
+void Pipeline::Start() {
+  worker_ = std::thread([this] { Run(); });
+}
 
 void Pipeline::Stop() {
   {
@@ -95,6 +96,7 @@ double Pipeline::FrameRateHz() const {
 void Pipeline::Run() {
   std::deque<Event> batch;
   std::vector<Group> groups;
+  std::vector<LateView> late;
   while (true) {
     bool stopping = false;
     {
@@ -110,11 +112,15 @@ void Pipeline::Run() {
       stopping = stop_;
       groups = stopping ? sync_.TakeAll() : sync_.TakeReady(SteadyNowNs());
       for (const Group& group : groups) pending_views_ -= group.views.size();
+      late = sync_.TakeLate();  // their groups are released: in `groups` or before
       period_ns_ = sync_.frame_period_ns();
     }
     for (Event& event : batch) Handle(event);
     batch.clear();
     for (const Group& group : groups) Process(group);
+    if (options_.recorder) {
+      for (const LateView& view : late) options_.recorder->OnLateView(view);
+    }
     if (stopping) return;
   }
 }
@@ -128,7 +134,8 @@ void Pipeline::Handle(Event& event) {
     }
     cameras_[slot] = std::make_unique<Camera>(joined->camera_m);
     camera_ptrs_[slot] = cameras_[slot].get();
-    if (options_.recorder) options_.recorder->OnCamera(joined->slot, joined->name, joined->camera_m);
+    if (options_.recorder)
+      options_.recorder->OnCamera(joined->slot, joined->name, joined->camera_m);
     stats_.OnCameraJoined(joined->slot, joined->name);
   } else if (std::get_if<CameraLeft>(&event)) {
     // The synchronizer stopped waiting for it in Push; the stats follow in order here.
@@ -142,7 +149,8 @@ void Pipeline::Handle(Event& event) {
 
 void Pipeline::Process(const Group& group) {
   for (const View& view : group.views) {
-    for (const auto& p : view.frame.points) max_label_seen_ = std::max(max_label_seen_, p.marker_index);
+    for (const auto& p : view.frame.points)
+      max_label_seen_ = std::max(max_label_seen_, p.marker_index);
   }
   const int marker_count = marker_set_ ? marker_set_->size() : max_label_seen_ + 1;
   Frame3D frame = reconstructor_.Reconstruct(group, camera_ptrs_, marker_count);

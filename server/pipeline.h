@@ -5,7 +5,8 @@
 // Live filter (PipelineOptions::live_filter, mocap-server --filter one-euro): the published
 // Frame3D (LatestFrame, the frame callback, the stats) is One-Euro filtered per marker; the
 // labeller works on the raw positions and the recorder journals the raw 2D groups, so the
-// journal and the exports stay raw.
+// journal and the exports stay raw. Views that arrive after their group was released are not
+// used live but are journalled (FrameSynchronizer::TakeLate), so the exports have them.
 //
 // Frames go into the synchronizer on the pushing (network) thread, under the pipeline's mutex; the
 // worker is woken only when a group is ready (its last view arrived) or for a camera or

@@ -81,14 +81,23 @@ void TakeRecorder::OnMarkerSet(const MarkerSet& set) { Push(MarkerSetEvent{set})
 
 bool TakeRecorder::OnGroup(const Group& group, int64_t frame_period_ns) {
   if (!recording_.load(std::memory_order_relaxed)) return true;
+  return PushBounded(GroupEvent{group, frame_period_ns}, &dropped_total_);
+}
+
+bool TakeRecorder::OnLateView(const LateView& view) {
+  if (!recording_.load(std::memory_order_relaxed)) return true;
+  return PushBounded(view, &dropped_late_total_);
+}
+
+bool TakeRecorder::PushBounded(Event event, std::atomic<uint64_t>* dropped) {
   {
     std::lock_guard<std::mutex> lock(mu_);
     if (queued_groups_ >= options_.queue_capacity_groups) {
-      ++dropped_total_;
+      ++*dropped;
       return false;
     }
     ++queued_groups_;
-    queue_.push_back(GroupEvent{group, frame_period_ns});
+    queue_.push_back(std::move(event));
   }
   cv_.notify_one();
   return true;
@@ -156,6 +165,8 @@ void TakeRecorder::Handle(Event& event, std::vector<uint8_t>* pending) {
                          pending);
     if (group->period_ns > 0) last_period_ns_ = group->period_ns;
     ++take_groups_;
+  } else if (auto* late = std::get_if<LateView>(&event)) {
+    if (journal_ && take::AppendLateView(late->view, late->group_key, pending)) ++take_late_views_;
   }
 }
 
@@ -189,7 +200,9 @@ void TakeRecorder::OpenTake() {
   journal_ = std::move(*journal);
   take_dir_ = *dir;
   take_groups_ = 0;
+  take_late_views_ = 0;
   take_dropped_start_ = dropped_total_.load();
+  take_late_dropped_start_ = dropped_late_total_.load();
   failed_ = false;
   std::vector<uint8_t> head;
   take::AppendJournalHeader(&head);
@@ -216,6 +229,12 @@ void TakeRecorder::CloseTake() {
     Log(take_dir_ + ": " + std::to_string(dropped) +
         " frame groups dropped (the disk did not keep up)");
   }
+  const uint64_t late_dropped = dropped_late_total_.load() - take_late_dropped_start_;
+  if (take_late_views_ > 0 || late_dropped > 0) {
+    Log(take_dir_ + ": " + std::to_string(take_late_views_) +
+        " views came after their group was released: recorded, and in the exports (" +
+        std::to_string(late_dropped) + " more dropped: the disk did not keep up)");
+  }
   ExportAndRecord(take_dir_, false, dropped);
 }
 
@@ -233,11 +252,10 @@ void TakeRecorder::ExportAndRecord(const std::string& dir, bool recovered, uint6
   for (const std::string& f : options_.exports) formats += (formats.empty() ? "" : ",") + f;
   Log(std::string(recovered ? "recovered take " : "take ") + dir + ": " +
       std::to_string(loaded->take.frame_count()) + " frames of " +
-      std::to_string(loaded->take.marker_count()) + " markers (" + formats + "); journal: " +
-      loaded->scan.Describe());
+      std::to_string(loaded->take.marker_count()) + " markers (" + formats +
+      "); journal: " + loaded->scan.Describe());
   std::lock_guard<std::mutex> lock(mu_);
-  finished_.push_back(
-      {dir, loaded->take.frame_count(), loaded->scan.groups, dropped, recovered});
+  finished_.push_back({dir, loaded->take.frame_count(), loaded->scan.groups, dropped, recovered});
 }
 
 void TakeRecorder::RecoverUnfinished() {

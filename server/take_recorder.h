@@ -8,7 +8,8 @@
 // the latest calibration of every camera and the marker set, so a take started later still
 // begins with them. Groups are copied into a bounded queue (`queue_capacity_groups`); when the
 // disk cannot keep up, further groups are dropped and counted (TakeEnd, take.json and a log
-// line say how many), so nothing ever blocks the pipeline or a session.
+// line say how many), so nothing ever blocks the pipeline or a session. Views that came after
+// their group was released (OnLateView) are journalled as LateView records, in the same queue.
 // Writing: one thread. Every batch of queued events is written with write(2) before the thread
 // sleeps again (so each group is in the kernel within one batch, typically < 1 ms after its
 // release); fdatasync every `sync_interval_ms` and when the take stops. A SIGKILL therefore loses
@@ -70,7 +71,7 @@ class TakeRecorder {
   TakeRecorder(const TakeRecorder&) = delete;
   TakeRecorder& operator=(const TakeRecorder&) = delete;
 
-  void Start();  // starts the thread (which first recovers unfinished takes)
+  void Start();      // starts the thread (which first recovers unfinished takes)
   void StartTake();  // no-op while a take is being recorded
   void StopTake();   // no-op when idle
   bool recording() const { return recording_.load(); }
@@ -83,6 +84,9 @@ class TakeRecorder {
   void OnMarkerSet(const MarkerSet& set);
   // Copies `group` when a take is being recorded; false when the queue was full (dropped).
   bool OnGroup(const Group& group, int64_t frame_period_ns);
+  // A view that came after its group was released (already given to OnGroup): journalled as a
+  // LateView, which the export merges into the group. Same queue and bound as OnGroup.
+  bool OnLateView(const LateView& view);
 
   std::vector<FinishedTake> finished_takes() const;
   uint64_t dropped_groups() const { return dropped_total_.load(); }
@@ -102,9 +106,12 @@ class TakeRecorder {
     Group group;
     int64_t period_ns;
   };
-  using Event = std::variant<StartRequest, StopRequest, CameraEvent, MarkerSetEvent, GroupEvent>;
+  using Event =
+      std::variant<StartRequest, StopRequest, CameraEvent, MarkerSetEvent, GroupEvent, LateView>;
 
   void Push(Event event);
+  // A group or late view: dropped and counted in `dropped` when the queue is full.
+  bool PushBounded(Event event, std::atomic<uint64_t>* dropped);
   void Run();
   void Handle(Event& event, std::vector<uint8_t>* pending);
   void OpenTake();
@@ -124,8 +131,9 @@ class TakeRecorder {
   bool stop_ = false;
   std::thread thread_;
   std::atomic<bool> recording_{false};
-  std::atomic<uint64_t> dropped_total_{0};
-  std::vector<FinishedTake> finished_;  // guarded by mu_
+  std::atomic<uint64_t> dropped_total_{0};       // groups
+  std::atomic<uint64_t> dropped_late_total_{0};  // late views
+  std::vector<FinishedTake> finished_;           // guarded by mu_
 
   // Recorder thread only.
   std::map<int, CameraEvent> cameras_;
@@ -133,7 +141,9 @@ class TakeRecorder {
   std::unique_ptr<take::JournalFile> journal_;
   std::string take_dir_;
   uint64_t take_groups_ = 0;
+  uint64_t take_late_views_ = 0;
   uint64_t take_dropped_start_ = 0;
+  uint64_t take_late_dropped_start_ = 0;
   int64_t last_period_ns_ = 0;
   int64_t last_sync_ns_ = 0;
   bool failed_ = false;

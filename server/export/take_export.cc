@@ -223,6 +223,8 @@ Status WriteTakeState(const LoadedTake& loaded, const std::string& state) {
   json["journal_good_bytes"] = loaded.scan.good_bytes;
   json["journal_finished"] = loaded.scan.finished;
   json["incomplete_group_views"] = loaded.scan.incomplete_views;
+  json["late_views"] = loaded.scan.late_views;
+  json["unmerged_late_views"] = loaded.scan.unmerged_late_views;
   if (loaded.scan.dropped) {
     json["dropped"] = {{"offset_bytes", loaded.scan.dropped->offset},
                        {"bytes", loaded.scan.dropped->bytes},

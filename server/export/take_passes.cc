@@ -32,14 +32,13 @@ std::vector<size_t> CameraEventsAt(const std::vector<take::JournalCamera>& camer
 
 // Group k of the journal, read again; `pass` names who asked in the error.
 StatusOr<GroupReader> ReadGroupAgain(const uint8_t* base, size_t size,
-                                     const std::vector<std::pair<uint64_t, uint64_t>>& records,
-                                     size_t k, const std::string& pass) {
+                                     const std::vector<take::GroupRecords>& records, size_t k,
+                                     const std::string& pass) {
   GroupReader reader;
-  const take::JournalScan scan =
-      take::ScanJournalRecords(base, size, records[k].first, records[k].second, &reader);
+  const take::JournalScan scan = take::ScanGroupRecords(base, size, records[k], &reader);
   if (!reader.group) {
     return Error{pass + ": group " + std::to_string(k) + " at byte " +
-                 std::to_string(records[k].first) + " could not be read again" +
+                 std::to_string(records[k].records.begin) + " could not be read again" +
                  (scan.dropped ? ": " + scan.dropped->reason : std::string())};
   }
   return reader;

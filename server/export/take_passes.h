@@ -110,8 +110,8 @@ class Retriangulator : public take::JournalVisitor {
     if (end.frame_period_ns > 0) period_ns_ = end.frame_period_ns;
     if (on_group_) on_group_(frames_.size());
   }
-  void OnGroupRecords(uint64_t begin, uint64_t end) override {
-    if (!learn_only_) group_records_.emplace_back(begin, end);
+  void OnGroupRecords(const take::GroupRecords& records) override {
+    if (!learn_only_) group_records_.push_back(records);
   }
   // Markers named late (Frame3D::earlier) get their measurements of the groups before.
   void FillInEarlier(const std::vector<EarlierMeasurement>& earlier) {
@@ -143,7 +143,7 @@ class Retriangulator : public take::JournalVisitor {
   int64_t period_ns_ = 0;
   std::vector<TakeFrame> frames_;
   // Per row of frames_: its records in the journal (OnGroupRecords).
-  std::vector<std::pair<uint64_t, uint64_t>> group_records_;
+  std::vector<take::GroupRecords> group_records_;
   // The Camera records in order; first_group counts the groups before each.
   std::vector<take::JournalCamera> camera_events_;
 

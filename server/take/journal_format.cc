@@ -44,13 +44,22 @@ bool PutWireFrame(const protocol::Message& message, size_t start, std::vector<ui
 
 const char* RecordTypeName(RecordType type) {
   switch (type) {
-    case RecordType::kInfo: return "Info";
-    case RecordType::kCamera: return "Camera";
-    case RecordType::kMarkerSet: return "MarkerSet";
-    case RecordType::kView: return "View";
-    case RecordType::kGroupEnd: return "GroupEnd";
-    case RecordType::kTakeEnd: return "TakeEnd";
-    case RecordType::kMarkerPose: return "MarkerPose";
+    case RecordType::kInfo:
+      return "Info";
+    case RecordType::kCamera:
+      return "Camera";
+    case RecordType::kMarkerSet:
+      return "MarkerSet";
+    case RecordType::kView:
+      return "View";
+    case RecordType::kGroupEnd:
+      return "GroupEnd";
+    case RecordType::kTakeEnd:
+      return "TakeEnd";
+    case RecordType::kMarkerPose:
+      return "MarkerPose";
+    case RecordType::kLateView:
+      return "LateView";
   }
   return "unknown";
 }
@@ -101,16 +110,30 @@ bool AppendMarkerSet(const MarkerSet& set, std::vector<uint8_t>* out) {
   return true;
 }
 
-bool AppendView(const View& view, std::vector<uint8_t>* out) {
+namespace {
+
+bool AppendViewRecord(RecordType type, const View& view, const int64_t* group_key,
+                      std::vector<uint8_t>* out) {
   if (view.camera_slot < 0 || view.camera_slot >= kMaxCameraSlots) return false;
-  const size_t start = BeginRecord(RecordType::kView, out);
+  const size_t start = BeginRecord(type, out);
   ByteWriter w(out);
+  if (group_key) w.Put(*group_key);
   w.Put(static_cast<int32_t>(view.camera_slot));
   w.Put(view.capture_server_t_ns);
   w.Put(view.arrival_t_ns);
   if (!PutWireFrame(view.frame, start, out)) return false;
   EndRecord(start, out);
   return true;
+}
+
+}  // namespace
+
+bool AppendView(const View& view, std::vector<uint8_t>* out) {
+  return AppendViewRecord(RecordType::kView, view, nullptr, out);
+}
+
+bool AppendLateView(const View& view, int64_t group_key, std::vector<uint8_t>* out) {
+  return AppendViewRecord(RecordType::kLateView, view, &group_key, out);
 }
 
 void AppendGroupEnd(const GroupEnd& end, std::vector<uint8_t>* out) {
@@ -137,7 +160,12 @@ std::string JournalScan::Describe() const {
   std::ostringstream oss;
   oss << records << " good records, " << groups << " complete frame groups"
       << (finished ? ", finished" : ", unfinished (no TakeEnd record)");
-  if (incomplete_views > 0) oss << ", " << incomplete_views << " views of an incomplete group ignored";
+  if (late_views > 0) oss << ", " << late_views << " late views in their groups";
+  if (unmerged_late_views > 0) {
+    oss << ", " << unmerged_late_views << " late views in no group ignored";
+  }
+  if (incomplete_views > 0)
+    oss << ", " << incomplete_views << " views of an incomplete group ignored";
   if (dropped) {
     oss << "; dropped " << dropped->bytes << " bytes at offset " << dropped->offset << ": "
         << dropped->reason;

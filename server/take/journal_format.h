@@ -7,6 +7,9 @@
 // (protocol/codec.h): a Calibration, MarkerSet or Frame2D record embeds the complete wire frame.
 // Record order: Info, then Camera / MarkerSet records whenever they change, View records of one
 // frame group followed by its GroupEnd, ..., and TakeEnd when the take was stopped cleanly.
+// A LateView record (version 2) is a view that arrived after its group was released: written
+// when it arrives, after that group's GroupEnd, and given to the readers inside its group (the
+// scanner indexes them first), so a camera that falls behind loses nothing from the recording.
 // A take without TakeEnd is unfinished (the server died): it is read up to its last good record.
 //
 // Units: cameras in metres (world frame, Z up); times in ns (server steady clock for the views
@@ -29,7 +32,8 @@
 namespace mocap::take {
 
 constexpr char kJournalMagic[8] = {'M', 'O', 'C', 'A', 'P', 'J', 'N', 'L'};
-constexpr uint32_t kJournalVersion = 1;
+constexpr uint32_t kJournalVersion = 2;        // written
+constexpr uint32_t kOldestJournalVersion = 1;  // read too (it has no LateView records)
 constexpr size_t kJournalHeaderBytes = 16;
 constexpr size_t kRecordOverheadBytes = 9;             // type, length, CRC
 constexpr uint32_t kMaxRecordPayloadBytes = 2u << 20;  // 2 MiB (a wire frame is at most 1 MiB)
@@ -47,11 +51,13 @@ enum class RecordType : uint8_t {
   // The pose of the MarkerSet record just before it (MarkerSet::pose_m, not on the wire):
   // u16 count, count x (u16 marker index, f64 x, y, z metres).
   kMarkerPose = 7,
+  // A view released late (version 2): i64 key of the group it belongs to, then as View.
+  kLateView = 8,
 };
 const char* RecordTypeName(RecordType type);
 
 struct TakeInfo {
-  std::string take_name;            // the take folder's name, e.g. 20261213-093012_001
+  std::string take_name;  // the take folder's name, e.g. 20261213-093012_001
   SyncMode sync_mode = SyncMode::kTime;
   int64_t configured_period_ns = 0;  // --rate given to the server; 0: estimated
   int64_t start_unix_ns = 0;
@@ -86,21 +92,34 @@ bool AppendCamera(int slot, const std::string& name, const Camera& camera_m,
                   std::vector<uint8_t>* out);
 bool AppendMarkerSet(const MarkerSet& set, std::vector<uint8_t>* out);
 bool AppendView(const View& view, std::vector<uint8_t>* out);
+bool AppendLateView(const View& view, int64_t group_key, std::vector<uint8_t>* out);
 void AppendGroupEnd(const GroupEnd& end, std::vector<uint8_t>* out);
 void AppendTakeEnd(const TakeEnd& end, std::vector<uint8_t>* out);
 
 // ---- Reading ----
+// A byte range [begin, end) of the journal's records.
+struct RecordRange {
+  uint64_t begin = 0;
+  uint64_t end = 0;
+};
+// Where a group's records are: its View records and GroupEnd, and the LateView records that
+// were merged into it (each one record, later in the file).
+struct GroupRecords {
+  RecordRange records;
+  std::vector<RecordRange> late_views;
+};
+
 class JournalVisitor {
  public:
   virtual ~JournalVisitor() = default;
   virtual void OnInfo(const TakeInfo&) {}
   virtual void OnCamera(const JournalCamera&) {}
   virtual void OnMarkerSet(const MarkerSet&) {}
-  // A complete group: its views (slots, server times, 2D points) and its GroupEnd record.
+  // A complete group: its views (slots, server times, 2D points; its late views last, in the
+  // order they arrived) and its GroupEnd record (whose `views` counts the View records only).
   virtual void OnGroup(const Group&, const GroupEnd&) {}
-  // Right after OnGroup: the byte range [begin, end) of the group's records (its View records
-  // and its GroupEnd), which ScanJournalRecords reads again on its own.
-  virtual void OnGroupRecords(uint64_t /*begin*/, uint64_t /*end*/) {}
+  // Right after OnGroup: where the group's records are, which ScanGroupRecords reads again.
+  virtual void OnGroupRecords(const GroupRecords&) {}
   virtual void OnTakeEnd(const TakeEnd&) {}
   // Called about every kProgressBytes of good records, with the offset reached.
   virtual void OnProgress(uint64_t) {}
@@ -115,22 +134,33 @@ struct JournalDrop {
 
 struct JournalScan {
   bool header_ok = false;
-  uint64_t records = 0;            // good records
-  uint64_t groups = 0;             // complete groups delivered
-  uint64_t good_bytes = 0;         // the file up to the end of the last good record
-  uint64_t incomplete_views = 0;   // View records after the last GroupEnd (not delivered)
-  bool finished = false;           // a TakeEnd record was read
+  uint64_t records = 0;           // good records
+  uint64_t groups = 0;            // complete groups delivered
+  uint64_t good_bytes = 0;        // the file up to the end of the last good record
+  uint64_t incomplete_views = 0;  // View records after the last GroupEnd (not delivered)
+  uint64_t late_views = 0;        // LateView records merged into the groups delivered
+  // LateView records read but in no group: their group is not in the journal (released before
+  // the take started, or dropped), or already has a view of that camera, or is full.
+  uint64_t unmerged_late_views = 0;
+  bool finished = false;  // a TakeEnd record was read
   std::optional<JournalDrop> dropped;
-  std::string Describe() const;    // one line: records, groups, what was dropped
+  std::string Describe() const;  // one line: records, groups, what was dropped
 };
 
 // Scans data[0, size): checks the header, then delivers every good record to `visitor` in order,
-// stopping at the first truncated or corrupted one. Pure: no I/O.
+// stopping at the first truncated or corrupted one. Each group is delivered with the LateView
+// records of its key found after its GroupEnd (among the good records: a first pass over the
+// data indexes them, checking lengths and CRCs as the scan does). Pure: no I/O.
 JournalScan ScanJournal(const uint8_t* data, size_t size, JournalVisitor* visitor);
 // Reads the records in data[begin, end) as ScanJournal does (no header: begin must be where a
-// record starts, e.g. a range OnGroupRecords gave), e.g. one group again, out of order. A
-// range outside the data, or one that does not end on a record's end, is dropped with a reason.
+// record starts) without merging any late view. A range outside the data, or one that does not
+// end on a record's end, is dropped with a reason.
 JournalScan ScanJournalRecords(const uint8_t* data, size_t size, uint64_t begin, uint64_t end,
                                JournalVisitor* visitor);
+// One group read again, out of order, from what OnGroupRecords gave: its records, with the late
+// views listed merged into it (a listed range that is not a good LateView record of the group's
+// key is left out).
+JournalScan ScanGroupRecords(const uint8_t* data, size_t size, const GroupRecords& group,
+                             JournalVisitor* visitor);
 
 }  // namespace mocap::take

@@ -1,43 +1,25 @@
 // ScanJournal (journal_format.h): the pure parser of take journals.
+#include <algorithm>
 #include <cstring>
+#include <set>
 #include <sstream>
 
 #include "common/protocol/codec.h"
 #include "common/protocol/wire.h"
 #include "server/take/journal_format.h"
-
-#include <boost/crc.hpp>
+#include "server/take/journal_records.h"
 
 namespace mocap::take {
 namespace {
 
 using protocol::ByteReader;
 
-// Decodes exactly one wire frame filling data[at, size).
-template <typename T>
-bool GetWireFrame(const uint8_t* data, size_t size, size_t at, T* value, std::string* error) {
-  const protocol::DecodeResult d = protocol::Decode(data + at, size - at);
-  if (d.status != protocol::DecodeStatus::kComplete) {
-    *error = d.status == protocol::DecodeStatus::kBad ? "embedded wire frame: " + d.error
-                                                      : "embedded wire frame is truncated";
-    return false;
-  }
-  if (d.bytes_consumed != size - at) {
-    *error = "bytes left over after the embedded wire frame";
-    return false;
-  }
-  const T* typed = std::get_if<T>(&d.message);
-  if (typed == nullptr) {
-    *error = "embedded wire frame has the wrong message type";
-    return false;
-  }
-  *value = *typed;
-  return true;
-}
-
 class Scanner {
  public:
-  Scanner(JournalVisitor* visitor, JournalScan* scan) : visitor_(visitor), scan_(scan) {}
+  // `late` (may be null: no late view is merged) indexes LateView records of data[0, size).
+  Scanner(JournalVisitor* visitor, JournalScan* scan, const uint8_t* data, size_t size,
+          const LateViewIndex* late)
+      : visitor_(visitor), scan_(scan), data_(data), size_(size), late_(late) {}
 
   // Parses one record payload and applies it; false with a reason when it is malformed.
   // The record is data[begin, end) of the journal.
@@ -48,8 +30,10 @@ class Scanner {
       group_begin_ = begin;
     record_end_ = end;
     switch (type) {
-      case RecordType::kInfo: return ApplyInfo(r, error);
-      case RecordType::kCamera: return ApplyCamera(r, p, n, error);
+      case RecordType::kInfo:
+        return ApplyInfo(r, error);
+      case RecordType::kCamera:
+        return ApplyCamera(r, p, n, error);
       case RecordType::kMarkerSet: {
         protocol::MarkerSetMessage m;
         if (!GetWireFrame(p, n, 0, &m, error)) return false;
@@ -57,10 +41,16 @@ class Scanner {
         if (visitor_) visitor_->OnMarkerSet(m.marker_set);
         return true;
       }
-      case RecordType::kMarkerPose: return ApplyMarkerPose(r, error);
-      case RecordType::kView: return ApplyView(r, p, n, error);
-      case RecordType::kGroupEnd: return ApplyGroupEnd(r, error);
-      case RecordType::kTakeEnd: return ApplyTakeEnd(r, error);
+      case RecordType::kMarkerPose:
+        return ApplyMarkerPose(r, error);
+      case RecordType::kView:
+        return ApplyView(r, p, n, error);
+      case RecordType::kGroupEnd:
+        return ApplyGroupEnd(r, error);
+      case RecordType::kTakeEnd:
+        return ApplyTakeEnd(r, error);
+      case RecordType::kLateView:
+        return ApplyLateView(r, p, n, begin, error);
     }
     *error = "unknown record type " + std::to_string(static_cast<int>(type));
     return false;
@@ -69,8 +59,10 @@ class Scanner {
 
  private:
   bool Exact(ByteReader& r, std::string* error) {
-    if (!r.ok()) *error = "payload too short";
-    else if (r.remaining() != 0) *error = std::to_string(r.remaining()) + " bytes left over";
+    if (!r.ok())
+      *error = "payload too short";
+    else if (r.remaining() != 0)
+      *error = std::to_string(r.remaining()) + " bytes left over";
     return r.ok() && r.remaining() == 0;
   }
   bool ApplyInfo(ByteReader& r, std::string* error) {
@@ -143,25 +135,49 @@ class Scanner {
     if (visitor_) visitor_->OnMarkerSet(set);
     return true;
   }
-  bool ApplyView(ByteReader& r, const uint8_t* p, size_t n, std::string* error) {
-    View view;
-    int32_t slot = 0;
-    r.Get(&slot);
-    r.Get(&view.capture_server_t_ns);
-    r.Get(&view.arrival_t_ns);
-    if (!r.ok()) return Exact(r, error);
-    if (slot < 0 || slot >= kMaxCameraSlots) {
-      *error = "camera slot " + std::to_string(slot) + " out of range";
-      return false;
-    }
+  bool ApplyView(ByteReader&, const uint8_t* p, size_t n, std::string* error) {
     if (pending_.views.size() >= kMaxViewsPerGroup) {
       *error = "more than " + std::to_string(kMaxViewsPerGroup) + " views in one group";
       return false;
     }
-    if (!GetWireFrame(p, n, r.position(), &view.frame, error)) return false;
-    view.camera_slot = slot;
+    View view;
+    if (!ParseViewPayload(p, n, 0, &view, error)) return false;
     pending_.views.push_back(std::move(view));
     return true;
+  }
+  // Checked like a View; merged (or not) when its group ended, before it in the file.
+  bool ApplyLateView(ByteReader& r, const uint8_t* p, size_t n, uint64_t begin,
+                     std::string* error) {
+    int64_t key = 0;
+    View view;
+    if (!r.Get(&key)) {
+      *error = "payload too short";
+      return false;
+    }
+    if (!ParseViewPayload(p, n, r.position(), &view, error)) return false;
+    if (merged_.count(begin) == 0) ++scan_->unmerged_late_views;
+    return true;
+  }
+  // The late views of the group that ends at record_end_ with `key`, after it in the file.
+  void MergeLateViews(int64_t key, GroupRecords* records) {
+    if (late_ == nullptr) return;
+    const auto found = late_->find(key);
+    if (found == late_->end()) return;
+    for (const RecordRange& range : found->second) {
+      if (range.begin < record_end_ || merged_.count(range.begin) != 0) continue;
+      if (pending_.views.size() >= kMaxViewsPerGroup) return;
+      int64_t late_key = 0;
+      View view;
+      if (!ReadLateView(data_, size_, range, &late_key, &view) || late_key != key) continue;
+      const bool camera_there =
+          std::any_of(pending_.views.begin(), pending_.views.end(),
+                      [&](const View& v) { return v.camera_slot == view.camera_slot; });
+      if (camera_there) continue;
+      pending_.views.push_back(std::move(view));
+      records->late_views.push_back(range);
+      merged_.insert(range.begin);
+      ++scan_->late_views;
+    }
   }
   bool ApplyGroupEnd(ByteReader& r, std::string* error) {
     GroupEnd end;
@@ -177,10 +193,12 @@ class Scanner {
     }
     pending_.key = end.key;
     pending_.sequence = end.sequence;
+    GroupRecords records{{group_begin_, record_end_}, {}};
+    MergeLateViews(end.key, &records);
     ++scan_->groups;
     if (visitor_) {
       visitor_->OnGroup(pending_, end);
-      visitor_->OnGroupRecords(group_begin_, record_end_);
+      visitor_->OnGroupRecords(records);
     }
     pending_.views.clear();
     return true;
@@ -200,6 +218,10 @@ class Scanner {
   JournalVisitor* visitor_;
   std::optional<MarkerSet> marker_set_;  // of the last MarkerSet record
   JournalScan* scan_;
+  const uint8_t* data_;
+  size_t size_;
+  const LateViewIndex* late_;
+  std::set<uint64_t> merged_;  // where the late views merged so far start
   Group pending_;
   uint64_t group_begin_ = 0;  // where the pending group's first record starts
   uint64_t record_end_ = 0;   // of the record being applied
@@ -215,8 +237,8 @@ void Drop(JournalScan* scan, size_t offset, size_t size, const std::string& reas
 
 bool CheckHeader(const uint8_t* data, size_t size, JournalScan* scan) {
   if (size < kJournalHeaderBytes) {
-    Drop(scan, 0, size, "shorter than the " + std::to_string(kJournalHeaderBytes) +
-                            "-byte journal header");
+    Drop(scan, 0, size,
+         "shorter than the " + std::to_string(kJournalHeaderBytes) + "-byte journal header");
     return false;
   }
   if (std::memcmp(data, kJournalMagic, 8) != 0) {
@@ -224,9 +246,10 @@ bool CheckHeader(const uint8_t* data, size_t size, JournalScan* scan) {
     return false;
   }
   const uint32_t version = ReadU32(data + 8);
-  if (version != kJournalVersion) {
-    Drop(scan, 0, size, "journal version " + std::to_string(version) + ", this build reads " +
-                            std::to_string(kJournalVersion));
+  if (version < kOldestJournalVersion || version > kJournalVersion) {
+    Drop(scan, 0, size,
+         "journal version " + std::to_string(version) + ", this build reads " +
+             std::to_string(kOldestJournalVersion) + " to " + std::to_string(kJournalVersion));
     return false;
   }
   scan->header_ok = true;
@@ -238,45 +261,38 @@ bool CheckHeader(const uint8_t* data, size_t size, JournalScan* scan) {
 void ScanRecords(const uint8_t* data, size_t end, size_t pos, JournalVisitor* visitor,
                  Scanner* scanner, JournalScan* scan) {
   while (pos < end) {
-    const size_t left = end - pos;
-    if (left < 5) {
-      Drop(scan, pos, end, "truncated record header (" + std::to_string(left) + " bytes)");
+    RecordAt record;
+    std::string reason;
+    if (!ReadRecordAt(data, end, pos, &record, &reason)) {
+      Drop(scan, pos, end, reason);
       break;
     }
-    const uint8_t raw_type = data[pos];
-    const uint32_t length = ReadU32(data + pos + 1);
-    const RecordType type = static_cast<RecordType>(raw_type);
-    const std::string name = std::string(RecordTypeName(type)) + " record";
-    if (length > kMaxRecordPayloadBytes) {
-      Drop(scan, pos, end, name + ": payload length " + std::to_string(length) +
-                               " exceeds the limit of " + std::to_string(kMaxRecordPayloadBytes));
-      break;
-    }
-    if (left - 5 < size_t{length} + 4) {
-      Drop(scan, pos, end, "truncated " + name + " (" + std::to_string(length) +
-                               "-byte payload, " + std::to_string(left) + " bytes left)");
-      break;
-    }
-    boost::crc_32_type crc;
-    crc.process_bytes(data + pos, 5 + size_t{length});
-    if (crc.checksum() != ReadU32(data + pos + 5 + length)) {
-      Drop(scan, pos, end, name + ": CRC mismatch (corrupted)");
-      break;
-    }
-    const size_t next = pos + kRecordOverheadBytes + length;
     std::string error;
-    if (!scanner->Apply(type, data + pos + 5, length, pos, next, &error)) {
-      Drop(scan, pos, end, "bad " + name + ": " + error);
+    if (!scanner->Apply(record.type, record.payload, record.length, pos, record.next, &error)) {
+      Drop(scan, pos, end, "bad " + std::string(RecordTypeName(record.type)) + " record: " + error);
       break;
     }
     ++scan->records;
-    if (visitor && next / kProgressBytes != scan->good_bytes / kProgressBytes) {
-      visitor->OnProgress(next);
+    if (visitor && record.next / kProgressBytes != scan->good_bytes / kProgressBytes) {
+      visitor->OnProgress(record.next);
     }
-    pos = next;
+    pos = record.next;
     scan->good_bytes = pos;
   }
   scan->incomplete_views = scanner->pending_views();
+}
+
+// Checks data[begin, end) is a range of the journal's records; drops it with a reason if not.
+bool CheckRange(size_t size, uint64_t begin, uint64_t end, JournalScan* scan) {
+  if (begin < kJournalHeaderBytes || begin > end || end > size) {
+    Drop(scan, std::min<uint64_t>(begin, size), size,
+         "record range [" + std::to_string(begin) + ", " + std::to_string(end) +
+             ") is not inside the journal's records (" + std::to_string(size) + " bytes)");
+    return false;
+  }
+  scan->header_ok = true;
+  scan->good_bytes = begin;
+  return true;
 }
 
 }  // namespace
@@ -284,7 +300,8 @@ void ScanRecords(const uint8_t* data, size_t end, size_t pos, JournalVisitor* vi
 JournalScan ScanJournal(const uint8_t* data, size_t size, JournalVisitor* visitor) {
   JournalScan scan;
   if (!CheckHeader(data, size, &scan)) return scan;
-  Scanner scanner(visitor, &scan);
+  const LateViewIndex late = IndexLateViews(data, size, kJournalHeaderBytes);
+  Scanner scanner(visitor, &scan, data, size, &late);
   ScanRecords(data, size, kJournalHeaderBytes, visitor, &scanner, &scan);
   return scan;
 }
@@ -292,16 +309,24 @@ JournalScan ScanJournal(const uint8_t* data, size_t size, JournalVisitor* visito
 JournalScan ScanJournalRecords(const uint8_t* data, size_t size, uint64_t begin, uint64_t end,
                                JournalVisitor* visitor) {
   JournalScan scan;
-  if (begin < kJournalHeaderBytes || begin > end || end > size) {
-    Drop(&scan, std::min<uint64_t>(begin, size), size,
-         "record range [" + std::to_string(begin) + ", " + std::to_string(end) +
-             ") is not inside the journal's records (" + std::to_string(size) + " bytes)");
-    return scan;
-  }
-  scan.header_ok = true;
-  scan.good_bytes = begin;
-  Scanner scanner(visitor, &scan);
+  if (!CheckRange(size, begin, end, &scan)) return scan;
+  Scanner scanner(visitor, &scan, data, size, nullptr);
   ScanRecords(data, end, begin, visitor, &scanner, &scan);
+  return scan;
+}
+
+JournalScan ScanGroupRecords(const uint8_t* data, size_t size, const GroupRecords& group,
+                             JournalVisitor* visitor) {
+  JournalScan scan;
+  if (!CheckRange(size, group.records.begin, group.records.end, &scan)) return scan;
+  LateViewIndex late;
+  for (const RecordRange& range : group.late_views) {
+    int64_t key = 0;
+    View view;
+    if (ReadLateView(data, size, range, &key, &view)) late[key].push_back(range);
+  }
+  Scanner scanner(visitor, &scan, data, size, &late);
+  ScanRecords(data, group.records.end, group.records.begin, visitor, &scanner, &scan);
   return scan;
 }
 

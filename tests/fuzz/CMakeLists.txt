@@ -36,6 +36,8 @@ if(NOT MOCAP_BUILD_FUZZ)
     ${CMAKE_CURRENT_SOURCE_DIR}/seeds/c3d)
   add_test(NAME fuzz/trc_replay COMMAND fuzz_trc ${PROJECT_SOURCE_DIR}/data/takes/markers_walk.trc
     ${CMAKE_CURRENT_SOURCE_DIR}/seeds/trc)
+  # A journal with late views (one merged, one refused: its group has that camera).
+  add_test(NAME fuzz/journal_replay COMMAND fuzz_journal ${CMAKE_CURRENT_SOURCE_DIR}/seeds/journal)
   # Inputs that once crashed a target (scripts/fuzz found them), kept as regressions.
   add_test(NAME fuzz/camera_yaml_regressions COMMAND fuzz_camera_yaml
     ${CMAKE_CURRENT_SOURCE_DIR}/regressions/camera_yaml_length_error.yaml

@@ -60,6 +60,51 @@ TEST(FrameSynchronizer, TimeoutReleasesAndLateFramesAreCounted) {
   EXPECT_EQ(sync.late_frames(), 2u);
 }
 
+// A late view is not mixed in live, but kept with its released group's key for the recording;
+// one whose group never existed, or is no longer remembered, is not.
+TEST(FrameSynchronizer, SeqLateViewsOfReleasedGroupsAreKeptWithTheirKey) {
+  FrameSynchronizer sync({SyncMode::kSequence, 100 * kMs, 0, 0});
+  sync.AddCamera(0);
+  sync.AddCamera(1);
+  sync.Add(MakeView(0, 1, 0), 0);
+  ASSERT_EQ(sync.TakeReady(100 * kMs).size(), 1u);
+  EXPECT_FALSE(sync.Add(MakeView(1, 1, 0), 101 * kMs));
+  EXPECT_FALSE(sync.Add(MakeView(1, 0, 0), 101 * kMs));  // group 0 was never formed
+  const std::vector<LateView> late = sync.TakeLate();
+  ASSERT_EQ(late.size(), 1u);
+  EXPECT_EQ(late[0].group_key, 1);
+  EXPECT_EQ(late[0].view.camera_slot, 1);
+  EXPECT_EQ(sync.late_frames(), 2u);
+  EXPECT_TRUE(sync.TakeLate().empty());
+
+  const uint64_t last = 1 + FrameSynchronizer::kRememberedGroups;
+  for (uint64_t seq = 2; seq <= last; ++seq) {
+    sync.Add(MakeView(0, seq, 0), 0);
+    sync.Add(MakeView(1, seq, 0), 0);
+    ASSERT_EQ(sync.TakeReady(0).size(), 1u);
+  }
+  EXPECT_FALSE(sync.Add(MakeView(1, 1, 0), 0));  // forgotten: group 1 is too old
+  // Kept though that group has camera 0 already: the journal's reader refuses the second one.
+  EXPECT_FALSE(sync.Add(MakeView(0, last, 0), 0));
+  const std::vector<LateView> kept = sync.TakeLate();
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(kept[0].group_key, static_cast<int64_t>(last));
+}
+
+TEST(FrameSynchronizer, TimeLateViewsJoinTheNearestReleasedGroup) {
+  FrameSynchronizer sync({SyncMode::kTime, 50 * kMs, 10 * kMs, 0});
+  sync.AddCamera(0);
+  sync.AddCamera(1);
+  sync.Add(MakeView(0, 0, 100 * kMs), 0);
+  sync.Add(MakeView(0, 1, 110 * kMs), 0);
+  ASSERT_EQ(sync.TakeReady(60 * kMs).size(), 2u);
+  EXPECT_FALSE(sync.Add(MakeView(1, 7, 111 * kMs), 60 * kMs));
+  EXPECT_FALSE(sync.Add(MakeView(1, 8, 80 * kMs), 60 * kMs));  // no group within 5 ms
+  const std::vector<LateView> late = sync.TakeLate();
+  ASSERT_EQ(late.size(), 1u);
+  EXPECT_EQ(late[0].group_key, 110 * kMs);
+}
+
 TEST(FrameSynchronizer, RemovedCamerasAreNotWaitedFor) {
   FrameSynchronizer sync({SyncMode::kSequence, 1000 * kMs, 0, 0});
   sync.AddCamera(0);

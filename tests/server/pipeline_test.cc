@@ -1,14 +1,17 @@
 // The pipeline thread: groups complete on their last view, time out on the worker's own timer,
-// and views beyond the capacity are dropped and counted.
+// views beyond the capacity are dropped and counted, and late views reach the recording.
 #include "server/pipeline.h"
 
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <condition_variable>
+#include <filesystem>
 #include <mutex>
 #include <vector>
 
+#include "server/take/journal_file.h"
+#include "server/take/take_folder.h"
 #include "tests/testing/synthetic_cameras.h"
 
 namespace mocap {
@@ -46,8 +49,10 @@ Pipeline::FrameArrived MakeFrame(int slot, uint64_t sequence) {
 }
 
 struct PipelineFixture {
-  explicit PipelineFixture(int64_t group_timeout_ns, size_t capacity = 8192)
-      : pipeline(PipelineOptions{{SyncMode::kSequence, group_timeout_ns, 0, 0}, capacity}) {
+  explicit PipelineFixture(int64_t group_timeout_ns, size_t capacity = 8192,
+                           TakeRecorder* recorder = nullptr)
+      : pipeline(
+            PipelineOptions{{SyncMode::kSequence, group_timeout_ns, 0, 0}, capacity, recorder}) {
     pipeline.SetFrameCallback([this](const Frame3D& f) { sink.Add(f); });
     pipeline.Start();
     for (int slot = 0; slot < 3; ++slot) {
@@ -95,6 +100,50 @@ TEST(Pipeline, ACameraLeavingReleasesTheGroupItHeldBack) {
   const auto frames = fx.sink.Wait(1);
   ASSERT_EQ(frames.size(), 1u);
   EXPECT_EQ(frames[0].views, 2);
+}
+
+// Camera 2's view of group 1 comes after the group timed out: not used live, but journalled with
+// the group, so the take's reader sees all three views.
+TEST(Pipeline, ALateViewIsJournalledWithItsGroup) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("mocap_pipeline_late_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  TakeRecorderOptions options;
+  options.out_dir = dir.string();
+  options.sync_mode = SyncMode::kSequence;
+  options.exports = {};
+  options.log = [](const std::string&) {};
+  TakeRecorder recorder(options);
+  recorder.Start();
+  recorder.StartTake();
+  {
+    PipelineFixture fx(/*group_timeout_ns=*/20 * kMs, 8192, &recorder);
+    EXPECT_TRUE(fx.pipeline.Push(MakeFrame(0, 1)));
+    EXPECT_TRUE(fx.pipeline.Push(MakeFrame(1, 1)));
+    ASSERT_EQ(fx.sink.Wait(1).size(), 1u);  // released without camera 2
+    EXPECT_TRUE(fx.pipeline.Push(MakeFrame(2, 1)));
+    for (int slot = 0; slot < 3; ++slot) EXPECT_TRUE(fx.pipeline.Push(MakeFrame(slot, 2)));
+    const auto frames = fx.sink.Wait(2);
+    ASSERT_EQ(frames.size(), 2u);
+    EXPECT_EQ(frames[0].views, 2);
+    EXPECT_EQ(fx.pipeline.stats().ToJson()["frames_late"].get<uint64_t>(), 1u);
+    fx.pipeline.Stop();
+  }
+  recorder.StopTake();
+  recorder.WaitIdle();
+  ASSERT_EQ(recorder.finished_takes().size(), 1u);
+  auto file = take::MappedFile::Open(take::JournalPath(recorder.finished_takes()[0].dir));
+  ASSERT_TRUE(file.ok()) << file.error();
+  struct Views : take::JournalVisitor {
+    void OnGroup(const Group& g, const take::GroupEnd&) override {
+      views.push_back(g.views.size());
+    }
+    std::vector<size_t> views;
+  } journal;
+  const take::JournalScan scan = take::ScanJournal((*file)->data(), (*file)->size(), &journal);
+  EXPECT_EQ(journal.views, (std::vector<size_t>{3, 3}));
+  EXPECT_EQ(scan.late_views, 1u);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

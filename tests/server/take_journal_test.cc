@@ -80,15 +80,18 @@ struct Recorder : JournalVisitor {
   void OnCamera(const JournalCamera& c) override { cameras.push_back(c); }
   void OnMarkerSet(const MarkerSet& s) override { set = s; }
   void OnGroup(const Group& g, const GroupEnd&) override { groups.push_back(g); }
-  void OnGroupRecords(uint64_t begin, uint64_t end_offset) override {
-    ranges.emplace_back(begin, end_offset);
+  void OnGroupRecords(const GroupRecords& records) override {
+    ranges.emplace_back(records.records.begin, records.records.end);
+    late_ranges.push_back(records.late_views);
   }
   void OnTakeEnd(const TakeEnd& e) override { end = e; }
   std::vector<std::pair<uint64_t, uint64_t>> ranges;  // OnGroupRecords
+  std::vector<std::vector<RecordRange>> late_ranges;
 };
 
 size_t Count(const std::vector<size_t>& offsets, size_t limit) {
-  return static_cast<size_t>(std::upper_bound(offsets.begin(), offsets.end(), limit) - offsets.begin());
+  return static_cast<size_t>(std::upper_bound(offsets.begin(), offsets.end(), limit) -
+                             offsets.begin());
 }
 
 TEST(TakeJournal, RoundTrip) {
@@ -134,8 +137,8 @@ TEST(TakeJournal, GroupRecordsReadAgainOutOfOrder) {
   }
   for (size_t g = 3; g-- > 0;) {
     Recorder one;
-    const JournalScan scan = ScanJournalRecords(b.bytes.data(), b.bytes.size(),
-                                                all.ranges[g].first, all.ranges[g].second, &one);
+    const JournalScan scan = ScanJournalRecords(b.bytes.data(), b.bytes.size(), all.ranges[g].first,
+                                                all.ranges[g].second, &one);
     EXPECT_FALSE(scan.dropped) << scan.Describe();
     ASSERT_EQ(one.groups.size(), 1u);
     EXPECT_EQ(one.groups[0].sequence, g);
@@ -145,8 +148,8 @@ TEST(TakeJournal, GroupRecordsReadAgainOutOfOrder) {
   }
   // A range that is not the journal's records, or that cuts a record: dropped, with a reason.
   Recorder none;
-  const JournalScan outside = ScanJournalRecords(b.bytes.data(), b.bytes.size(), 4,
-                                                 all.ranges[0].second, &none);
+  const JournalScan outside =
+      ScanJournalRecords(b.bytes.data(), b.bytes.size(), 4, all.ranges[0].second, &none);
   ASSERT_TRUE(outside.dropped);
   EXPECT_NE(outside.dropped->reason.find("not inside"), std::string::npos);
   const JournalScan past = ScanJournalRecords(b.bytes.data(), b.bytes.size(), all.ranges[2].first,
@@ -157,6 +160,100 @@ TEST(TakeJournal, GroupRecordsReadAgainOutOfOrder) {
   ASSERT_TRUE(cut.dropped);
   EXPECT_NE(cut.dropped->reason.find("truncated"), std::string::npos) << cut.dropped->reason;
   EXPECT_TRUE(none.groups.empty());
+}
+
+// Three groups of cameras 0 and 1, then late views: camera 2 for group 1 (merged), camera 0
+// for group 1 (it has camera 0: not merged), camera 2 for a group not in the journal.
+Built WithLateViews() {
+  Built b = BuildJournal(3);
+  b.bytes.resize(b.boundaries[b.boundaries.size() - 2]);  // without its TakeEnd
+  b.boundaries.pop_back();
+  for (const auto& [slot, key] : {std::pair{2, 1}, std::pair{0, 1}, std::pair{2, 7}}) {
+    EXPECT_TRUE(AppendLateView(MakeView(slot, key, 4), key, &b.bytes));
+    b.boundaries.push_back(b.bytes.size());
+  }
+  AppendTakeEnd({3, 0, 8'333'333, 99}, &b.bytes);
+  b.boundaries.push_back(b.bytes.size());
+  return b;
+}
+
+TEST(TakeJournal, LateViewsAreDeliveredInTheirGroups) {
+  const Built b = WithLateViews();
+  Recorder r;
+  const JournalScan scan = ScanJournal(b.bytes.data(), b.bytes.size(), &r);
+  EXPECT_FALSE(scan.dropped) << scan.Describe();
+  EXPECT_TRUE(scan.finished);
+  ASSERT_EQ(r.groups.size(), 3u);
+  EXPECT_EQ(r.groups[0].views.size(), 2u);
+  EXPECT_EQ(r.groups[2].views.size(), 2u);
+  ASSERT_EQ(r.groups[1].views.size(), 3u);
+  const View& late = r.groups[1].views[2];
+  EXPECT_EQ(late.camera_slot, 2);
+  EXPECT_EQ(late.frame.points.size(), 4u);
+  EXPECT_EQ(late.arrival_t_ns, MakeView(2, 1, 4).arrival_t_ns);
+  EXPECT_EQ(scan.late_views, 1u);
+  EXPECT_EQ(scan.unmerged_late_views, 2u);
+  EXPECT_NE(scan.Describe().find("1 late views in their groups"), std::string::npos);
+  ASSERT_EQ(r.late_ranges.size(), 3u);
+  ASSERT_EQ(r.late_ranges[1].size(), 1u);
+  EXPECT_EQ(r.late_ranges[1][0].begin, b.group_ends[2]);  // the first record after group 2
+  EXPECT_TRUE(r.late_ranges[0].empty());
+
+  // Read again on its own: with its late view; a bare range of its records: without.
+  Recorder one;
+  ScanGroupRecords(b.bytes.data(), b.bytes.size(),
+                   {{r.ranges[1].first, r.ranges[1].second}, r.late_ranges[1]}, &one);
+  ASSERT_EQ(one.groups.size(), 1u);
+  EXPECT_EQ(one.groups[0].views.size(), 3u);
+  Recorder bare;
+  ScanJournalRecords(b.bytes.data(), b.bytes.size(), r.ranges[1].first, r.ranges[1].second, &bare);
+  ASSERT_EQ(bare.groups.size(), 1u);
+  EXPECT_EQ(bare.groups[0].views.size(), 2u);
+  // A listed range that is not a LateView of the group is left out.
+  Recorder wrong;
+  ScanGroupRecords(
+      b.bytes.data(), b.bytes.size(),
+      {{r.ranges[1].first, r.ranges[1].second}, {{r.ranges[2].first, r.ranges[2].second}}}, &wrong);
+  ASSERT_EQ(wrong.groups.size(), 1u);
+  EXPECT_EQ(wrong.groups[0].views.size(), 2u);
+}
+
+// A late view before its group's GroupEnd (not how the server writes them) is not merged.
+TEST(TakeJournal, ALateViewBeforeItsGroupIsNotMerged) {
+  Built b = BuildJournal(0);
+  b.bytes.resize(b.boundaries[b.boundaries.size() - 2]);
+  AppendLateView(MakeView(2, 0, 1), 0, &b.bytes);
+  for (int slot = 0; slot < 2; ++slot) AppendView(MakeView(slot, 0, 3), &b.bytes);
+  AppendGroupEnd({0, 0, 2, 8'333'333}, &b.bytes);
+  Recorder r;
+  const JournalScan scan = ScanJournal(b.bytes.data(), b.bytes.size(), &r);
+  EXPECT_FALSE(scan.dropped) << scan.Describe();
+  ASSERT_EQ(r.groups.size(), 1u);
+  EXPECT_EQ(r.groups[0].views.size(), 2u);
+  EXPECT_EQ(scan.unmerged_late_views, 1u);
+}
+
+// A journal cut inside a late view: the groups are delivered without it.
+TEST(TakeJournal, ACutLateViewIsNotMerged) {
+  const Built b = WithLateViews();
+  const size_t late_begin = b.group_ends[2];
+  const size_t late_end = b.boundaries[Count(b.boundaries, late_begin)];
+  for (size_t cut : {late_end - 1, late_end - 9, late_end}) {
+    Recorder r;
+    const JournalScan scan = ScanJournal(b.bytes.data(), cut, &r);
+    ASSERT_EQ(r.groups.size(), 3u) << "cut " << cut;
+    EXPECT_EQ(r.groups[1].views.size(), cut == late_end ? 3u : 2u) << "cut " << cut;
+    EXPECT_EQ(scan.dropped.has_value(), cut != late_end) << "cut " << cut;
+  }
+}
+
+TEST(TakeJournal, VersionOneJournalsAreStillRead) {
+  Built b = BuildJournal(2);
+  b.bytes[8] = 1;
+  Recorder r;
+  const JournalScan scan = ScanJournal(b.bytes.data(), b.bytes.size(), &r);
+  EXPECT_FALSE(scan.dropped) << scan.Describe();
+  EXPECT_EQ(r.groups.size(), 2u);
 }
 
 TEST(TakeJournal, CutAtEveryByte) {

@@ -138,6 +138,42 @@ TEST(TakeRecorder, RecordsJournalsAndExportsEveryFormat) {
   EXPECT_NE(recorder.finished_takes()[1].dir.find("_002"), std::string::npos);
 }
 
+// Group 105 was released with camera 0 alone (too few views to triangulate live); cameras 1
+// and 2 came late. Their LateView records put the group's markers into the exports.
+TEST(TakeRecorder, LateViewsAreRecordedAndExported) {
+  TempDir dir;
+  const std::vector<Camera> cameras = {RingCamera(0), RingCamera(1), RingCamera(2)};
+  TakeRecorder recorder(Options(dir));
+  recorder.Start();
+  Feed(recorder, cameras, 0);
+  recorder.StartTake();
+  Group late_group = MakeGroup(105, cameras);
+  for (int g = 0; g < 10; ++g) {
+    Group group = MakeGroup(100 + g, cameras);
+    if (g == 5) group.views.resize(1);
+    EXPECT_TRUE(recorder.OnGroup(group, 10'000'000));
+    if (g == 7) {
+      for (int slot = 1; slot < 3; ++slot) {
+        EXPECT_TRUE(recorder.OnLateView({late_group.views[slot], 105}));
+      }
+    }
+  }
+  recorder.StopTake();
+  recorder.WaitIdle();
+  ASSERT_EQ(recorder.finished_takes().size(), 1u);
+  const std::string take_dir = recorder.finished_takes()[0].dir;
+  auto trc = ReadTrcFile(take_dir + "/take.trc");
+  ASSERT_TRUE(trc.ok()) << trc.error();
+  ASSERT_EQ(trc->frame_count(), 10);
+  for (int m = 0; m < 3; ++m) {
+    ASSERT_TRUE(trc->IsVisible(5, m)) << m;
+    EXPECT_LT((trc->positions[5][m] - PointAt(m, 105) * 1000).norm(), 1e-3) << m;
+  }
+  std::ifstream state(take_dir + "/take.json");
+  const std::string json((std::istreambuf_iterator<char>(state)), {});
+  EXPECT_NE(json.find("\"late_views\": 2"), std::string::npos) << json;
+}
+
 TEST(TakeRecorder, GroupsOutsideATakeAreNotKept) {
   TempDir dir;
   const std::vector<Camera> cameras = {RingCamera(0), RingCamera(1), RingCamera(2)};
@@ -336,7 +372,8 @@ TEST(TakeExport, TheGapBridgeMeasuresAGapFromTheJournalledPoints) {
   }
   // A journal cut short: the group cannot be read again, an error naming it; the rows stand.
   visitor.frames_[5].positions_m[1] = MarkerTake::Missing();
-  auto cut = BridgeGaps((*file)->data(), visitor.group_records_[5].first + 4, &visitor, {}, 3);
+  auto cut =
+      BridgeGaps((*file)->data(), visitor.group_records_[5].records.begin + 4, &visitor, {}, 3);
   ASSERT_FALSE(cut.ok());
   EXPECT_NE(cut.error().find("gap bridge: group 5"), std::string::npos) << cut.error();
   EXPECT_FALSE(std::isfinite(visitor.frames_[5].positions_m[1].x()));

@@ -733,15 +733,21 @@ TEST_F(LabellerTest, OneNamedViewAndOneOtherCameraIsNotEnoughToName) {
 // merged by its client (a hidden neighbour's 2D track found it), the rest unlabelled.
 class ClientMergedNamingTest : public LabellerTest {
  protected:
-  Frame3D NameMarker0(bool name_on_client_merged) {
+  // `primed`: after a first pass over 40 groups learnt every marker's size (blobs of area 6);
+  // `merged_area`: the area of the blobs flagged merged.
+  Frame3D NameMarker0(bool name_on_client_merged, bool primed = false, float merged_area = 6) {
     MarkerLabellerOptions options;
     options.name_on_client_merged = name_on_client_merged;
+    Learn(options);
+    const MarkerLabeller first = labeller_;
     labeller_ = MarkerLabeller(options);
+    if (primed) labeller_.PrimeFrom(first);
     Group group = MakeGroup(0, Markers(0));
     for (size_t v = 1; v < group.views.size(); ++v) {
       auto& points = group.views[v].frame.points;
       for (auto& p : points) p.marker_index = protocol::kUnlabeled;
       points[0].marker_index = protocol::kMerged;
+      points[0].area_px = merged_area;
     }
     return Step(group, 4);
   }
@@ -756,6 +762,14 @@ TEST_F(ClientMergedNamingTest, AMarkerOneCameraNamesIsFoundOnBlobsTheOthersFlagg
 
 TEST_F(ClientMergedNamingTest, WithoutTheRuleItIsNot) {
   EXPECT_FALSE(NameMarker0(false).markers[0].position_m);
+}
+
+// Once a first pass learnt marker 0's own size, a flagged blob 1.5 times it is two markers'
+// (above merged_min_area_ratio 1.15), though it is not against any marker's size (2.2).
+TEST_F(ClientMergedNamingTest, AFirstPassJudgesTheBlobByTheMarkersOwnSize) {
+  EXPECT_TRUE(NameMarker0(true, /*primed=*/true, 6).markers[0].position_m);
+  EXPECT_FALSE(NameMarker0(true, /*primed=*/true, 9).markers[0].position_m);
+  EXPECT_TRUE(NameMarker0(true, /*primed=*/false, 9).markers[0].position_m);
 }
 
 // Markers 0-2 labelled by every camera from the take's start; marker 3, hidden from all of them

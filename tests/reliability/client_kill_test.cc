@@ -7,6 +7,9 @@
 //      restart to the server-side arrival of its first labelled view that shares a frame group
 //      with another camera's view (a triangulated group), read from the take journal.
 //   3. --sync seq, restarted: the same bound (its sequence numbers restart at 0).
+//   4. --sync seq: cam2 is stopped (SIGSTOP, a laptop that froze) for 1 s, then continued; its
+//      frames of that second come after their groups timed out (200 ms), late: the take still
+//      holds every frame of every camera, each in its group.
 #include <gtest/gtest.h>
 
 #include "tests/reliability/process_harness.h"
@@ -120,6 +123,50 @@ TEST(ClientKill, OthersKeepTriangulatingAndTheTakeHoldsEveryFrameTheySent) {
   std::cout << "latency p50 / p99 over the run: " << figures.value("latency_p50_ms", -1.0) << " / "
             << figures.value("latency_p99_ms", -1.0) << " ms\n";
   EXPECT_LT(figures.value("latency_p99_ms", 1e9), 500.0) << figures.dump();
+}
+
+TEST(ClientKill, AStoppedClientsLateFramesAreRecordedInTheirGroups) {
+  Studio studio{"client_stop"};
+  const std::string out = (studio.dir / "takes").string();
+  const std::string stats = (studio.dir / "stats.json").string();
+  Child server;
+  server.Start(
+      studio.ServerArgs(0, {"--sync", "seq", "--expect-cameras", "3", "--group-timeout-ms", "200",
+                            "--record", "--out", out, "--stats", stats, "--exit-when-done"}),
+      studio.Log("server.log"));
+  const int port = ListeningPort(server);
+  ASSERT_GT(port, 0) << server.Log();
+  Child cams[3];
+  for (int i = 0; i < 3; ++i) {
+    cams[i].Start(studio.ClientArgs(port, i), studio.Log("cam" + std::to_string(i) + ".log"));
+  }
+  ASSERT_TRUE(WaitForLog(server, "client 'cam2'", "calibrated, streaming", 5000ms)) << server.Log();
+  std::this_thread::sleep_for(1000ms);
+  cams[2].Signal(SIGSTOP);
+  std::this_thread::sleep_for(1000ms);
+  cams[2].Signal(SIGCONT);
+  for (Child& cam : cams) {
+    ASSERT_TRUE(cam.Wait(20000ms).has_value()) << cam.Log();
+    EXPECT_TRUE(cam.ExitedOk()) << cam.Log();
+  }
+  ASSERT_TRUE(server.Wait(15000ms).has_value()) << server.Log();
+  EXPECT_TRUE(server.ExitedOk()) << server.Log();
+  const nlohmann::json figures = ReadJson(stats);
+  EXPECT_GT(figures.value("frames_late", 0), 10) << figures.dump();
+  EXPECT_TRUE(HasLine(server.Log(), "views came after their group was released", ""))
+      << server.Log();
+  const auto takes = take::ListTakes(out);
+  ASSERT_EQ(takes.size(), 1u);
+  const auto journal = SummarizeJournal(takes[0]);
+  ASSERT_TRUE(journal.has_value());
+  EXPECT_EQ(journal->groups, static_cast<uint64_t>(Studio::kFrames));
+  for (const char* name : {"cam0", "cam1", "cam2"}) {
+    ASSERT_TRUE(journal->cameras.count(name)) << name;
+    const auto& cam = journal->cameras.at(name);
+    EXPECT_EQ(cam.views, static_cast<uint64_t>(Studio::kFrames)) << name;
+    EXPECT_EQ(std::count(cam.group_views.begin(), cam.group_views.end(), 3u), Studio::kFrames)
+        << name << ": every view in a group of all three";
+  }
 }
 
 TEST(ClientKill, RestartedClientIsBackInTheSolutionWithinOneSecond) {

@@ -11,6 +11,7 @@ add_library(mocap_server
   reconstruction/marker_labeller_merged_support.cc
   reconstruction/marker_labeller_new_markers.cc
   reconstruction/marker_labeller_reacquire.cc
+  reconstruction/marker_labeller_rigid_naming.cc
   reconstruction/marker_labeller_swaps.cc
   reconstruction/pair_triangulations.cc
   reconstruction/merged_blobs.cc

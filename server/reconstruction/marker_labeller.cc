@@ -38,6 +38,7 @@ void MarkerLabeller::Relabel(Group* group, const std::vector<const Camera*>& cam
   }
   Reacquire(&views, group->sequence, marker_count);
   LabelNewMarkers(&views, group->sequence, marker_count);
+  NameByRigidPartners(&views, group->sequence, marker_count);
   if (options_.name_by_bones) NameByBones(&views, group->sequence, marker_count);
   for (ViewLabels& v : views) {
     for (size_t p = 0; p < v.label.size(); ++p) v.view->frame.points[p].marker_index = v.label[p];

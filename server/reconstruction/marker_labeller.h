@@ -245,6 +245,21 @@ struct MarkerLabellerOptions {
   // groups 101-178 (noise-free RMS 0.52-0.57 mm against 0.50-0.52), and 3 groups swapped LTOE
   // and LMT5 for 60 frames (costed by their mirrored bones, the weakest test). 6 keeps a margin.
   bool name_by_bones = true;
+  // Where a first pass learnt the rigid distances (a primed pass, or the backward one): a marker
+  // nothing places (Unplaced: not measured yet, or lost for longer than
+  // max_extrapolation_groups; a marker lost for less is Reacquire's) that no camera's labels
+  // place is named on the one unclaimed point (unlabelled, flagged merged or named so by its
+  // client; single-looking by the marker's own size) of two or more cameras, on no live marker,
+  // at its distances from its this many nearest live rigid partners (the same segment: the
+  // walk's head markers for LBHD; farther ones, CLAV, drift by more than their tolerance as the
+  // head turns). Two such points, or one two markers could be, name nothing. Aimed at the CMU
+  // walk's LBHD: merged with LFHD or RFHD in most cameras for the take's first 30 frames, its
+  // clients lose it, and it waited for name_by_bones' 6 decisions in a row on points of 3 clean
+  // views. Over the 34 recordings (see two_view_naming_support): lost samples seen apart
+  // 411 -> 360, invented (7), swaps (3) and the largest errors the same. Also naming lost
+  // markers Reacquire did not find: 348 / 352 / 357 with 2 / 3 / 4 partners, but a lost marker
+  // then takes a coasting one's blobs where Reacquire refused them (FarBestFitTest). 0: never.
+  int rigid_naming_support = 3;
   double max_bone_length_m = 0.5;
   double name_by_bones_margin_m = 0.02;
   int name_by_bones_groups = 6;
@@ -567,6 +582,20 @@ class MarkerLabeller {
     std::vector<EarlierMeasurement> chain;  // the clean orphans of those groups but the last
   };
   void NameByBones(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
+  // rigid_naming_support: see MarkerLabellerOptions.
+  struct RigidNaming {
+    std::vector<std::pair<size_t, int>> points;  // sorted
+    Eigen::Vector3d position_m;
+  };
+  void NameByRigidPartners(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
+  std::optional<RigidNaming> FindByRigidPartners(
+      const std::vector<ViewLabels>& views, int m,
+      const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
+  // Per view, the free points within reach_m of centre_m: unlabelled, flagged merged or named m
+  // by the client.
+  std::vector<std::vector<int>> RigidNamingCandidates(const std::vector<ViewLabels>& views, int m,
+                                                      const Eigen::Vector3d& centre_m,
+                                                      double reach_m) const;
   // The lengths of the bones from marker m to `partners` in the pose (name_by_pose), or empty
   // when one is not known.
   std::vector<double> PoseBoneLengths(size_t m, const std::vector<int>& partners) const;

@@ -781,6 +781,7 @@ class TwoViewNamingTest : public LabellerTest {
   bool NamedInTwoViews(bool primed, int support = MarkerLabellerOptions{}.two_view_naming_support) {
     MarkerLabellerOptions options;
     options.two_view_naming_support = support;
+    options.rigid_naming_support = 0;  // which would name it too (RigidNamingTest)
     Learn(options);
     const MarkerLabeller first = labeller_;
     labeller_ = MarkerLabeller(options);
@@ -808,6 +809,55 @@ TEST_F(TwoViewNamingTest, TwoCamerasNameAMarkerAtTheDistancesAFirstPassLearnt) {
 TEST_F(TwoViewNamingTest, NotWithoutAFirstPass) { EXPECT_FALSE(NamedInTwoViews(false)); }
 
 TEST_F(TwoViewNamingTest, NotWhenOff) { EXPECT_FALSE(NamedInTwoViews(true, 0)); }
+
+// Markers 0-2 labelled by every camera from the take's start; marker 3 hidden for 3 groups, then
+// seen by cameras 1 and 2 only, unlabelled: no camera names it.
+class RigidNamingTest : public LabellerTest {
+ protected:
+  // Marker 3's position there, `offset_m` from where it is, by a labeller primed by a first
+  // pass over 40 groups (`primed`) or not.
+  std::optional<Eigen::Vector3d> NamedByPartners(
+      bool primed, const Eigen::Vector3d& offset_m = Eigen::Vector3d::Zero(),
+      int support = MarkerLabellerOptions{}.rigid_naming_support) {
+    MarkerLabellerOptions options;
+    options.rigid_naming_support = support;
+    Learn(options);
+    const MarkerLabeller first = labeller_;
+    labeller_ = MarkerLabeller(options);
+    if (primed) labeller_.PrimeFrom(first);
+    for (int g = 0; g < 3; ++g) {
+      Group group = MakeGroup(g, Markers(g));
+      for (View& view : group.views) view.frame.points.pop_back();
+      Step(group, 4);
+    }
+    std::vector<Eigen::Vector3d> markers = Markers(3);
+    markers[3] += offset_m;
+    Group group = MakeGroup(3, markers);
+    for (size_t v = 0; v < group.views.size(); ++v) {
+      auto& points = group.views[v].frame.points;
+      if (v == 1 || v == 2) {
+        points[3].marker_index = protocol::kUnlabeled;
+      } else {
+        points.pop_back();
+      }
+    }
+    return Step(group, 4).markers[3].position_m;
+  }
+};
+
+TEST_F(RigidNamingTest, TwoCamerasAtItsRigidPartnersDistancesNameIt) {
+  const auto position = NamedByPartners(true);
+  ASSERT_TRUE(position);
+  EXPECT_LT((*position - Markers(3)[3]).norm(), 1e-6);
+}
+
+TEST_F(RigidNamingTest, NotWithoutAFirstPass) { EXPECT_FALSE(NamedByPartners(false)); }
+
+TEST_F(RigidNamingTest, NotAwayFromThoseDistances) {
+  EXPECT_FALSE(NamedByPartners(true, Eigen::Vector3d(0.05, 0, 0)));
+}
+
+TEST_F(RigidNamingTest, NotWhenOff) { EXPECT_FALSE(NamedByPartners(true, {}, 0)); }
 
 // Camera 0 names the markers, the others send unlabelled blobs. Markers 1 and 2 share one blob
 // in camera 0: its client sends them at the positions they were given (`area` 0) and the blob

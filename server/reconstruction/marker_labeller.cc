@@ -384,7 +384,8 @@ Eigen::Vector2d MarkerLabeller::PixelOf(const ViewLabels& view, int point) {
 
 bool MarkerLabeller::DropMergedLooking(const Track& track, const std::vector<ViewLabels>& views,
                                        const Eigen::Vector3d& x_m,
-                                       std::vector<std::pair<size_t, int>>* points) const {
+                                       std::vector<std::pair<size_t, int>>* points,
+                                       std::optional<double> single_ratio) const {
   const auto first = points->front();
   const auto second = (*points)[1];
   points->erase(
@@ -393,9 +394,9 @@ bool MarkerLabeller::DropMergedLooking(const Track& track, const std::vector<Vie
                        const ViewLabels& view = views[vp.first];
                        const protocol::Point2D& point = view.view->frame.points[vp.second];
                        // A blob the client saw two of its tracks on must look single.
-                       const double ratio = point.marker_index == protocol::kMerged
-                                                ? options_.merged_min_area_ratio
-                                                : options_.merge_area_ratio;
+                       const double ratio = single_ratio.value_or(
+                           point.marker_index == protocol::kMerged ? options_.merged_min_area_ratio
+                                                                   : options_.merge_area_ratio);
                        return LooksMerged(track, point.area_px, view.camera->PointInCam(x_m).z(),
                                           view.camera->intrinsics.fx, ratio);
                      }),

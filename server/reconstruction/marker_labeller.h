@@ -249,14 +249,16 @@ struct MarkerLabellerOptions {
   // nothing places (Unplaced: not measured yet, or lost for longer than
   // max_extrapolation_groups; a marker lost for less is Reacquire's) that no camera's labels
   // place is named on the one unclaimed point (unlabelled, flagged merged or named so by its
-  // client; single-looking by the marker's own size) of two or more cameras, on no live marker,
+  // client; no larger than merged_min_area_ratio times the marker's own blob: two views of
+  // merged blobs put a 3-camera run's LSHO 12.7 mm off) of two or more cameras, on no live marker,
   // at its distances from its this many nearest live rigid partners (the same segment: the
   // walk's head markers for LBHD; farther ones, CLAV, drift by more than their tolerance as the
   // head turns). Two such points, or one two markers could be, name nothing. Aimed at the CMU
   // walk's LBHD: merged with LFHD or RFHD in most cameras for the take's first 30 frames, its
   // clients lose it, and it waited for name_by_bones' 6 decisions in a row on points of 3 clean
   // views. Over the 34 recordings (see two_view_naming_support): lost samples seen apart
-  // 411 -> 360, invented (7), swaps (3) and the largest errors the same. Also naming lost
+  // 411 -> 360, invented (7), swaps (3) and the largest errors the same; 3-camera noise-free
+  // (scripts/demo --cameras 3 --frames 120) 82 -> 28, RMS 0.530 -> 0.527 mm. Also naming lost
   // markers Reacquire did not find: 348 / 352 / 357 with 2 / 3 / 4 partners, but a lost marker
   // then takes a coasting one's blobs where Reacquire refused them (FarBestFitTest). 0: never.
   int rigid_naming_support = 3;
@@ -558,9 +560,11 @@ class MarkerLabeller {
   double ExpectedBlobAreaPx(float size, double depth_m, double focal_px) const;
   // Removes the points whose blob looks merged; false when one of the first two (the pair the
   // hypothesis was triangulated from) went.
+  // `single_ratio`: the bound for every point (default: merged_min_area_ratio for a point its
+  // client flagged merged, merge_area_ratio for the others).
   bool DropMergedLooking(const Track& track, const std::vector<ViewLabels>& views,
-                         const Eigen::Vector3d& x_m,
-                         std::vector<std::pair<size_t, int>>* points) const;
+                         const Eigen::Vector3d& x_m, std::vector<std::pair<size_t, int>>* points,
+                         std::optional<double> single_ratio = std::nullopt) const;
   // Learns the size of the marker (and every marker's) from a blob it was given at depth_m.
   void LearnSize(Track& track, double blob_area_px, double depth_m, double focal_px);
   // The nearest of `candidates[v]` to x's projection within reacquire_inlier_px, for every view

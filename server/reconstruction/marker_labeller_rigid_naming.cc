@@ -90,7 +90,8 @@ std::optional<MarkerLabeller::RigidNaming> MarkerLabeller::FindByRigidPartners(
           if (!fits_partners(x)) continue;
           RigidNaming h{{{a, pa}, {b, pb}}, x};
           AddSupport(views, candidates, x, &h.points);
-          if (!DropMergedLooking(tracks_[m], views, x, &h.points)) continue;
+          if (!DropMergedLooking(tracks_[m], views, x, &h.points, options_.merged_min_area_ratio))
+            continue;
           std::sort(h.points.begin(), h.points.end());
           if (best && ((x - best->position_m).norm() < options_.min_marker_separation_m ||
                        h.points == best->points)) {

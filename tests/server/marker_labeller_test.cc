@@ -816,9 +816,10 @@ class RigidNamingTest : public LabellerTest {
  protected:
   // Marker 3's position there, `offset_m` from where it is, by a labeller primed by a first
   // pass over 40 groups (`primed`) or not.
+  // `area`: of its blobs there (the markers' are 6).
   std::optional<Eigen::Vector3d> NamedByPartners(
       bool primed, const Eigen::Vector3d& offset_m = Eigen::Vector3d::Zero(),
-      int support = MarkerLabellerOptions{}.rigid_naming_support) {
+      int support = MarkerLabellerOptions{}.rigid_naming_support, float area = 6) {
     MarkerLabellerOptions options;
     options.rigid_naming_support = support;
     Learn(options);
@@ -837,6 +838,7 @@ class RigidNamingTest : public LabellerTest {
       auto& points = group.views[v].frame.points;
       if (v == 1 || v == 2) {
         points[3].marker_index = protocol::kUnlabeled;
+        points[3].area_px = area;
       } else {
         points.pop_back();
       }
@@ -858,6 +860,14 @@ TEST_F(RigidNamingTest, NotAwayFromThoseDistances) {
 }
 
 TEST_F(RigidNamingTest, NotWhenOff) { EXPECT_FALSE(NamedByPartners(true, {}, 0)); }
+
+// Blobs 1.3 times its size (under merge_area_ratio 1.45, over merged_min_area_ratio 1.15): two
+// markers' in a camera that sees them merged (a 3-camera run named LSHO 12.7 mm off on two such).
+TEST_F(RigidNamingTest, NotOnBlobsLargerThanOneMarker) {
+  const int support = MarkerLabellerOptions{}.rigid_naming_support;
+  EXPECT_TRUE(NamedByPartners(true, {}, support, 6.5f));
+  EXPECT_FALSE(NamedByPartners(true, {}, support, 8));
+}
 
 // Camera 0 names the markers, the others send unlabelled blobs. Markers 1 and 2 share one blob
 // in camera 0: its client sends them at the positions they were given (`area` 0) and the blob

@@ -377,6 +377,15 @@ std::vector<size_t> MarkerLabeller::PairViews(const std::vector<std::vector<int>
   return pair_views;
 }
 
+std::vector<int> MarkerLabeller::NearestPoints(std::vector<std::pair<double, int>> by_distance,
+                                               size_t keep) {
+  std::sort(by_distance.begin(), by_distance.end());
+  if (by_distance.size() > keep) by_distance.resize(keep);
+  std::vector<int> points;
+  for (const auto& [d, p] : by_distance) points.push_back(p);
+  return points;
+}
+
 Eigen::Vector2d MarkerLabeller::PixelOf(const ViewLabels& view, int point) {
   const auto& p = view.view->frame.points[point];
   return Eigen::Vector2d(p.x, p.y);

@@ -415,6 +415,9 @@ class MarkerLabeller {
   // with 16 cameras.
   static std::vector<size_t> PairViews(const std::vector<std::vector<int>>& candidates);
   static Eigen::Vector2d PixelOf(const ViewLabels& view, int point);
+  // The points of the `keep` smallest distances of (distance, point) pairs, nearest first.
+  static std::vector<int> NearestPoints(std::vector<std::pair<double, int>> by_distance,
+                                        size_t keep);
   struct Reacquisition;
   bool Plausible(const Reacquisition& r) const;
   // Whether the client labelled `point` as a marker other than m that is Unplaced.

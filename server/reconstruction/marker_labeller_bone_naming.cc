@@ -248,10 +248,7 @@ std::vector<std::vector<int>> MarkerLabeller::OrphanCandidates(
       }
       if (std::isfinite(nearest)) by_distance.push_back({nearest, static_cast<int>(p)});
     }
-    std::sort(by_distance.begin(), by_distance.end());
-    if (by_distance.size() > kMaxOrphanCandidatesPerView)
-      by_distance.resize(kMaxOrphanCandidatesPerView);
-    for (const auto& [d, p] : by_distance) candidates[v].push_back(p);
+    candidates[v] = NearestPoints(std::move(by_distance), kMaxOrphanCandidatesPerView);
   }
   return candidates;
 }

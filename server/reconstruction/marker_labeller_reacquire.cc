@@ -222,9 +222,7 @@ std::optional<MarkerLabeller::Reacquisition> MarkerLabeller::BestReacquisition(
       if (d <= radius_px) by_distance.push_back({d, static_cast<int>(p)});
     }
     // The nearest few only: the cost of the pair search below grows with their square.
-    std::sort(by_distance.begin(), by_distance.end());
-    if (by_distance.size() > kMaxCandidatesPerView) by_distance.resize(kMaxCandidatesPerView);
-    for (const auto& [d, p] : by_distance) near[v].push_back(p);
+    near[v] = NearestPoints(std::move(by_distance), kMaxCandidatesPerView);
     cameras_with_points += !near[v].empty();
   }
   if (cameras_with_points < 2) return std::nullopt;

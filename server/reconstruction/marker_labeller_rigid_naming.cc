@@ -35,10 +35,7 @@ std::vector<std::vector<int>> MarkerLabeller::RigidNamingCandidates(
       const double d = (PixelOf(view, static_cast<int>(p)) - *centre_px).norm();
       if (d <= reach_px) by_distance.push_back({d, static_cast<int>(p)});
     }
-    std::sort(by_distance.begin(), by_distance.end());
-    if (by_distance.size() > kMaxRigidCandidatesPerView)
-      by_distance.resize(kMaxRigidCandidatesPerView);
-    for (const auto& [d, p] : by_distance) candidates[v].push_back(p);
+    candidates[v] = NearestPoints(std::move(by_distance), kMaxRigidCandidatesPerView);
   }
   return candidates;
 }

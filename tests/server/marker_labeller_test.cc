@@ -63,6 +63,20 @@ class LabellerTest : public ::testing::Test {
     for (int g = 0; g < groups; ++g) Step(MakeGroup(g, Markers(g)), 4);
   }
 
+  // A labeller with `options`, primed by a first pass over 40 groups (`primed`) or not, that
+  // has followed markers 0-2 for groups 0-2 with marker 3 hidden from every camera.
+  void StartWithMarker3Hidden(const MarkerLabellerOptions& options, bool primed) {
+    Learn(options);
+    const MarkerLabeller first = labeller_;
+    labeller_ = MarkerLabeller(options);
+    if (primed) labeller_.PrimeFrom(first);
+    for (int g = 0; g < 3; ++g) {
+      Group group = MakeGroup(g, Markers(g));
+      for (View& view : group.views) view.frame.points.pop_back();
+      Step(group, 4);
+    }
+  }
+
   // An unlabelled point where camera `slot` sees `x` (a lone marker's blob).
   void AddUnlabelled(Group* group, int slot, const Eigen::Vector3d& x) const {
     const auto pixel = pointers_[slot]->ProjectToPixel(x);
@@ -782,15 +796,7 @@ class TwoViewNamingTest : public LabellerTest {
     MarkerLabellerOptions options;
     options.two_view_naming_support = support;
     options.rigid_naming_support = 0;  // which would name it too (RigidNamingTest)
-    Learn(options);
-    const MarkerLabeller first = labeller_;
-    labeller_ = MarkerLabeller(options);
-    if (primed) labeller_.PrimeFrom(first);
-    for (int g = 0; g < 3; ++g) {
-      Group group = MakeGroup(g, Markers(g));
-      for (View& view : group.views) view.frame.points.pop_back();
-      Step(group, 4);
-    }
+    StartWithMarker3Hidden(options, primed);
     Group group = MakeGroup(3, Markers(3));
     group.views[1].frame.points[3].marker_index = protocol::kUnlabeled;
     for (size_t v = 2; v < group.views.size(); ++v) group.views[v].frame.points.pop_back();
@@ -822,15 +828,7 @@ class RigidNamingTest : public LabellerTest {
       int support = MarkerLabellerOptions{}.rigid_naming_support, float area = 6) {
     MarkerLabellerOptions options;
     options.rigid_naming_support = support;
-    Learn(options);
-    const MarkerLabeller first = labeller_;
-    labeller_ = MarkerLabeller(options);
-    if (primed) labeller_.PrimeFrom(first);
-    for (int g = 0; g < 3; ++g) {
-      Group group = MakeGroup(g, Markers(g));
-      for (View& view : group.views) view.frame.points.pop_back();
-      Step(group, 4);
-    }
+    StartWithMarker3Hidden(options, primed);
     std::vector<Eigen::Vector3d> markers = Markers(3);
     markers[3] += offset_m;
     Group group = MakeGroup(3, markers);

@@ -857,14 +857,14 @@ TEST_F(RigidNamingTest, NotAwayFromThoseDistances) {
   EXPECT_FALSE(NamedByPartners(true, Eigen::Vector3d(0.05, 0, 0)));
 }
 
-TEST_F(RigidNamingTest, NotWhenOff) { EXPECT_FALSE(NamedByPartners(true, {}, 0)); }
+TEST_F(RigidNamingTest, NotWhenOff) { EXPECT_FALSE(NamedByPartners(true, Eigen::Vector3d::Zero(), 0)); }
 
 // Blobs 1.3 times its size (under merge_area_ratio 1.45, over merged_min_area_ratio 1.15): two
 // markers' in a camera that sees them merged (a 3-camera run named LSHO 12.7 mm off on two such).
 TEST_F(RigidNamingTest, NotOnBlobsLargerThanOneMarker) {
   const int support = MarkerLabellerOptions{}.rigid_naming_support;
-  EXPECT_TRUE(NamedByPartners(true, {}, support, 6.5f));
-  EXPECT_FALSE(NamedByPartners(true, {}, support, 8));
+  EXPECT_TRUE(NamedByPartners(true, Eigen::Vector3d::Zero(), support, 6.5f));
+  EXPECT_FALSE(NamedByPartners(true, Eigen::Vector3d::Zero(), support, 8));
 }
 
 // Camera 0 names the markers, the others send unlabelled blobs. Markers 1 and 2 share one blob

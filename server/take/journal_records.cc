@@ -5,13 +5,6 @@
 #include "common/protocol/wire.h"
 
 namespace mocap::take {
-namespace {
-
-uint32_t ReadU32(const uint8_t* p) {
-  return uint32_t{p[0]} | uint32_t{p[1]} << 8 | uint32_t{p[2]} << 16 | uint32_t{p[3]} << 24;
-}
-
-}  // namespace
 
 bool ReadRecordAt(const uint8_t* data, size_t end, size_t pos, RecordAt* record,
                   std::string* reason) {
@@ -22,21 +15,22 @@ bool ReadRecordAt(const uint8_t* data, size_t end, size_t pos, RecordAt* record,
   }
   const uint32_t length = ReadU32(data + pos + 1);
   const RecordType type = static_cast<RecordType>(data[pos]);
-  const std::string name = std::string(RecordTypeName(type)) + " record";
+  // Built only for an error: this runs for every record of every scan.
+  const auto name = [&] { return std::string(RecordTypeName(type)) + " record"; };
   if (length > kMaxRecordPayloadBytes) {
-    *reason = name + ": payload length " + std::to_string(length) + " exceeds the limit of " +
+    *reason = name() + ": payload length " + std::to_string(length) + " exceeds the limit of " +
               std::to_string(kMaxRecordPayloadBytes);
     return false;
   }
   if (left - 5 < size_t{length} + 4) {
-    *reason = "truncated " + name + " (" + std::to_string(length) + "-byte payload, " +
+    *reason = "truncated " + name() + " (" + std::to_string(length) + "-byte payload, " +
               std::to_string(left) + " bytes left)";
     return false;
   }
   boost::crc_32_type crc;
   crc.process_bytes(data + pos, 5 + size_t{length});
   if (crc.checksum() != ReadU32(data + pos + 5 + length)) {
-    *reason = name + ": CRC mismatch (corrupted)";
+    *reason = name() + ": CRC mismatch (corrupted)";
     return false;
   }
   *record = RecordAt{type, data + pos + 5, length, pos + kRecordOverheadBytes + length};

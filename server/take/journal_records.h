@@ -15,6 +15,11 @@
 
 namespace mocap::take {
 
+// A little-endian u32 at p.
+inline uint32_t ReadU32(const uint8_t* p) {
+  return uint32_t{p[0]} | uint32_t{p[1]} << 8 | uint32_t{p[2]} << 16 | uint32_t{p[3]} << 24;
+}
+
 struct RecordAt {
   RecordType type = RecordType::kInfo;  // as read: may be a value with no name
   const uint8_t* payload = nullptr;

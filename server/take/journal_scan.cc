@@ -227,10 +227,6 @@ class Scanner {
   uint64_t record_end_ = 0;   // of the record being applied
 };
 
-uint32_t ReadU32(const uint8_t* p) {
-  return uint32_t{p[0]} | uint32_t{p[1]} << 8 | uint32_t{p[2]} << 16 | uint32_t{p[3]} << 24;
-}
-
 void Drop(JournalScan* scan, size_t offset, size_t size, const std::string& reason) {
   scan->dropped = JournalDrop{offset, size - offset, reason};
 }

@@ -345,6 +345,30 @@ TEST(TakeJournal, AMalformedPoseIsNamedAndNothingAfterItIsRead) {
   }
 }
 
+// A LateView record whose payload is too short for its group key, or has a camera slot out of
+// range: named, and nothing after it is read (the groups before it are delivered).
+TEST(TakeJournal, AMalformedLateViewIsNamedAndNothingAfterItIsRead) {
+  std::vector<uint8_t> bad_slot(8, 0);                   // group key 0
+  for (int i = 0; i < 4; ++i) bad_slot.push_back(0xff);  // slot -1
+  bad_slot.resize(bad_slot.size() + 16, 0);
+  for (const auto& [payload, reason] :
+       {std::pair{std::vector<uint8_t>{1, 2, 3}, std::string("payload too short")},
+        std::pair{bad_slot, std::string("camera slot -1 out of range")}}) {
+    Built b = BuildJournal(2);
+    std::vector<uint8_t> bytes(b.bytes.begin(), b.bytes.begin() + b.group_ends[1]);
+    AppendRawRecord(RecordType::kLateView, payload, &bytes);
+    AppendTakeEnd({2, 0, 8'333'333, 99}, &bytes);
+    Recorder r;
+    const JournalScan scan = ScanJournal(bytes.data(), bytes.size(), &r);
+    ASSERT_TRUE(scan.dropped);
+    EXPECT_EQ(scan.dropped->offset, b.group_ends[1]);
+    EXPECT_NE(scan.dropped->reason.find("bad LateView record: " + reason), std::string::npos)
+        << scan.dropped->reason;
+    EXPECT_EQ(r.groups.size(), 2u);
+    EXPECT_FALSE(scan.finished);
+  }
+}
+
 TEST(TakeJournal, NotAJournal) {
   const std::string text = "PathFileType\t4\t(X/Y/Z)\ttake.trc\n";
   const JournalScan scan =

@@ -8,6 +8,8 @@
 namespace mocap {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 bool Measured(const Eigen::Vector3d& p) { return std::isfinite(p.x()); }
 
 // The velocity (metres per group) at measurement `at`, from its neighbour `other` one group
@@ -56,45 +58,108 @@ double OffsetBound(const PassRows& rows, const GapBridgeOptions& options) {
                     options.max_offset_m);
 }
 
+// Another marker of the group: where it is, and the cameras that measured it there (0: unknown).
+struct Other {
+  Eigen::Vector3d at_m;
+  uint64_t camera_mask = 0;
+  bool SeenBy(int slot) const {
+    return camera_mask == 0 || slot < 0 || slot >= 64 || (camera_mask >> slot & 1) != 0;
+  }
+};
+
 // The other markers of a group where they are: measured, or on a gap's path (`group_gaps`: the
 // gaps' samples in that group).
-std::vector<Eigen::Vector3d> OthersAt(const PassRows& rows,
-                                      const std::vector<GapSample>& group_gaps,
-                                      const GapSample& sample) {
-  std::vector<Eigen::Vector3d> others;
-  for (size_t n = 0; n < rows[sample.group].size(); ++n)
-    if (n != sample.marker && Measured(rows[sample.group][n]))
-      others.push_back(rows[sample.group][n]);
-  for (const GapSample& g : group_gaps)
-    if (g.marker != sample.marker) others.push_back(g.path_m);
+std::vector<Other> OthersAt(const PassRows& rows, const CameraMasks& camera_masks,
+                            const std::vector<GapSample>& group_gaps, const GapSample& sample) {
+  const size_t g = sample.group;
+  std::vector<Other> others;
+  for (size_t n = 0; n < rows[g].size(); ++n) {
+    if (n == sample.marker || !Measured(rows[g][n])) continue;
+    const bool known = g < camera_masks.size() && n < camera_masks[g].size();
+    others.push_back({rows[g][n], known ? camera_masks[g][n] : 0});
+  }
+  for (const GapSample& gap : group_gaps)
+    if (gap.marker != sample.marker) others.push_back({gap.path_m, 0});
   return others;
+}
+
+// R f (pixel metres) of the markers in `view`: its lone blobs' radius times their depth
+// (GapBridgeOptions::blob_edge_px), the median over the markers measured by it on a point of
+// their own; NaN when none is.
+double LoneRadiusFocal(const BridgeView& view, const std::vector<Eigen::Vector3d>& measured,
+                       const std::vector<uint64_t>& masks, const GapBridgeOptions& options) {
+  constexpr double kAlonePx = 3.0;
+  if (view.slot < 0 || view.slot >= 64 || view.area_px.size() != view.points_px.size()) return NAN;
+  std::vector<Eigen::Vector2d> at_px(measured.size(), Eigen::Vector2d::Constant(NAN));
+  for (size_t n = 0; n < measured.size(); ++n) {
+    if (!Measured(measured[n])) continue;
+    if (auto p = view.camera->ProjectToPixel(measured[n])) at_px[n] = *p;
+  }
+  std::vector<double> estimates;
+  for (size_t n = 0; n < measured.size(); ++n) {
+    if (n >= masks.size() || (masks[n] >> view.slot & 1) == 0 || !std::isfinite(at_px[n].x()))
+      continue;
+    bool alone = true;
+    for (size_t o = 0; o < measured.size() && alone; ++o)
+      alone = o == n || !std::isfinite(at_px[o].x()) || (at_px[o] - at_px[n]).norm() > kAlonePx;
+    if (!alone) continue;
+    for (size_t i = 0; i < view.points_px.size(); ++i) {
+      if ((view.points_px[i] - at_px[n]).norm() > options.own_point_px || view.area_px[i] <= 0)
+        continue;
+      const double r_px = std::sqrt(view.area_px[i] / kPi) - options.blob_edge_px;
+      if (r_px > 0) estimates.push_back(r_px * view.camera->PointInCam(measured[n]).z());
+      break;
+    }
+  }
+  if (estimates.empty()) return NAN;
+  std::nth_element(estimates.begin(), estimates.begin() + estimates.size() / 2, estimates.end());
+  return estimates[estimates.size() / 2];
+}
+
+// Whether point i of `view` is larger than a lone marker's blob at the path's depth.
+bool MergedSized(const BridgeView& view, size_t i, double lone_radius_focal,
+                 const Eigen::Vector3d& path_m, const GapBridgeOptions& options) {
+  const double depth = view.camera->PointInCam(path_m).z();
+  if (!std::isfinite(lone_radius_focal) || depth <= 0 || i >= view.area_px.size()) return true;
+  const double r_px = lone_radius_focal / depth + options.blob_edge_px;
+  return view.area_px[i] > options.lone_area_ratio * kPi * r_px * r_px;
 }
 
 // The point of `view` that is the marker's: nearest the path's projection, within the radius,
 // with every other marker projecting at least twice as far from it plus the clearance, or within
-// shared_px of the path's projection (`shared` is then set: the point may be the other's).
+// shared_px of the path's projection (`shared` is then set: the point may be the other's). A
+// marker this camera did not measure takes the point only when it is nearer than the path, or
+// the blob is merged-sized (`lone_radius_focal`: LoneRadiusFocal).
 std::optional<Eigen::Vector2d> MarkersPoint(const BridgeView& view, const Eigen::Vector3d& path_m,
-                                            const std::vector<Eigen::Vector3d>& others,
-                                            double radius_px, const GapBridgeOptions& options,
-                                            bool* shared) {
+                                            const std::vector<Other>& others,
+                                            double lone_radius_focal, double radius_px,
+                                            const GapBridgeOptions& options, bool* shared) {
   *shared = false;
   const auto at = view.camera->ProjectToPixel(path_m);
   if (!at || !view.camera->InImage(*at)) return std::nullopt;
-  const Eigen::Vector2d* nearest = nullptr;
+  std::optional<size_t> nearest;
   double nearest_px = radius_px;
-  for (const Eigen::Vector2d& p : view.points_px) {
-    const double d = (p - *at).norm();
-    if (d <= nearest_px) nearest_px = d, nearest = &p;
+  for (size_t i = 0; i < view.points_px.size(); ++i) {
+    const double d = (view.points_px[i] - *at).norm();
+    if (d <= nearest_px) nearest_px = d, nearest = i;
   }
-  if (nearest == nullptr) return std::nullopt;
-  for (const Eigen::Vector3d& other : others) {
-    const auto other_at = view.camera->ProjectToPixel(other);
-    if (other_at && (*nearest - *other_at).norm() < 2 * nearest_px + options.clearance_px) {
-      if ((*other_at - *at).norm() > options.shared_px) return std::nullopt;
-      *shared = true;
+  if (!nearest) return std::nullopt;
+  const Eigen::Vector2d& point = view.points_px[*nearest];
+  for (const Other& other : others) {
+    const auto other_at = view.camera->ProjectToPixel(other.at_m);
+    if (!other_at) continue;
+    const double from_other_px = (point - *other_at).norm();
+    if (from_other_px >= 2 * nearest_px + options.clearance_px) continue;
+    if (!other.SeenBy(view.slot)) {
+      if (from_other_px < nearest_px ||
+          MergedSized(view, *nearest, lone_radius_focal, path_m, options))
+        return std::nullopt;
+      continue;
     }
+    if ((*other_at - *at).norm() > options.shared_px) return std::nullopt;
+    *shared = true;
   }
-  return *nearest;
+  return point;
 }
 
 struct Bounds {
@@ -113,16 +178,19 @@ double SearchRadiusPx(const Camera& camera, const GapSample& sample, const Bound
   return std::min(options.search_radius_px, bounds.offset_m * px_per_m + bounds.rms_px);
 }
 
-std::optional<Eigen::Vector3d> Bridge(const std::vector<BridgeView>& views, const GapSample& sample,
-                                      const std::vector<Eigen::Vector3d>& others,
+// `lone_radius_focal`: per view, LoneRadiusFocal.
+std::optional<Eigen::Vector3d> Bridge(const std::vector<BridgeView>& views,
+                                      const std::vector<double>& lone_radius_focal,
+                                      const GapSample& sample, const std::vector<Other>& others,
                                       const Bounds& bounds, const GapBridgeOptions& options) {
   std::vector<Observation> observations;
   int own = 0;  // views whose point is nobody else's
-  for (const BridgeView& view : views) {
+  for (size_t v = 0; v < views.size(); ++v) {
+    const BridgeView& view = views[v];
     if (view.camera == nullptr) continue;
     bool shared = false;
     if (auto p =
-            MarkersPoint(view, sample.path_m, others,
+            MarkersPoint(view, sample.path_m, others, lone_radius_focal[v],
                          SearchRadiusPx(*view.camera, sample, bounds, options), options, &shared)) {
       observations.push_back({view.camera, *p});
       own += shared ? 0 : 1;
@@ -136,8 +204,8 @@ std::optional<Eigen::Vector3d> Bridge(const std::vector<BridgeView>& views, cons
   const Eigen::Vector3d& at = point->point.point_in_world;
   if ((at - sample.path_m).norm() > bounds.offset_m) return std::nullopt;
   if (point->point.rms_reprojection_error_px > bounds.rms_px) return std::nullopt;
-  for (const Eigen::Vector3d& other : others)
-    if ((other - at).norm() < options.min_separation_m) return std::nullopt;
+  for (const Other& other : others)
+    if ((other.at_m - at).norm() < options.min_separation_m) return std::nullopt;
   return at;
 }
 
@@ -163,7 +231,8 @@ std::vector<GapSample> FindShortGaps(const PassRows& rows, int max_gap) {
 }
 
 StatusOr<int> BridgeShortGaps(PassRows* rows, const std::vector<std::vector<float>>& rms_px,
-                              const GroupViewsFn& views_of, std::vector<std::vector<bool>>* bridged,
+                              const CameraMasks& camera_masks, const GroupViewsFn& views_of,
+                              std::vector<std::vector<bool>>* bridged,
                               const GapBridgeOptions& options) {
   const std::vector<GapSample> gaps = FindShortGaps(*rows, options.max_gap);
   const Bounds bounds{
@@ -174,10 +243,19 @@ StatusOr<int> BridgeShortGaps(PassRows* rows, const std::vector<std::vector<floa
     end = first;
     while (end < gaps.size() && gaps[end].group == gaps[first].group) ++end;
     const std::vector<GapSample> group_gaps(gaps.begin() + first, gaps.begin() + end);
-    auto views = views_of(gaps[first].group);
+    const size_t g = gaps[first].group;
+    auto views = views_of(g);
     if (!views.ok()) return Error{views.error()};
+    std::vector<double> lone_radius_focal;
+    for (const BridgeView& view : *views) {
+      lone_radius_focal.push_back(
+          view.camera == nullptr || g >= camera_masks.size()
+              ? NAN
+              : LoneRadiusFocal(view, (*rows)[g], camera_masks[g], options));
+    }
     for (const GapSample& sample : group_gaps) {
-      if (auto at = Bridge(*views, sample, OthersAt(*rows, group_gaps, sample), bounds, options))
+      if (auto at = Bridge(*views, lone_radius_focal, sample,
+                           OthersAt(*rows, camera_masks, group_gaps, sample), bounds, options))
         taken.emplace_back(sample, *at);
     }
   }

@@ -5,7 +5,11 @@
 // projection, within the search radius (below), is the marker's when every other marker of the
 // group (measured, or on a gap's path) projects at least twice as far from it plus
 // `clearance_px`: a merged blob's centroid lies between its markers, a neighbour's blob on the
-// neighbour; either is nobody's. Unless that marker projects within `shared_px` of the path's
+// neighbour; either is nobody's. A measured marker whose views (`camera_masks`) leave that camera
+// out is either hidden there (dropout) or merged into a blob the labeller would not measure it
+// on: it takes the point when the point is nearer its projection than the path's, or when the
+// blob is larger than `lone_area_ratio` times a lone marker's at the path's depth (below), and
+// nothing otherwise. Unless that marker projects within `shared_px` of the path's
 // projection: the point is then near both, the marker's as much as the other's, and off the
 // marker's projection by that much at most (a neighbour hidden there by dropout, or merged). Such
 // a shared point adds to the marker's views but cannot make them: it may be the other's alone
@@ -50,6 +54,15 @@ struct GapBridgeOptions {
   double min_separation_m = 0.012;  // MarkerLabellerOptions::min_marker_separation_m
   double max_rms_ratio = 3;         // BackwardFillOptions::max_rms_ratio
   double min_rms_bound_px = 0.1;
+  // A lone marker's blob at depth z: pi (R f / z + blob_edge_px)^2 pixels, R f (marker radius
+  // times focal length) the median, over the view's markers measured on a point of their own
+  // (nearest their projection within own_point_px, no other marker's within 3 px), of
+  // (sqrt(area / pi) - blob_edge_px) z. MarkerLabellerOptions::blob_edge_px and
+  // merged_min_area_ratio (above it, two markers' blob). No such marker in the view: no lone
+  // size known, and no blob is taken on the area.
+  double blob_edge_px = 0.5;
+  double lone_area_ratio = 1.15;
+  double own_point_px = 0.5;
 };
 
 // One camera's view of a group: its calibration and every 2D point it sent (distorted pixels,
@@ -57,7 +70,13 @@ struct GapBridgeOptions {
 struct BridgeView {
   const Camera* camera = nullptr;
   std::vector<Eigen::Vector2d> points_px;
+  std::vector<float> area_px;  // per point: its blob's area (0: unknown)
+  int slot = -1;               // the camera's slot (bit of camera_masks); -1: unknown
 };
+
+// Per group and marker: bit s set when camera slot s's view measured it; 0: unknown (slots of
+// 64 and up are never in a mask: such a marker counts as seen by all).
+using CameraMasks = std::vector<std::vector<uint64_t>>;
 
 // Where a gap's path puts marker `marker` in `group`.
 struct GapSample {
@@ -72,10 +91,12 @@ using GroupViewsFn = std::function<StatusOr<std::vector<BridgeView>>(size_t grou
 std::vector<GapSample> FindShortGaps(const PassRows& rows, int max_gap);
 
 // Bridges what it can of `rows`' short gaps. `rms_px[group][marker]`: the measurements'
-// reprojection errors (0: unknown), for the take's median. `bridged` (sized like rows) marks
-// what was taken. Returns the samples taken.
+// reprojection errors (0: unknown), for the take's median; `camera_masks` the cameras that
+// measured them (may be empty: all unknown). `bridged` (sized like rows) marks what was taken.
+// Returns the samples taken.
 StatusOr<int> BridgeShortGaps(PassRows* rows, const std::vector<std::vector<float>>& rms_px,
-                              const GroupViewsFn& views_of, std::vector<std::vector<bool>>* bridged,
+                              const CameraMasks& camera_masks, const GroupViewsFn& views_of,
+                              std::vector<std::vector<bool>>* bridged,
                               const GapBridgeOptions& options = {});
 
 }  // namespace mocap

@@ -126,21 +126,26 @@ StatusOr<int> BridgeGaps(const uint8_t* base, size_t size, Retriangulator* forwa
       if (slot >= in_force.size() || in_force[slot] == 0) continue;
       const size_t e = in_force[slot] - 1;
       if (!event_cameras[e]) event_cameras[e] = CalibrationOf(events[e], overrides);
-      BridgeView view{&*event_cameras[e], {}};
-      for (const auto& p : v.frame.points) view.points_px.emplace_back(p.x, p.y);
+      BridgeView view{&*event_cameras[e], {}, {}, v.camera_slot};
+      for (const auto& p : v.frame.points) {
+        view.points_px.emplace_back(p.x, p.y);
+        view.area_px.push_back(p.area_px);
+      }
       views.push_back(std::move(view));
     }
     return views;
   };
   PassRows rows(forward->frames_.size());
   std::vector<std::vector<float>> rms_px(rows.size());
+  CameraMasks camera_masks(rows.size());
   for (size_t k = 0; k < rows.size(); ++k) {
     rows[k] = forward->frames_[k].positions_m;
     rows[k].resize(markers, MarkerTake::Missing());
     rms_px[k] = forward->frames_[k].rms_px;
+    camera_masks[k] = forward->frames_[k].camera_mask;
   }
   std::vector<std::vector<bool>> bridged;
-  auto count = BridgeShortGaps(&rows, rms_px, views_of, &bridged);
+  auto count = BridgeShortGaps(&rows, rms_px, camera_masks, views_of, &bridged);
   if (!count.ok()) return count;  // the rows stand
   for (size_t k = 0; k < rows.size(); ++k) forward->frames_[k].positions_m = std::move(rows[k]);
   return count;

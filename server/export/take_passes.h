@@ -33,6 +33,9 @@ struct TakeFrame {
   std::vector<Eigen::Vector3d> positions_m;  // NaN: missing
   std::vector<float> rms_px;                 // per marker (0: unknown)
   std::vector<uint32_t> segment;             // per marker: Marker3D::track_segment
+  // Per marker: bit s set when camera slot s's view measured it (Marker3D::camera_slots below
+  // 64); 0: unknown (missing, or filled in later: earlier, backward, bridged).
+  std::vector<uint64_t> camera_mask;
 };
 
 // A journalled camera's calibration: the --calib one of its name, else the journal's.
@@ -99,11 +102,14 @@ class Retriangulator : public take::JournalVisitor {
     row.positions_m.assign(frame.markers.size(), MarkerTake::Missing());
     row.rms_px.assign(frame.markers.size(), 0.0f);
     row.segment.assign(frame.markers.size(), 0);
+    row.camera_mask.assign(frame.markers.size(), 0);
     for (size_t m = 0; m < frame.markers.size(); ++m) {
       if (!frame.markers[m].position_m) continue;
       row.positions_m[m] = *frame.markers[m].position_m;
       row.rms_px[m] = static_cast<float>(frame.markers[m].rms_reprojection_px);
       row.segment[m] = frame.markers[m].track_segment;
+      for (const int slot : frame.markers[m].camera_slots)
+        if (slot >= 0 && slot < 64) row.camera_mask[m] |= uint64_t{1} << slot;
     }
     frames_.push_back(std::move(row));
     FillInEarlier(frame.earlier);

@@ -128,6 +128,7 @@ StatusOr<int> BridgeGaps(const uint8_t* base, size_t size, Retriangulator* forwa
       if (!event_cameras[e]) event_cameras[e] = CalibrationOf(events[e], overrides);
       BridgeView view{&*event_cameras[e], {}, {}, v.camera_slot};
       for (const auto& p : v.frame.points) {
+        if (protocol::IsGivenPosition(p)) continue;  // names a marker, measures nothing
         view.points_px.emplace_back(p.x, p.y);
         view.area_px.push_back(p.area_px);
       }

@@ -379,6 +379,36 @@ TEST(TakeExport, TheGapBridgeMeasuresAGapFromTheJournalledPoints) {
   EXPECT_FALSE(std::isfinite(visitor.frames_[5].positions_m[1].x()));
 }
 
+// A naming camera's given position (a labelled point of area 0: where the marker was named)
+// measures nothing: B, missing from the rows in group 5, is sent by cam1 as a blob, by cam0 as a
+// given position only, and cam2 does not see it. One view of B: no bridge.
+TEST(TakeExport, TheGapBridgeDoesNotMeasureFromAGivenPosition) {
+  TempDir dir;
+  const std::vector<Camera> cameras = {RingCamera(0), RingCamera(1), RingCamera(2)};
+  const std::string take_dir =
+      RecordTake(dir, cameras, MarkerSet{{"A", "B", "C"}, {}, 1, {}}, 12, [&](int g) {
+        Group group = MakeGroup(g, cameras);
+        if (g != 5) return group;
+        for (View& v : group.views) {
+          auto& points = v.frame.points;
+          if (v.camera_slot == 0) points[1].area_px = 0;  // given, not seen
+          if (v.camera_slot == 2) points.erase(points.begin() + 1);
+        }
+        return group;
+      });
+  auto file = take::MappedFile::Open(take::JournalPath(take_dir));
+  ASSERT_TRUE(file.ok()) << file.error();
+  LoadedTake loaded;
+  Retriangulator visitor({}, &loaded, nullptr);
+  take::ScanJournal((*file)->data(), (*file)->size(), &visitor);
+  ASSERT_EQ(visitor.frames_.size(), 12u);
+  visitor.frames_[5].positions_m[1] = MarkerTake::Missing();
+  auto bridged = BridgeGaps((*file)->data(), (*file)->size(), &visitor, {}, 3);
+  ASSERT_TRUE(bridged.ok()) << bridged.error();
+  EXPECT_EQ(*bridged, 0);
+  EXPECT_FALSE(std::isfinite(visitor.frames_[5].positions_m[1].x()));
+}
+
 // C is named by cam0 alone (the others send it unlabelled) and hidden from cam2 for the first
 // 10 groups: forwards it needs 3 cameras to be named, so it starts at group 10; the backward
 // pass follows it from there to group 0 in the 2 cameras that see it.

@@ -508,10 +508,11 @@ void MarkerLabeller::Update(const Frame3D& frame) {
     if (t.live && gap > 0 && gap <= options_.max_coast_groups && !distrusted) {
       const Eigen::Vector3d measured =
           (*marker.position_m - t.position_m) / static_cast<double>(gap);
-      t.velocity_m_per_group = t.velocity_known
-                                   ? options_.velocity_smoothing * measured +
-                                         (1 - options_.velocity_smoothing) * t.velocity_m_per_group
-                                   : measured;
+      const double gain = typical_known_ && typical_rms_px_ > options_.noisy_rms_px
+                              ? options_.noisy_velocity_smoothing
+                              : options_.velocity_smoothing;
+      t.velocity_m_per_group =
+          t.velocity_known ? gain * measured + (1 - gain) * t.velocity_m_per_group : measured;
       t.velocity_known = true;
     } else if (t.live && gap > 0 && gap <= options_.max_coast_groups) {
       t.segment = ++segments_started_;  // found again after Validate refused it: velocity kept

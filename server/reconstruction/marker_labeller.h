@@ -213,7 +213,16 @@ struct MarkerLabellerOptions {
   // Measured vs predicted, one group on (Validate). Real takes jitter: the CMU walk has markers
   // accelerating 10-30 mm per frame squared for a frame or two (and a 84 mm glitch of LTOE).
   double max_jump_m = 0.05;
-  double velocity_smoothing = 0.7;        // weight of the newest velocity measurement
+  // The weight of the newest velocity measurement (Update): with noise (the running median
+  // reprojection error of markers seen by 3+ cameras above noisy_rms_px), less of it. Noise-free
+  // takes measure that median at 0.01-0.03 px, 0.2 px noise at 0.19-0.21 px. With 0.7 for both,
+  // over 34 recordings of the CMU walk with 0.2 px noise (seeds 1-71) lost samples seen apart
+  // 299, invented 7; with 0.5 254 and 2 (0.6: 275, 0.55: 264, 0.45: 267 and 5, 0.4: 316 with 9
+  // swaps), and over 16 recordings of other seeds (81-151) 510 and 20 with 17 swaps against 371
+  // and 16 with 10. Noise-free, 0.5 lags the feet: the 1280x960 demo lost 3 samples seen apart.
+  double velocity_smoothing = 0.7;
+  double noisy_velocity_smoothing = 0.5;
+  double noisy_rms_px = 0.1;
   double start_velocity_radius_m = 0.25;  // a new track takes its nearest neighbour's velocity
   // A marker never measured that one camera names may be confirmed by the other cameras'
   // merged blobs (CentresInMergedBlobs): where it is in a blob it merged into with live markers

@@ -857,7 +857,9 @@ TEST_F(RigidNamingTest, NotAwayFromThoseDistances) {
   EXPECT_FALSE(NamedByPartners(true, Eigen::Vector3d(0.05, 0, 0)));
 }
 
-TEST_F(RigidNamingTest, NotWhenOff) { EXPECT_FALSE(NamedByPartners(true, Eigen::Vector3d::Zero(), 0)); }
+TEST_F(RigidNamingTest, NotWhenOff) {
+  EXPECT_FALSE(NamedByPartners(true, Eigen::Vector3d::Zero(), 0));
+}
 
 // Blobs 1.3 times its size (under merge_area_ratio 1.45, over merged_min_area_ratio 1.15): two
 // markers' in a camera that sees them merged (a 3-camera run named LSHO 12.7 mm off on two such).
@@ -1350,6 +1352,29 @@ TEST_F(BoneNamingTest, AnOrphanBeyondTheLongestBoneIsNotNamed) {
   const std::vector<std::pair<int, Eigen::Vector3d>> extra = {{1, {0.0, 0.6, 0.0}}};
   for (int g = 0; g < 30; ++g)
     EXPECT_FALSE(StepUnnamed(g, WithUnnamed(g, extra)).markers[4].position_m) << "group " << g;
+}
+
+// Marker 0 measured at x = 0, 0.01 and 0.03 m in groups 0-2 by 3 cameras with reprojection
+// error `rms_px`: the velocity measured last (0.02 m per group) counts 0.7 noise-free, 0.5 with
+// noise, after the first (0.01).
+double PredictedXAtGroup3(double rms_px) {
+  MarkerLabeller labeller;
+  for (uint64_t g = 0; g < 3; ++g) {
+    Frame3D frame;
+    frame.sequence = g;
+    frame.markers.resize(1);
+    frame.markers[0].position_m = Eigen::Vector3d(g == 0 ? 0.0 : g == 1 ? 0.01 : 0.03, 0, 1);
+    frame.markers[0].rms_reprojection_px = rms_px;
+    frame.markers[0].camera_slots = {0, 1, 2};
+    labeller.Update(frame);
+  }
+  const auto predicted = labeller.Predictions(3, 1);
+  return predicted.at(0) ? predicted[0]->x() : NAN;
+}
+
+TEST(MarkerLabellerVelocityTest, WithNoiseTheNewestVelocityCountsLess) {
+  EXPECT_NEAR(PredictedXAtGroup3(0.02), 0.03 + 0.7 * 0.02 + 0.3 * 0.01, 1e-12);
+  EXPECT_NEAR(PredictedXAtGroup3(0.2), 0.03 + 0.5 * 0.02 + 0.5 * 0.01, 1e-12);
 }
 
 }  // namespace

@@ -4,11 +4,10 @@
 #include <cmath>
 
 #include "common/geometry/robust_triangulation.h"
+#include "server/reconstruction/blob_size.h"
 
 namespace mocap {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 bool Measured(const Eigen::Vector3d& p) { return std::isfinite(p.x()); }
 
@@ -106,7 +105,7 @@ double LoneRadiusFocal(const BridgeView& view, const std::vector<Eigen::Vector3d
     for (size_t i = 0; i < view.points_px.size(); ++i) {
       if ((view.points_px[i] - at_px[n]).norm() > options.own_point_px || view.area_px[i] <= 0)
         continue;
-      const double r_px = std::sqrt(view.area_px[i] / kPi) - options.blob_edge_px;
+      const double r_px = DiscRadiusPx(view.area_px[i], options.blob_edge_px);
       if (r_px > 0) estimates.push_back(r_px * view.camera->PointInCam(measured[n]).z());
       break;
     }
@@ -121,8 +120,8 @@ bool MergedSized(const BridgeView& view, size_t i, double lone_radius_focal,
                  const Eigen::Vector3d& path_m, const GapBridgeOptions& options) {
   const double depth = view.camera->PointInCam(path_m).z();
   if (!std::isfinite(lone_radius_focal) || depth <= 0 || i >= view.area_px.size()) return true;
-  const double r_px = lone_radius_focal / depth + options.blob_edge_px;
-  return view.area_px[i] > options.lone_area_ratio * kPi * r_px * r_px;
+  return view.area_px[i] > options.lone_area_ratio *
+                               BlobAreaOfDiscPx(lone_radius_focal / depth, options.blob_edge_px);
 }
 
 // The point of `view` that is the marker's: nearest the path's projection, within the radius,

@@ -54,7 +54,7 @@ struct GapBridgeOptions {
   double min_separation_m = 0.012;  // MarkerLabellerOptions::min_marker_separation_m
   double max_rms_ratio = 3;         // BackwardFillOptions::max_rms_ratio
   double min_rms_bound_px = 0.1;
-  // A lone marker's blob at depth z: pi (R f / z + blob_edge_px)^2 pixels, R f (marker radius
+  // A lone marker's blob at depth z (blob_size.h): pi (R f / z + blob_edge_px)^2 px, R f (radius
   // times focal length) the median, over the view's markers measured on a point of their own
   // (nearest their projection within own_point_px, no other marker's within 3 px), of
   // (sqrt(area / pi) - blob_edge_px) z. MarkerLabellerOptions::blob_edge_px and

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <tuple>
 
+#include "server/reconstruction/blob_size.h"
+
 namespace mocap {
 namespace {
 
@@ -46,13 +48,12 @@ void MarkerLabeller::Relabel(Group* group, const std::vector<const Camera*>& cam
 }
 
 double MarkerLabeller::DiscAreaPx(double blob_area_px) const {
-  const double radius_px = std::sqrt(std::max(0.0, blob_area_px) / M_PI) - options_.blob_edge_px;
+  const double radius_px = DiscRadiusPx(blob_area_px, options_.blob_edge_px);
   return radius_px > 0 ? M_PI * radius_px * radius_px : 0.0;
 }
 
 double MarkerLabeller::BlobAreaPx(double disc_area_px) const {
-  const double radius_px = std::sqrt(std::max(0.0, disc_area_px) / M_PI) + options_.blob_edge_px;
-  return M_PI * radius_px * radius_px;
+  return BlobAreaOfDiscPx(std::sqrt(std::max(0.0, disc_area_px) / M_PI), options_.blob_edge_px);
 }
 
 double MarkerLabeller::ExpectedBlobAreaPx(float size, double depth_m, double focal_px) const {

@@ -350,6 +350,17 @@ TEST(TakeExport, TwoPassesAgreeWithOneOnAPlainTake) {
     }
 }
 
+// A recorded take's journal, mapped and labelled once forwards (the export's first rows).
+struct ScannedTake {
+  explicit ScannedTake(const std::string& take_dir)
+      : file(take::MappedFile::Open(take::JournalPath(take_dir))) {
+    if (file.ok()) take::ScanJournal((*file)->data(), (*file)->size(), &visitor);
+  }
+  StatusOr<std::unique_ptr<take::MappedFile>> file;
+  LoadedTake loaded;
+  Retriangulator visitor{{}, &loaded, nullptr};
+};
+
 // The gap bridge reads a gap's group again from the journal, with the cameras of that group:
 // B taken out of the labelled rows in groups 5 and 6 is measured again from its 2D points.
 TEST(TakeExport, TheGapBridgeMeasuresAGapFromTheJournalledPoints) {
@@ -357,11 +368,10 @@ TEST(TakeExport, TheGapBridgeMeasuresAGapFromTheJournalledPoints) {
   const std::vector<Camera> cameras = {RingCamera(0), RingCamera(1), RingCamera(2)};
   const std::string take_dir = RecordTake(dir, cameras, MarkerSet{{"A", "B", "C"}, {}, 1, {}}, 12,
                                           [&](int g) { return MakeGroup(g, cameras); });
-  auto file = take::MappedFile::Open(take::JournalPath(take_dir));
-  ASSERT_TRUE(file.ok()) << file.error();
-  LoadedTake loaded;
-  Retriangulator visitor({}, &loaded, nullptr);
-  take::ScanJournal((*file)->data(), (*file)->size(), &visitor);
+  ScannedTake scanned(take_dir);
+  ASSERT_TRUE(scanned.file.ok()) << scanned.file.error();
+  const auto& file = scanned.file;
+  Retriangulator& visitor = scanned.visitor;
   ASSERT_EQ(visitor.frames_.size(), 12u);
   for (size_t g = 5; g < 7; ++g) visitor.frames_[g].positions_m[1] = MarkerTake::Missing();
   auto bridged = BridgeGaps((*file)->data(), (*file)->size(), &visitor, {}, 3);
@@ -396,11 +406,10 @@ TEST(TakeExport, TheGapBridgeDoesNotMeasureFromAGivenPosition) {
         }
         return group;
       });
-  auto file = take::MappedFile::Open(take::JournalPath(take_dir));
-  ASSERT_TRUE(file.ok()) << file.error();
-  LoadedTake loaded;
-  Retriangulator visitor({}, &loaded, nullptr);
-  take::ScanJournal((*file)->data(), (*file)->size(), &visitor);
+  ScannedTake scanned(take_dir);
+  ASSERT_TRUE(scanned.file.ok()) << scanned.file.error();
+  const auto& file = scanned.file;
+  Retriangulator& visitor = scanned.visitor;
   ASSERT_EQ(visitor.frames_.size(), 12u);
   visitor.frames_[5].positions_m[1] = MarkerTake::Missing();
   auto bridged = BridgeGaps((*file)->data(), (*file)->size(), &visitor, {}, 3);

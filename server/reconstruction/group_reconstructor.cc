@@ -43,6 +43,7 @@ Frame3D GroupReconstructor::Reconstruct(const Group& group,
     labeller_.ExchangeSwapped(&frame);
     labeller_.Validate(&frame);
   }
+  labeller_.ExchangeMirroredTwins(&frame);
   labeller_.Update(frame);
   for (size_t m = 0; m < frame.markers.size(); ++m)
     if (frame.markers[m].position_m) frame.markers[m].track_segment = labeller_.Segment(m);

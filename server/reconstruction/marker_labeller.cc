@@ -554,6 +554,7 @@ size_t MarkerLabeller::PairIndex(size_t a, size_t b) const { return a * pair_str
 void MarkerLabeller::SetBones(const std::vector<Bone>& bones) {
   bones_ = bones;
   MarkBones();
+  FindTwins();
 }
 
 void MarkerLabeller::PrimeFrom(const MarkerLabeller& learnt) {
@@ -586,7 +587,10 @@ void MarkerLabeller::StartReversed(const MarkerLabeller& forward, uint64_t mirro
   }
 }
 
-void MarkerLabeller::SetMirrors(const std::vector<int>& mirror) { mirror_ = mirror; }
+void MarkerLabeller::SetMirrors(const std::vector<int>& mirror) {
+  mirror_ = mirror;
+  FindTwins();
+}
 
 void MarkerLabeller::MarkBones() {
   for (const Bone& b : bones_) {

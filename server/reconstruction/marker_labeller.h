@@ -23,7 +23,7 @@
 // Files: marker_labeller.cc (labelling by the live tracks, Validate, Update), _reacquire.cc (lost
 // markers), _new_markers.cc (markers never measured, named by a client), _bone_naming.cc (named
 // by no client), _merged_support.cc (merged blobs confirming a marker), _swaps.cc (two markers
-// measured on each other's blobs, ExchangeSwapped).
+// measured on each other's blobs, ExchangeSwapped, ExchangeMirroredTwins).
 // Units: pixels (distorted image), metres; groups are counted by sequence number.
 // Threading: bound to one thread (the pipeline). Failure: none; a marker no camera confirms
 // simply coasts and then falls back to the clients' labels.
@@ -210,6 +210,23 @@ struct MarkerLabellerOptions {
   // other of 34 recordings changed, with 5 or 10 mm alike (15 mm misses it). 0: off.
   double swap_min_gain_m = 0.005;
   double swap_max_distance_m = 0.15;
+  // ExchangeMirroredTwins: twins are two markers with bones to the same partners whose mirror
+  // images (SetMirrors) have bones to those partners' images (LTOE and LMT5 off LHEE, RTOE and
+  // RMT5 off RHEE). When both twins and a partner are measured and the twins' distances from it
+  // fit their images' bones (known from rigid_min_frames groups, varying no more than
+  // bone_max_deviation_m) better exchanged, by twin_swap_min_gain_m in all, each exchanged
+  // distance within the bone's tolerance, in twin_swap_groups measured groups in a row, the two
+  // are exchanged, tracks and learnt distances with them: one was named on the other's blobs.
+  // Not while the images, checked against these, look exchanged too: either side could be the
+  // exchanged one (so it acts where one side's bones are not known yet, or were learnt before
+  // it changed). Not for twins farther apart than swap_max_distance_m: LELB and LWRB off LFRM
+  // fit RELB and RWRB exchanged (the set places the forearm markers asymmetrically). In the
+  // CMU walk (auto-labelled, 0.2 px noise, 20% dropout, seeds 121 and 141) LMT5 followed the
+  // take's LTOE glitch onto LTOE's blobs and LTOE was named on LMT5's (frames 44-75): exchanged
+  // in the first pass, 13.70 mm RMS and 4 swaps became 3.78 and 3.76 mm, 0 swaps; in 34 other
+  // recordings it never acts. 0: off.
+  double twin_swap_min_gain_m = 0.02;
+  int twin_swap_groups = 3;
   // Measured vs predicted, one group on (Validate). Real takes jitter: the CMU walk has markers
   // accelerating 10-30 mm per frame squared for a frame or two (and a 84 mm glitch of LTOE).
   double max_jump_m = 0.05;
@@ -342,6 +359,11 @@ class MarkerLabeller {
   // took each other's blobs (two neighbours merged in the cameras and split again). Returns how
   // many pairs were exchanged. Call before Validate().
   int ExchangeSwapped(Frame3D* frame);
+  // Exchanges twins (see twin_swap_min_gain_m) whose distances have fitted their mirror
+  // images' bones exchanged for twin_swap_groups measured groups: their measurements in
+  // `frame`, their tracks and what was learnt of their distances. Returns how many pairs were
+  // exchanged. Call after Validate(), before Update().
+  int ExchangeMirroredTwins(Frame3D* frame);
   // Takes the group's triangulated markers as the tracks' new measurements.
   void Update(const Frame3D& frame);
   // Marker m's track segment: a number that changes whenever its track starts again (first
@@ -476,6 +498,18 @@ class MarkerLabeller {
     double as_is_m = 0, exchanged_m = 0;  // sum of |distance - mean|
     bool exchanged_breaks = false;
   };
+  struct TwinCheck {  // ExchangeMirroredTwins
+    int a = -1, b = -1;
+    int mirror_a = -1, mirror_b = -1;
+    std::vector<std::pair<int, int>> partners;  // shared partners and their mirror images
+    int evidence = 0;                           // measured groups in a row that looked exchanged
+  };
+  // The twins of the marker set's bones and mirrors (SetBones, SetMirrors), both ways round.
+  void FindTwins();
+  // nullopt: not both twins and a partner with known image bones measured; else whether the
+  // twins fit the images' bones better exchanged (twin_swap_min_gain_m).
+  std::optional<bool> LooksExchanged(const TwinCheck& twins, const Frame3D& frame) const;
+  void ExchangeTracks(size_t a, size_t b);
   SwapCost CostAgainstPartners(const Frame3D& frame, size_t m, size_t other,
                                const Eigen::Vector3d& as_is_m,
                                const Eigen::Vector3d& exchanged_m) const;
@@ -641,6 +675,7 @@ class MarkerLabeller {
   std::vector<PairDistance> pair_distances_;  // pair_stride_ x pair_stride_
   std::vector<Bone> bones_;
   std::vector<int> mirror_;  // per marker (SetMirrors)
+  std::vector<TwinCheck> twin_checks_;
   // Per marker (SetPose).
   std::vector<std::optional<Eigen::Vector3d>> pose_m_;
   std::vector<MergedBlob> merged_blobs_;    // of the last group

@@ -1,6 +1,8 @@
 // MarkerLabeller::ExchangeSwapped: two measured markers that each fit the other's rigid
-// partners (bones included) better than their own took each other's blobs (see
+// partners (bones included) better than their own took each other's blobs; and
+// ExchangeMirroredTwins: twins that fit their mirror images' bones better exchanged (see
 // marker_labeller.h). Units: metres.
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -49,6 +51,120 @@ int MarkerLabeller::ExchangeSwapped(Frame3D* frame) {
       distrusted_[m] = distrusted_[n] = true;  // found again: new segments, velocities kept
       ++exchanged;
     }
+  }
+  return exchanged;
+}
+
+void MarkerLabeller::FindTwins() {
+  twin_checks_.clear();
+  const int count = static_cast<int>(mirror_.size());
+  std::vector<std::vector<int>> partners(count);
+  for (const Bone& bone : bones_) {
+    if (bone.from < 0 || bone.to < 0 || bone.from >= count || bone.to >= count) continue;
+    partners[bone.from].push_back(bone.to);
+    partners[bone.to].push_back(bone.from);
+  }
+  const auto is_bone = [&](int m, int n) {
+    return std::find(partners[m].begin(), partners[m].end(), n) != partners[m].end();
+  };
+  const auto image = [&](int m) { return mirror_[m] >= 0 ? mirror_[m] : m; };
+  for (int a = 0; a < count; ++a) {
+    for (int b = a + 1; b < count; ++b) {
+      const int mirror_a = mirror_[a], mirror_b = mirror_[b];
+      if (mirror_a < 0 || mirror_b < 0 || mirror_a == a || mirror_a == b || mirror_b == a ||
+          mirror_b == b)
+        continue;
+      TwinCheck twins{a, b, mirror_a, mirror_b, {}, 0};
+      for (const int p : partners[a]) {
+        if (p == b || !is_bone(b, p)) continue;
+        const int mirror_p = image(p);
+        if (is_bone(mirror_a, mirror_p) && is_bone(mirror_b, mirror_p))
+          twins.partners.push_back({p, mirror_p});
+      }
+      if (!twins.partners.empty()) twin_checks_.push_back(std::move(twins));
+    }
+  }
+}
+
+std::optional<bool> MarkerLabeller::LooksExchanged(const TwinCheck& twins,
+                                                   const Frame3D& frame) const {
+  const auto& markers = frame.markers;
+  const auto measured = [&](int m) {
+    return static_cast<size_t>(m) < markers.size() && markers[m].position_m.has_value();
+  };
+  if (!measured(twins.a) || !measured(twins.b)) return std::nullopt;
+  // Far apart, neither was ever on the other's blobs.
+  if ((*markers[twins.a].position_m - *markers[twins.b].position_m).norm() >
+      options_.swap_max_distance_m)
+    return false;
+  const int count = static_cast<int>(pair_stride_);
+  double as_is_m = 0, exchanged_m = 0;
+  bool used = false, fits = true;
+  for (const auto& [p, mirror_p] : twins.partners) {
+    if (!measured(p) || std::max({twins.mirror_a, twins.mirror_b, mirror_p}) >= count) continue;
+    const PairDistance& image_a = pair_distances_[PairIndex(twins.mirror_a, mirror_p)];
+    const PairDistance& image_b = pair_distances_[PairIndex(twins.mirror_b, mirror_p)];
+    const auto known = [&](const PairDistance& d) {
+      return d.frames >= options_.rigid_min_frames &&
+             d.deviation_m <= options_.bone_max_deviation_m;
+    };
+    if (!known(image_a) || !known(image_b)) continue;
+    const Eigen::Vector3d& x_p = *markers[p].position_m;
+    const double a_m = (*markers[twins.a].position_m - x_p).norm();
+    const double b_m = (*markers[twins.b].position_m - x_p).norm();
+    as_is_m += std::abs(a_m - image_a.mean_m) + std::abs(b_m - image_b.mean_m);
+    exchanged_m += std::abs(b_m - image_a.mean_m) + std::abs(a_m - image_b.mean_m);
+    fits &= std::abs(b_m - image_a.mean_m) <= options_.bone_tolerance_m + 2 * image_a.deviation_m &&
+            std::abs(a_m - image_b.mean_m) <= options_.bone_tolerance_m + 2 * image_b.deviation_m;
+    used = true;
+  }
+  if (!used) return std::nullopt;
+  return fits && as_is_m - exchanged_m >= options_.twin_swap_min_gain_m;
+}
+
+void MarkerLabeller::ExchangeTracks(size_t a, size_t b) {
+  std::swap(tracks_[a], tracks_[b]);
+  for (size_t k = 0; k < pair_stride_; ++k) {
+    if (k == a || k == b) continue;
+    for (auto [from, to] : {std::pair{PairIndex(a, k), PairIndex(b, k)},
+                            std::pair{PairIndex(k, a), PairIndex(k, b)}}) {
+      const bool bone_from = pair_distances_[from].bone, bone_to = pair_distances_[to].bone;
+      std::swap(pair_distances_[from], pair_distances_[to]);
+      pair_distances_[from].bone = bone_from;  // a bone is the names', not the track's
+      pair_distances_[to].bone = bone_to;
+    }
+  }
+}
+
+int MarkerLabeller::ExchangeMirroredTwins(Frame3D* frame) {
+  if (options_.twin_swap_min_gain_m <= 0 || pair_stride_ < frame->markers.size()) return 0;
+  std::vector<std::optional<bool>> looks(twin_checks_.size());
+  for (size_t c = 0; c < twin_checks_.size(); ++c)
+    looks[c] = LooksExchanged(twin_checks_[c], *frame);
+  const auto images_look_exchanged = [&](const TwinCheck& twins) {
+    for (size_t c = 0; c < twin_checks_.size(); ++c) {
+      const TwinCheck& other = twin_checks_[c];
+      if (std::minmax(other.a, other.b) == std::minmax(twins.mirror_a, twins.mirror_b))
+        return looks[c] == true;
+    }
+    return false;
+  };
+  int exchanged = 0;
+  for (size_t c = 0; c < twin_checks_.size(); ++c) {
+    TwinCheck& twins = twin_checks_[c];
+    if (!looks[c]) continue;
+    if (!*looks[c] || images_look_exchanged(twins)) {
+      twins.evidence = 0;
+      continue;
+    }
+    if (++twins.evidence < options_.twin_swap_groups) continue;
+    twins.evidence = 0;
+    std::swap(frame->markers[twins.a], frame->markers[twins.b]);
+    ExchangeTracks(static_cast<size_t>(twins.a), static_cast<size_t>(twins.b));
+    if (distrusted_.size() < frame->markers.size())
+      distrusted_.resize(frame->markers.size(), false);
+    distrusted_[twins.a] = distrusted_[twins.b] = true;  // new segments, velocities kept
+    ++exchanged;
   }
   return exchanged;
 }

@@ -215,16 +215,18 @@ struct MarkerLabellerOptions {
   // RMT5 off RHEE). When both twins and a partner are measured and the twins' distances from it
   // fit their images' bones (known from rigid_min_frames groups, varying no more than
   // bone_max_deviation_m) better exchanged, by twin_swap_min_gain_m in all, each exchanged
-  // distance within the bone's tolerance, in twin_swap_groups measured groups in a row, the two
-  // are exchanged, tracks and learnt distances with them: one was named on the other's blobs.
+  // distance within the bone's tolerance, in twin_swap_groups measured groups in a row, their
+  // measurements are exchanged (as ExchangeSwapped's): one was named on the other's blobs.
   // Not while the images, checked against these, look exchanged too: either side could be the
   // exchanged one (so it acts where one side's bones are not known yet, or were learnt before
   // it changed). Not for twins farther apart than swap_max_distance_m: LELB and LWRB off LFRM
   // fit RELB and RWRB exchanged (the set places the forearm markers asymmetrically). In the
   // CMU walk (auto-labelled, 0.2 px noise, 20% dropout, seeds 121 and 141) LMT5 followed the
-  // take's LTOE glitch onto LTOE's blobs and LTOE was named on LMT5's (frames 44-75): exchanged
-  // in the first pass, 13.70 mm RMS and 4 swaps became 3.78 and 3.76 mm, 0 swaps; in 34 other
-  // recordings it never acts. 0: off.
+  // take's LTOE glitch onto LTOE's blobs and LTOE was named on LMT5's, and the second pass,
+  // knowing the first's distances, named them exchanged for the whole take: 13.70 mm RMS, 4
+  // swaps. Exchanged in the first pass (frames 51 and 75): 3.78 and 3.76 mm, 0 swaps; in the 48
+  // other recordings of the walk it never acts. Exchanging their tracks and learnt distances
+  // too changed nothing. 0: off.
   double twin_swap_min_gain_m = 0.02;
   int twin_swap_groups = 3;
   // Measured vs predicted, one group on (Validate). Real takes jitter: the CMU walk has markers
@@ -359,10 +361,9 @@ class MarkerLabeller {
   // took each other's blobs (two neighbours merged in the cameras and split again). Returns how
   // many pairs were exchanged. Call before Validate().
   int ExchangeSwapped(Frame3D* frame);
-  // Exchanges twins (see twin_swap_min_gain_m) whose distances have fitted their mirror
-  // images' bones exchanged for twin_swap_groups measured groups: their measurements in
-  // `frame`, their tracks and what was learnt of their distances. Returns how many pairs were
-  // exchanged. Call after Validate(), before Update().
+  // Exchanges the measurements of twins (see twin_swap_min_gain_m) whose distances have fitted
+  // their mirror images' bones exchanged for twin_swap_groups measured groups. Returns how many
+  // pairs were exchanged. Call after Validate(), before Update().
   int ExchangeMirroredTwins(Frame3D* frame);
   // Takes the group's triangulated markers as the tracks' new measurements.
   void Update(const Frame3D& frame);
@@ -509,7 +510,6 @@ class MarkerLabeller {
   // nullopt: not both twins and a partner with known image bones measured; else whether the
   // twins fit the images' bones better exchanged (twin_swap_min_gain_m).
   std::optional<bool> LooksExchanged(const TwinCheck& twins, const Frame3D& frame) const;
-  void ExchangeTracks(size_t a, size_t b);
   SwapCost CostAgainstPartners(const Frame3D& frame, size_t m, size_t other,
                                const Eigen::Vector3d& as_is_m,
                                const Eigen::Vector3d& exchanged_m) const;
@@ -524,6 +524,11 @@ class MarkerLabeller {
   void UpdatePairDistances(const Frame3D& frame);
   void MarkBones();
   int RigidViolations(const Frame3D& frame, size_t m, int* checked) const;
+  // Whether marker m at x breaks more than half the distances it keeps from the live markers it
+  // moves rigidly with (at their `live_positions`), as Validate would refuse it.
+  bool BreaksMostRigidDistances(
+      size_t m, const Eigen::Vector3d& x,
+      const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
   // Markers never measured yet: the clients' labels (the user's or the synthetic truth's
   // initialization). Named by one camera only (auto-labelling: the others send unlabelled
   // blobs), the marker is found in the others by MatchAcrossCameras. A marker lost for longer

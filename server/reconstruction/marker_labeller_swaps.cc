@@ -122,20 +122,6 @@ std::optional<bool> MarkerLabeller::LooksExchanged(const TwinCheck& twins,
   return fits && as_is_m - exchanged_m >= options_.twin_swap_min_gain_m;
 }
 
-void MarkerLabeller::ExchangeTracks(size_t a, size_t b) {
-  std::swap(tracks_[a], tracks_[b]);
-  for (size_t k = 0; k < pair_stride_; ++k) {
-    if (k == a || k == b) continue;
-    for (auto [from, to] : {std::pair{PairIndex(a, k), PairIndex(b, k)},
-                            std::pair{PairIndex(k, a), PairIndex(k, b)}}) {
-      const bool bone_from = pair_distances_[from].bone, bone_to = pair_distances_[to].bone;
-      std::swap(pair_distances_[from], pair_distances_[to]);
-      pair_distances_[from].bone = bone_from;  // a bone is the names', not the track's
-      pair_distances_[to].bone = bone_to;
-    }
-  }
-}
-
 int MarkerLabeller::ExchangeMirroredTwins(Frame3D* frame) {
   if (options_.twin_swap_min_gain_m <= 0 || pair_stride_ < frame->markers.size()) return 0;
   std::vector<std::optional<bool>> looks(twin_checks_.size());
@@ -160,7 +146,6 @@ int MarkerLabeller::ExchangeMirroredTwins(Frame3D* frame) {
     if (++twins.evidence < options_.twin_swap_groups) continue;
     twins.evidence = 0;
     std::swap(frame->markers[twins.a], frame->markers[twins.b]);
-    ExchangeTracks(static_cast<size_t>(twins.a), static_cast<size_t>(twins.b));
     if (distrusted_.size() < frame->markers.size())
       distrusted_.resize(frame->markers.size(), false);
     distrusted_[twins.a] = distrusted_[twins.b] = true;  // new segments, velocities kept

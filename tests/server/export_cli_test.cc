@@ -26,9 +26,9 @@ int Export(const std::string& args, std::string* output) {
 }
 
 struct TempDir {
-  fs::path path = fs::temp_directory_path() /
-                  ("mocap_export_" + std::to_string(getpid()) + "_" +
-                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::path path =
+      fs::temp_directory_path() / ("mocap_export_" + std::to_string(getpid()) + "_" +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
   TempDir() {
     fs::remove_all(path);
     fs::create_directories(path);
@@ -93,7 +93,8 @@ TEST(ExportCli, ExportsARecordedTake) {
   }
   const std::string c3d = (dir.path / "out.c3d").string(), csv = (dir.path / "out.csv").string();
   std::string out;
-  ASSERT_EQ(Export(take_dir + " --c3d " + c3d + " --csv " + csv + " --max-gap 3 --units m", &out), 0)
+  ASSERT_EQ(Export(take_dir + " --c3d " + c3d + " --csv " + csv + " --max-gap 3 --units m", &out),
+            0)
       << out;
   EXPECT_NE(out.find("filled 1 samples"), std::string::npos) << out;
   EXPECT_NE(out.find("the backward pass measured 0 samples"), std::string::npos) << out;

@@ -5,8 +5,8 @@
 #include <iostream>
 #include <random>
 
-#include "server/export/filters.h"
 #include "common/formats/c3d_reader.h"
+#include "server/export/filters.h"
 #include "server/pipeline.h"
 #include "tests/testing/synthetic_cameras.h"
 
@@ -35,7 +35,7 @@ double Rms(const std::vector<double>& x, int from, int to) {
 
 TEST(Butterworth, PassesSlowMotionWithoutLagAndStopsFastNoise) {
   const int n = 1000;
-  const std::vector<double> slow = Sine(1, n);   // cut-off 6 Hz
+  const std::vector<double> slow = Sine(1, n);  // cut-off 6 Hz
   const std::vector<double> fast = Sine(30, n);
   const std::vector<double> slow_out = ButterworthFiltFilt(slow, 6, 100);
   const std::vector<double> fast_out = ButterworthFiltFilt(fast, 6, 100);
@@ -67,7 +67,8 @@ TEST(FillGaps, CubicOverShortGapsOnlyAndMarked) {
   std::vector<double> x;
   for (int i = 0; i < 40; ++i) x.push_back(0.01 * i * i);  // smooth, curved
   MarkerTake take = Series(x);
-  for (int f : {0, 10, 11, 12, 20, 21, 22, 23, 24, 39}) take.positions[f][0] = MarkerTake::Missing();
+  for (int f : {0, 10, 11, 12, 20, 21, 22, 23, 24, 39})
+    take.positions[f][0] = MarkerTake::Missing();
   const auto filled = FillGaps(&take, 3);
   for (int f : {10, 11, 12}) {
     ASSERT_TRUE(take.IsVisible(f, 0)) << f;

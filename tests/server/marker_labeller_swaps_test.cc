@@ -137,8 +137,8 @@ TEST(ExchangeMirroredTwins, TwinsNamedOnEachOthersBlobsAreExchangedAfterTheGroup
   for (int g = 0; g < 40; ++g) labeller.Update(FeetMeasured(g, false, /*left=*/false));
   EXPECT_EQ(ExchangesOfExchangedFrom(&labeller, 40, 40 + MarkerLabellerOptions{}.twin_swap_groups),
             std::vector<int>{39 + MarkerLabellerOptions{}.twin_swap_groups});
-  // The tracks went with the measurements: the next group's true blobs are predicted there
-  // (once a group is labelled: until then the exchanged tracks are new segments).
+  // The tracks follow the exchanged measurements: the next group's true blobs are predicted
+  // there (once a group is labelled: until then the exchanged tracks are new segments).
   const int next = 40 + MarkerLabellerOptions{}.twin_swap_groups;
   Group group;
   group.sequence = next;

@@ -77,9 +77,9 @@ TEST(ServerDisplay, SnapshotsEveryNGroupsThroughEachViewAndAtExit) {
     ASSERT_TRUE((*display)->Tick());
   }
   ASSERT_TRUE((*display)->Finish().ok());
-  EXPECT_EQ(Files(dir), (std::vector<std::string>{"cam0_000006.png", "final_cam0.png",
-                                                  "final_free.png", "free_000003.png",
-                                                  "free_000006.png"}));
+  EXPECT_EQ(Files(dir),
+            (std::vector<std::string>{"cam0_000006.png", "final_cam0.png", "final_free.png",
+                                      "free_000003.png", "free_000006.png"}));
   EXPECT_EQ((*display)->snapshots_written(), 5);
   ASSERT_EQ(log.size(), 1u);
   EXPECT_NE(log[0].find("cam0"), std::string::npos);

@@ -36,11 +36,13 @@ TEST(OffscreenRender, MarkersLandWithinOnePixelThroughADistortedCamera) {
     const Eigen::Vector3d p = scene.markers[i]->position_m;
     const Eigen::Vector2d expected = *cam.ProjectToPixel(p);
     const Eigen::Vector3d h = cam.ProjectionMatrix() * p.homogeneous();
-    max_distortion_shift_px = std::max(max_distortion_shift_px, (h.hnormalized() - expected).norm());
+    max_distortion_shift_px =
+        std::max(max_distortion_shift_px, (h.hnormalized() - expected).norm());
     const auto centroid = ColourCentroid(image, expected, 8, 60, 230, 120);
     ASSERT_TRUE(centroid) << "marker " << i << " not drawn near " << expected.transpose();
     EXPECT_LT((*centroid - expected).norm(), 1.0)
-        << "marker " << i << " at " << centroid->transpose() << ", expected " << expected.transpose();
+        << "marker " << i << " at " << centroid->transpose() << ", expected "
+        << expected.transpose();
   }
   // The scene is only a test of the lens model if ignoring distortion would miss by far.
   EXPECT_GT(max_distortion_shift_px, 5.0);

@@ -103,7 +103,8 @@ TEST(Hud, NamesEveryFigure) {
   hud.latency_ms = 0.42;
   hud.recording = "REC";
   hud.view_name = "cam0";
-  EXPECT_EQ(FormatHud(hud), "fps 120.0 | markers 38/41 | latency 0.42 ms | REC | view cam0 | H: help");
+  EXPECT_EQ(FormatHud(hud),
+            "fps 120.0 | markers 38/41 | latency 0.42 ms | REC | view cam0 | H: help");
 }
 
 }  // namespace

@@ -25,7 +25,8 @@ struct Client {
   std::vector<uint8_t> rx;
   Client(uint16_t port, int id, const Camera& camera) {
     socket.connect({asio::ip::make_address("127.0.0.1"), port});
-    Send(protocol::Hello{"cam" + std::to_string(id), static_cast<uint32_t>(id), protocol::kProtocolVersion, ""});
+    Send(protocol::Hello{"cam" + std::to_string(id), static_cast<uint32_t>(id),
+                         protocol::kProtocolVersion, ""});
     Send(protocol::Calibration{camera});
   }
   void Send(const protocol::Message& m) { asio::write(socket, asio::buffer(protocol::Encode(m))); }
@@ -69,7 +70,8 @@ TEST(TakeControl, ControlMessagesStartAndStopATake) {
   options.quiet = true;
   options.sync.mode = SyncMode::kSequence;
   options.recorder = &recorder;
-  std::atomic<int> groups{0};  // before the server: its pipeline thread counts into it until destroyed
+  std::atomic<int> groups{
+      0};  // before the server: its pipeline thread counts into it until destroyed
   MocapServer server(options);
   server.SetFrameCallback([&groups](const Frame3D&) { ++groups; });
   ASSERT_TRUE(server.Start().ok());

@@ -2,7 +2,6 @@
 // the journal is read up to its last complete frame group, and the next server start recovers
 // the take (issue 9, and issue 10's "server killed mid-take").
 #include <gtest/gtest.h>
-
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -38,14 +37,24 @@ struct Server {
   pid_t pid = -1;
   std::string log;
   // Starts mocap-server on a free port; returns the port, 0 when it did not come up.
-  int Start(const std::string& out, const std::string& log_path, const std::vector<std::string>& extra) {
+  int Start(const std::string& out, const std::string& log_path,
+            const std::vector<std::string>& extra) {
     log = log_path;
     pid = fork();
     if (pid == 0) {
       freopen(log_path.c_str(), "w", stderr);
-      std::vector<std::string> args = {MOCAP_BIN_DIR "/mocap-server", "--port", "0", "--bind",
-                                       "127.0.0.1", "--headless", "--sync", "seq", "--rate", "100",
-                                       "--out", out};
+      std::vector<std::string> args = {MOCAP_BIN_DIR "/mocap-server",
+                                       "--port",
+                                       "0",
+                                       "--bind",
+                                       "127.0.0.1",
+                                       "--headless",
+                                       "--sync",
+                                       "seq",
+                                       "--rate",
+                                       "100",
+                                       "--out",
+                                       out};
       args.insert(args.end(), extra.begin(), extra.end());
       std::vector<char*> argv;
       for (auto& a : args) argv.push_back(a.data());
@@ -74,7 +83,8 @@ struct Client {
   asio::ip::tcp::socket socket{io};
   Client(int port, int id) {
     socket.connect({asio::ip::make_address("127.0.0.1"), static_cast<uint16_t>(port)});
-    Send(protocol::Hello{"cam" + std::to_string(id), static_cast<uint32_t>(id), protocol::kProtocolVersion, ""});
+    Send(protocol::Hello{"cam" + std::to_string(id), static_cast<uint32_t>(id),
+                         protocol::kProtocolVersion, ""});
     Send(protocol::Calibration{RingCamera(id)});
   }
   void Send(const protocol::Message& m) { asio::write(socket, asio::buffer(protocol::Encode(m))); }

@@ -574,6 +574,8 @@ void MarkerLabeller::SetBones(const std::vector<Bone>& bones) {
 void MarkerLabeller::PrimeFrom(const MarkerLabeller& learnt) {
   pair_stride_ = learnt.pair_stride_;
   pair_distances_ = learnt.pair_distances_;
+  for (PairDistance& pair : pair_distances_)
+    if (pair.frames < options_.rigid_min_frames) pair = PairDistance{};
   MarkBones();
   usual_size_ = learnt.usual_size_;
   tracks_.assign(learnt.tracks_.size(), Track{});

@@ -339,8 +339,13 @@ class MarkerLabeller {
   // The marker set's bones (marker index pairs): rigid-ish pairs known before any group.
   void SetBones(const std::vector<Bone>& bones);
   // Starts knowing what `learnt` (a first pass over the same take) learnt about the actor: the
-  // distances between the markers that move together (mirrored bones included) and every
-  // marker's size. No track: every marker starts unplaced, as at the start of a take.
+  // distances between the markers that move together (mirrored bones included), measured in
+  // rigid_min_frames groups or more, and every marker's size. No track: every marker starts
+  // unplaced, as at the start of a take. A distance the whole take measured in fewer groups is
+  // learnt again: a bone counts live from bone_min_frames groups on, and in the auto-labelled
+  // walk (0.2 px noise, 20% dropout, seed 101) the first pass had measured RFHD only on a ghost
+  // (frames 1, 5 and 6: RFHD-RBHD 109 mm, not 171), which then refused the right RFHD in the
+  // second pass until frame 98.
   void PrimeFrom(const MarkerLabeller& learnt);
   // As PrimeFrom, for the same take played backwards with sequence numbers mirrored
   // (mirror_sequence - s): every track `forward` had live in group mirror_sequence (its last)

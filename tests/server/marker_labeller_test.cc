@@ -816,6 +816,34 @@ TEST_F(TwoViewNamingTest, NotWithoutAFirstPass) { EXPECT_FALSE(NamedInTwoViews(f
 
 TEST_F(TwoViewNamingTest, NotWhenOff) { EXPECT_FALSE(NamedInTwoViews(true, 0)); }
 
+TEST_F(LabellerTest, APrimedPassForgetsTheDistancesTheFirstMeasuredInAFewGroupsOnly) {
+  // The first pass measured marker 3 in its first 3 groups only, 60 mm above where it is (on a
+  // ghost), with a bone to marker 0; the primed pass sees it where it is.
+  const auto first_pass = [&](int ghost_groups) {
+    MarkerLabeller first;
+    first.SetBones({{0, 3}});
+    labeller_ = first;
+    for (int g = 0; g < 40; ++g) {
+      std::vector<Eigen::Vector3d> markers = Markers(g);
+      markers[3].z() += 0.06;
+      Group group = MakeGroup(g, markers);
+      if (g >= ghost_groups)
+        for (View& view : group.views) view.frame.points.pop_back();
+      Step(group, 4);
+    }
+    return labeller_;
+  };
+  for (const int ghost_groups : {3, 40}) {
+    const MarkerLabeller first = first_pass(ghost_groups);
+    labeller_ = MarkerLabeller();
+    labeller_.SetBones({{0, 3}});
+    labeller_.PrimeFrom(first);
+    const Frame3D frame = Step(MakeGroup(0, Markers(0)), 4);
+    // Measured in all 40 groups, the distance is known, and the marker is refused there.
+    EXPECT_EQ(frame.markers[3].position_m.has_value(), ghost_groups == 3) << ghost_groups;
+  }
+}
+
 // As TwoViewNamingTest, and cameras 1-3 also see unlabelled blobs where a ghost would be:
 // 0.2 m beyond marker 3 along camera 0's ray, so that camera 0's named point and the three
 // blobs agree on it (four cameras against marker 3's two).

@@ -457,20 +457,6 @@ int MarkerLabeller::RigidViolations(const Frame3D& frame, size_t m, int* checked
   return violations;
 }
 
-bool MarkerLabeller::BreaksMostRigidDistances(
-    size_t m, const Eigen::Vector3d& x,
-    const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const {
-  int checked = 0, broken = 0;
-  for (size_t n = 0; n < live_positions.size(); ++n) {
-    if (n == m || !live_positions[n]) continue;
-    const auto fits = PairFits(m, n, (x - *live_positions[n]).norm());
-    if (!fits) continue;
-    ++checked;
-    broken += !*fits;
-  }
-  return broken > 0 && 2 * broken > checked;
-}
-
 int MarkerLabeller::Validate(Frame3D* frame) const {
   int rejected = 0;
   auto reject = [&](size_t m) {

@@ -529,11 +529,6 @@ class MarkerLabeller {
   void UpdatePairDistances(const Frame3D& frame);
   void MarkBones();
   int RigidViolations(const Frame3D& frame, size_t m, int* checked) const;
-  // Whether marker m at x breaks more than half the distances it keeps from the live markers it
-  // moves rigidly with (at their `live_positions`), as Validate would refuse it.
-  bool BreaksMostRigidDistances(
-      size_t m, const Eigen::Vector3d& x,
-      const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
   // Markers never measured yet: the clients' labels (the user's or the synthetic truth's
   // initialization). Named by one camera only (auto-labelling: the others send unlabelled
   // blobs), the marker is found in the others by MatchAcrossCameras. A marker lost for longer

@@ -220,13 +220,6 @@ MarkerLabeller::MatchAcrossCameras(
       for (const auto& live : live_positions)
         on_live = on_live || (live && (x - *live).norm() < options_.min_marker_separation_m);
       if (on_live) continue;
-      // Where a first pass learnt its distances, not where Validate would refuse it: that match
-      // could outrank the marker's own. RFHD, named by cam0 in the auto-labelled walk (0.2 px
-      // noise, 20% dropout, seed 101), was matched on a cam2 blob and a merged blob 220 mm off
-      // along the named point's epipolar line, and refused by Validate, in every group until
-      // frame 98 of the second pass: lost samples seen apart 182 -> 122; in 48 other
-      // recordings none changed (RMS by 0.004 mm at most).
-      if (BreaksMostRigidDistances(m, x, live_positions)) continue;
       Hypothesis h{{named, {v, p}}, 0, x};
       AddSupport(views, free, x, &h.points);
       if (!DropMergedLooking(tracks_[m], views, x, &h.points)) continue;

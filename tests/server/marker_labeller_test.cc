@@ -844,36 +844,6 @@ TEST_F(LabellerTest, APrimedPassForgetsTheDistancesTheFirstMeasuredInAFewGroupsO
   }
 }
 
-// As TwoViewNamingTest, and cameras 1-3 also see unlabelled blobs where a ghost would be:
-// 0.2 m beyond marker 3 along camera 0's ray, so that camera 0's named point and the three
-// blobs agree on it (four cameras against marker 3's two).
-class GhostNamingTest : public LabellerTest {
- protected:
-  std::optional<Eigen::Vector3d> NamedWithAGhost(bool primed) {
-    StartWithMarker3Hidden(MarkerLabellerOptions{}, primed);
-    const Eigen::Vector3d marker = Markers(3)[3];
-    const Eigen::Vector3d centre = pointers_[0]->CenterInWorld();
-    const Eigen::Vector3d ghost = marker + 0.2 * (marker - centre).normalized();
-    Group group = MakeGroup(3, Markers(3));
-    group.views[1].frame.points[3].marker_index = protocol::kUnlabeled;
-    for (size_t v = 2; v < group.views.size(); ++v) group.views[v].frame.points.pop_back();
-    for (int slot = 1; slot < 4; ++slot) AddUnlabelled(&group, slot, ghost);
-    return Step(group, 4).markers[3].position_m;
-  }
-};
-
-TEST_F(GhostNamingTest, KnowingItsRigidDistancesTheMarkerIsNotNamedOnTheGhost) {
-  const auto position = NamedWithAGhost(/*primed=*/true);
-  ASSERT_TRUE(position);
-  EXPECT_LT((*position - Markers(3)[3]).norm(), 1e-6);
-}
-
-TEST_F(GhostNamingTest, WithoutAFirstPassTheGhostWins) {
-  const auto position = NamedWithAGhost(/*primed=*/false);
-  ASSERT_TRUE(position);
-  EXPECT_GT((*position - Markers(3)[3]).norm(), 0.19);
-}
-
 // Markers 0-2 labelled by every camera from the take's start; marker 3 hidden for 3 groups, then
 // seen by cameras 1 and 2 only, unlabelled: no camera names it.
 class RigidNamingTest : public LabellerTest {

@@ -293,6 +293,16 @@ struct MarkerLabellerOptions {
   double max_bone_length_m = 0.5;
   double name_by_bones_margin_m = 0.02;
   int name_by_bones_groups = 6;
+  // A marker named from its bones on an orphan while a live marker is where it should be: the
+  // live marker was named on its blobs. When the live one (within max_bone_length_m of the
+  // orphan) is nearer the named marker's live bone partners, and the orphan nearer the live
+  // one's, by name_exchange_min_gain_m in all (mean distances, each leaving the other out), the
+  // live track takes the name, and the orphan is the live marker. In the CMU walk (auto-labelled,
+  // 0.2 px noise, 20% dropout, seeds 161 and 171) LBHD was named from its bones on C7's blobs
+  // (C7's own partners not live yet), and RBHD's blobs were named C7 by the naming camera: each
+  // head marker and C7 exchanged for the whole take (32.9 and 25.5 mm RMS). The walk's C7 and
+  // head markers, right, are 0.31 m from the others' partners and 0.45 m exchanged. 0: off.
+  double name_exchange_min_gain_m = 0.05;
   // The orphans a marker so named was given in the groups before are its earlier measurements
   // (earlier(): exports fill them in) when clean: seen apart by min_views_to_name cameras, with
   // a reprojection error within earlier_max_rms_ratio times the typical marker's (a running
@@ -637,6 +647,13 @@ class MarkerLabeller {
     std::vector<EarlierMeasurement> chain;  // the clean orphans of those groups but the last
   };
   void NameByBones(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
+  // The live marker (not m) in m's place (name_exchange_min_gain_m) when m is named on an orphan
+  // at orphan_m, or -1.
+  int LiveMarkerInPlaceOf(int m, const Eigen::Vector3d& orphan_m, uint64_t sequence,
+                          const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
+  // Live marker n becomes m in this group's labels and in what was learnt (its track, its
+  // distances); n is never measured again.
+  void GiveName(std::vector<ViewLabels>* views, int n, int m);
   // rigid_naming_support: see MarkerLabellerOptions.
   struct RigidNaming {
     std::vector<std::pair<size_t, int>> points;  // sorted

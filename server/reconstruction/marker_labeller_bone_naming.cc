@@ -182,16 +182,79 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
       return (*views)[vp.first].point_taken[vp.second];
     };
     if (std::any_of(orphan.points.begin(), orphan.points.end(), taken)) continue;
+    int name = m;  // the orphan's
+    if (const int n = LiveMarkerInPlaceOf(m, orphan.position_m, sequence, live_positions); n >= 0) {
+      GiveName(views, n, m);
+      name = n;
+      for (EarlierMeasurement& earlier : pending.chain) earlier.marker = n;
+    }
     for (const auto& [v, p] : orphan.points) {
       ViewLabels& view = (*views)[v];
-      view.label[p] = m;
+      view.label[p] = name;
       view.point_taken[p] = true;
-      view.marker_taken[m] = true;
+      view.marker_taken[name] = true;
     }
     earlier_.insert(earlier_.end(), pending.chain.begin(), pending.chain.end());
     pending.groups = 0;
     pending.chain.clear();
   }
+}
+
+int MarkerLabeller::LiveMarkerInPlaceOf(
+    int m, const Eigen::Vector3d& orphan_m, uint64_t sequence,
+    const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const {
+  if (options_.name_exchange_min_gain_m <= 0) return -1;
+  // The mean distance from x to marker `of`'s live bone partners but `but`; nullopt: none.
+  const auto mean_distance = [&](const Eigen::Vector3d& x, int of,
+                                 int but) -> std::optional<double> {
+    std::vector<int> partners;
+    const std::vector<Eigen::Vector3d> partners_m = LiveBonePartners(of, sequence, &partners);
+    double sum = 0;
+    int count = 0;
+    for (size_t p = 0; p < partners.size(); ++p) {
+      if (partners[p] == but) continue;
+      sum += (x - partners_m[p]).norm();
+      ++count;
+    }
+    if (count == 0) return std::nullopt;
+    return sum / count;
+  };
+  int best = -1;
+  double best_gain_m = options_.name_exchange_min_gain_m;
+  for (int n = 0; n < static_cast<int>(live_positions.size()); ++n) {
+    if (n == m || !live_positions[n]) continue;
+    const Eigen::Vector3d& x_n = *live_positions[n];
+    if ((x_n - orphan_m).norm() > options_.max_bone_length_m) continue;
+    const auto orphan_to_m = mean_distance(orphan_m, m, n), n_to_n = mean_distance(x_n, n, m);
+    const auto n_to_m = mean_distance(x_n, m, n), orphan_to_n = mean_distance(orphan_m, n, m);
+    if (!orphan_to_m || !n_to_n || !n_to_m || !orphan_to_n) continue;
+    const double gain_m = *orphan_to_m + *n_to_n - *n_to_m - *orphan_to_n;
+    if (gain_m >= best_gain_m) best_gain_m = gain_m, best = n;
+  }
+  return best;
+}
+
+void MarkerLabeller::GiveName(std::vector<ViewLabels>* views, int n, int m) {
+  for (ViewLabels& view : *views) {
+    for (int& label : view.label)
+      if (label == n) label = m;
+    view.marker_taken[m] = view.marker_taken[n];
+    view.marker_taken[n] = false;
+  }
+  std::swap(tracks_[m], tracks_[n]);
+  tracks_[m].segment = ++segments_started_;
+  const size_t a = static_cast<size_t>(m), b = static_cast<size_t>(n);
+  for (size_t k = 0; k < pair_stride_; ++k) {
+    if (k == a || k == b) continue;
+    for (auto [from, to] : {std::pair{PairIndex(a, k), PairIndex(b, k)},
+                            std::pair{PairIndex(k, a), PairIndex(k, b)}}) {
+      const bool bone_from = pair_distances_[from].bone, bone_to = pair_distances_[to].bone;
+      std::swap(pair_distances_[from], pair_distances_[to]);
+      pair_distances_[from].bone = bone_from;  // a bone is the names', not the track's
+      pair_distances_[to].bone = bone_to;
+    }
+  }
+  if (b < pending_names_.size()) pending_names_[b] = PendingName{};
 }
 
 std::vector<double> MarkerLabeller::PoseBoneLengths(size_t m,

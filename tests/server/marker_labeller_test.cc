@@ -1173,6 +1173,34 @@ TEST_F(BoneNamingTest, AMarkerNamedFromItsBoneGivesTheOrphansItFollowedAsEarlier
   EXPECT_TRUE(labeller_.earlier().empty());  // given once
 }
 
+TEST_F(BoneNamingTest, AMarkerNamedOnTheOrphanOfALiveMarkerInItsPlaceTakesThatMarkersTrack) {
+  // Marker 4 (a bone to marker 1) and marker 5 (a bone to marker 3); every client names marker
+  // 5's blob 4 (as a naming camera whose 2D tracker took a neighbour's blob) and leaves marker
+  // 4's unlabelled. Marker 5, named from its bone on the one orphan (marker 4's blob), finds
+  // the live "4" nearer its partner: the live track becomes 5, the orphan 4.
+  const std::vector<std::pair<int, Eigen::Vector3d>> extra = {{1, {0.02, 0.12, 0.06}},
+                                                              {3, {0.02, -0.1, 0.05}}};
+  for (const double min_gain_m : {MarkerLabellerOptions{}.name_exchange_min_gain_m, 0.0}) {
+    MarkerLabellerOptions options;
+    options.name_exchange_min_gain_m = min_gain_m;
+    labeller_ = MarkerLabeller(options);
+    labeller_.SetBones({{1, 4}, {3, 5}});
+    Frame3D frame;
+    std::vector<Eigen::Vector3d> markers;
+    for (int g = 0; g < 30; ++g) {
+      markers = WithUnnamed(g, extra);
+      Group group = UnnamedGroup(g, markers);
+      for (View& v : group.views) v.frame.points[5].marker_index = 4;
+      frame = Step(group, 6);
+    }
+    ASSERT_TRUE(frame.markers[4].position_m && frame.markers[5].position_m) << min_gain_m;
+    // Without the rule, each is measured where the other is.
+    const int four = min_gain_m > 0 ? 4 : 5, five = min_gain_m > 0 ? 5 : 4;
+    EXPECT_LT((*frame.markers[4].position_m - markers[four]).norm(), 1e-6) << min_gain_m;
+    EXPECT_LT((*frame.markers[5].position_m - markers[five]).norm(), 1e-6) << min_gain_m;
+  }
+}
+
 TEST_F(BoneNamingTest, TwoUnnamedMarkersTakeTheOrphansNearTheirOwnPartners) {
   // Marker 1 is at +0.1 X and marker 2 at -0.1 X: 4 hangs off 1 and 5 off 2, 8 cm each.
   labeller_.SetBones({{1, 4}, {2, 5}});

@@ -224,9 +224,9 @@ struct MarkerLabellerOptions {
   // CMU walk (auto-labelled, 0.2 px noise, 20% dropout, seeds 121 and 141) LMT5 followed the
   // take's LTOE glitch onto LTOE's blobs and LTOE was named on LMT5's, and the second pass,
   // knowing the first's distances, named them exchanged for the whole take: 13.70 mm RMS, 4
-  // swaps. Exchanged in the first pass (frames 51 and 75): 3.78 and 3.76 mm, 0 swaps; in the 48
-  // other recordings of the walk it never acts. Exchanging their tracks and learnt distances
-  // too changed nothing. 0: off.
+  // swaps. Exchanged in the first pass (frames 51 and 75): 3.78 and 3.76 mm, 0 swaps (seed 201
+  // alike, at frame 50); in the 63 other recordings of the walk it never acts. Exchanging their
+  // tracks and learnt distances too changed nothing. 0: off.
   double twin_swap_min_gain_m = 0.02;
   int twin_swap_groups = 3;
   // Measured vs predicted, one group on (Validate). Real takes jitter: the CMU walk has markers
@@ -652,7 +652,7 @@ class MarkerLabeller {
   int LiveMarkerInPlaceOf(int m, const Eigen::Vector3d& orphan_m, uint64_t sequence,
                           const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
   // Live marker n becomes m in this group's labels and in what was learnt (its track, its
-  // distances); n is never measured again.
+  // distances); n gets m's track, never measured, for the orphan to start.
   void GiveName(std::vector<ViewLabels>* views, int n, int m);
   // rigid_naming_support: see MarkerLabellerOptions.
   struct RigidNaming {

@@ -160,13 +160,23 @@ TEST(ClientKill, AStoppedClientsLateFramesAreRecordedInTheirGroups) {
   const auto journal = SummarizeJournal(takes[0]);
   ASSERT_TRUE(journal.has_value());
   EXPECT_EQ(journal->groups, static_cast<uint64_t>(Studio::kFrames));
-  for (const char* name : {"cam0", "cam1", "cam2"}) {
+  // Every frame each client sent is in the take. A client drops its oldest frames itself when
+  // its send queue is full (under ASan, once: cam0 568 and cam1 589 of 600 in the journal while
+  // the stopped cam2 had all 600, each in a group of three); that is the client's count, not the
+  // server's loss, so the journal is held to what each client says it sent.
+  for (int i = 0; i < 3; ++i) {
+    const std::string name = "cam" + std::to_string(i);
     ASSERT_TRUE(journal->cameras.count(name)) << name;
     const auto& cam = journal->cameras.at(name);
-    EXPECT_EQ(cam.views, static_cast<uint64_t>(Studio::kFrames)) << name;
-    EXPECT_EQ(std::count(cam.group_views.begin(), cam.group_views.end(), 3u), Studio::kFrames)
-        << name << ": every view in a group of all three";
+    const std::optional<uint64_t> sent = FramesSent(cams[i].Log(), name);
+    ASSERT_TRUE(sent.has_value()) << cams[i].Log();
+    EXPECT_EQ(cam.views, *sent) << name << ": " << cams[i].Log();
   }
+  // The stopped client's frames, late or not, each in its group with the other two cameras'.
+  const auto& stopped = journal->cameras.at("cam2");
+  EXPECT_EQ(stopped.views, static_cast<uint64_t>(Studio::kFrames));
+  EXPECT_EQ(std::count(stopped.group_views.begin(), stopped.group_views.end(), 3u), Studio::kFrames)
+      << "cam2: every view in a group of all three";
 }
 
 TEST(ClientKill, RestartedClientIsBackInTheSolutionWithinOneSecond) {

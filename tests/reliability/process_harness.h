@@ -128,6 +128,19 @@ class Child {
 
 // True when a line of `log` holds `first` and, after it, `then` (std::regex is avoided: GCC 12
 // reports a false -Wmaybe-uninitialized in it under -fsanitize=address -O2).
+// The frames a mocap-client's log says it sent ("mocap-client NAME: N frames sent, ..."), or
+// nullopt when it does not say.
+inline std::optional<uint64_t> FramesSent(const std::string& log, const std::string& name) {
+  const std::string prefix = "mocap-client " + name + ": ";
+  for (size_t at = log.find(prefix); at != std::string::npos; at = log.find(prefix, at + 1)) {
+    const size_t number = at + prefix.size();
+    const size_t end = log.find(" frames sent", number);
+    if (end == std::string::npos || log.find('\n', number) < end) continue;
+    return std::stoull(log.substr(number, end - number));
+  }
+  return std::nullopt;
+}
+
 inline bool HasLine(const std::string& log, const std::string& first, const std::string& then) {
   size_t line_start = 0;
   while (line_start < log.size()) {

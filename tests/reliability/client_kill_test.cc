@@ -160,10 +160,10 @@ TEST(ClientKill, AStoppedClientsLateFramesAreRecordedInTheirGroups) {
   const auto journal = SummarizeJournal(takes[0]);
   ASSERT_TRUE(journal.has_value());
   EXPECT_EQ(journal->groups, static_cast<uint64_t>(Studio::kFrames));
-  // Every frame each client sent is in the take. A client drops its oldest frames itself when
-  // its send queue is full (under ASan, once: cam0 568 and cam1 589 of 600 in the journal while
-  // the stopped cam2 had all 600, each in a group of three); that is the client's count, not the
-  // server's loss, so the journal is held to what each client says it sent.
+  // Every frame each client sent is in the take: a client drops its own oldest frames when its
+  // send queue is full, and says how many. Once under ASan the journal held 568 and 589 of
+  // cam0's and cam1's 600 frames (the stopped cam2 all 600, each in a group of three); that
+  // run's cause is not known (its logs went with the test's folder).
   for (int i = 0; i < 3; ++i) {
     const std::string name = "cam" + std::to_string(i);
     ASSERT_TRUE(journal->cameras.count(name)) << name;

@@ -509,6 +509,12 @@ class MarkerLabeller {
   // nullopt: (m, n) not known to move rigidly; else how far from their mean distance a distance
   // fits (PairFits).
   std::optional<double> PairTolerance(size_t m, size_t n) const;
+  // A bone's learnt length that names and twins can be judged by: measured in rigid_min_frames
+  // groups, varying no more than bone_max_deviation_m.
+  bool SteadyLength(const PairDistance& pair) const {
+    return pair.frames >= options_.rigid_min_frames &&
+           pair.deviation_m <= options_.bone_max_deviation_m;
+  }
   struct SwapCost {  // of one marker's measurement against its rigid partners' (ExchangeSwapped)
     int partners = 0;
     double as_is_m = 0, exchanged_m = 0;  // sum of |distance - mean|

@@ -279,8 +279,7 @@ std::vector<double> MarkerLabeller::MirroredBoneLengths(size_t m,
         static_cast<size_t>(p) < mirror_.size() && mirror_[p] >= 0 ? mirror_[p] : p;
     if (m_mirror >= pair_stride_ || static_cast<size_t>(p_mirror) >= pair_stride_) return {};
     const PairDistance& pair = pair_distances_[PairIndex(m_mirror, p_mirror)];
-    if (pair.frames < options_.rigid_min_frames || pair.deviation_m > options_.bone_max_deviation_m)
-      return {};
+    if (!SteadyLength(pair)) return {};
     lengths_m.push_back(pair.mean_m);
   }
   return lengths_m;

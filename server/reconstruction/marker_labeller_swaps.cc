@@ -104,11 +104,7 @@ std::optional<bool> MarkerLabeller::LooksExchanged(const TwinCheck& twins,
     if (!measured(p) || std::max({twins.mirror_a, twins.mirror_b, mirror_p}) >= count) continue;
     const PairDistance& image_a = pair_distances_[PairIndex(twins.mirror_a, mirror_p)];
     const PairDistance& image_b = pair_distances_[PairIndex(twins.mirror_b, mirror_p)];
-    const auto known = [&](const PairDistance& d) {
-      return d.frames >= options_.rigid_min_frames &&
-             d.deviation_m <= options_.bone_max_deviation_m;
-    };
-    if (!known(image_a) || !known(image_b)) continue;
+    if (!SteadyLength(image_a) || !SteadyLength(image_b)) continue;
     const Eigen::Vector3d& x_p = *markers[p].position_m;
     const double a_m = (*markers[twins.a].position_m - x_p).norm();
     const double b_m = (*markers[twins.b].position_m - x_p).norm();

@@ -126,8 +126,6 @@ class Child {
   int64_t start_ns_ = 0;
 };
 
-// True when a line of `log` holds `first` and, after it, `then` (std::regex is avoided: GCC 12
-// reports a false -Wmaybe-uninitialized in it under -fsanitize=address -O2).
 // The frames a mocap-client's log says it sent ("mocap-client NAME: N frames sent, ..."), or
 // nullopt when it does not say.
 inline std::optional<uint64_t> FramesSent(const std::string& log, const std::string& name) {
@@ -136,11 +134,15 @@ inline std::optional<uint64_t> FramesSent(const std::string& log, const std::str
     const size_t number = at + prefix.size();
     const size_t end = log.find(" frames sent", number);
     if (end == std::string::npos || log.find('\n', number) < end) continue;
-    return std::stoull(log.substr(number, end - number));
+    const std::string digits = log.substr(number, end - number);
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    return std::stoull(digits);
   }
   return std::nullopt;
 }
 
+// True when a line of `log` holds `first` and, after it, `then` (std::regex is avoided: GCC 12
+// reports a false -Wmaybe-uninitialized in it under -fsanitize=address -O2).
 inline bool HasLine(const std::string& log, const std::string& first, const std::string& then) {
   size_t line_start = 0;
   while (line_start < log.size()) {

@@ -10,8 +10,15 @@ namespace {
 
 bool Measured(const Eigen::Vector3d& p) { return std::isfinite(p.x()); }
 
-// Both passes measured the marker in a group: at the same point, near, or apart.
-enum class Event { kNone, kJoin, kNear, kDisagree };
+// Both passes measured the marker in a group: at the same point, near, apart, or near or apart
+// with the backward point seen by more cameras (BackwardFillOptions::outvote_views).
+enum class Event { kNone, kJoin, kNear, kDisagree, kOutvoted };
+
+// How many cameras measured marker m in group g (0: unknown).
+int Views(const CameraMasks& masks, size_t g, size_t m) {
+  if (g >= masks.size() || m >= masks[g].size()) return 0;
+  return __builtin_popcountll(masks[g][m]);
+}
 
 Status CheckShapes(const PassRows& forward, const BackwardPassRows& backward) {
   const size_t groups = forward.size();
@@ -44,6 +51,9 @@ bool ClearOfOthers(const PassRows& forward, const Eigen::Vector3d& at, size_t g,
   return true;
 }
 
+// What an event says of the backward segment it is in: that it follows the marker, or not.
+Event Said(Event e) { return e == Event::kOutvoted ? Event::kJoin : e; }
+
 }  // namespace
 
 double MedianErrorBoundPx(const PassRows& rows, const std::vector<std::vector<float>>& rms_px,
@@ -57,7 +67,8 @@ double MedianErrorBoundPx(const PassRows& rows, const std::vector<std::vector<fl
   return std::max(min_px, ratio * errors[errors.size() / 2]);
 }
 
-StatusOr<int> FillFromBackwardPass(PassRows* forward, const BackwardPassRows& backward,
+StatusOr<int> FillFromBackwardPass(PassRows* forward, const CameraMasks& forward_cameras,
+                                   const BackwardPassRows& backward,
                                    std::vector<std::vector<bool>>* taken,
                                    const BackwardFillOptions& options) {
   if (Status shapes = CheckShapes(*forward, backward); !shapes.ok()) return Error{shapes.error()};
@@ -82,27 +93,35 @@ StatusOr<int> FillFromBackwardPass(PassRows* forward, const BackwardPassRows& ba
       events[g] = apart_m <= options.join_tolerance_m ? Event::kJoin
                   : elsewhere                         ? Event::kDisagree
                                                       : Event::kNear;
+      const int forward_views = Views(forward_cameras, g, m);
+      const bool outvoted =
+          options.outvote_views > 0 && forward_views > 0 &&
+          Views(backward.camera_mask, g, m) >= forward_views + options.outvote_views &&
+          backward.rms_px[g][m] <= error_bound &&
+          ClearOfOthers(rows, b, g, m, options.min_separation_m);
+      if (outvoted && events[g] != Event::kJoin) events[g] = Event::kOutvoted;
     }
     // The nearest join or disagreement before and after each group, within its segment (two
-    // near points say neither).
+    // near points say neither; an outvoted forward point, a join).
     std::vector<Event> before(groups, Event::kNone), after(groups, Event::kNone);
     std::map<uint32_t, Event> last;
     for (size_t g = 0; g < groups; ++g) {
       const uint32_t s = backward.segment[g][m];
       if (s == 0) continue;
       before[g] = last[s];
-      if (events[g] == Event::kJoin || events[g] == Event::kDisagree) last[s] = events[g];
+      if (events[g] != Event::kNone && events[g] != Event::kNear) last[s] = Said(events[g]);
     }
     last.clear();
     for (size_t g = groups; g-- > 0;) {
       const uint32_t s = backward.segment[g][m];
       if (s == 0) continue;
       after[g] = last[s];
-      if (events[g] == Event::kJoin || events[g] == Event::kDisagree) last[s] = events[g];
+      if (events[g] != Event::kNone && events[g] != Event::kNear) last[s] = Said(events[g]);
     }
     for (size_t g = 0; g < groups; ++g) {
       const Eigen::Vector3d& b = backward.positions_m[g][m];
-      if (backward.segment[g][m] == 0 || Measured(rows[g][m]) || !Measured(b) ||
+      const bool replaces = events[g] == Event::kOutvoted;
+      if (backward.segment[g][m] == 0 || (Measured(rows[g][m]) && !replaces) || !Measured(b) ||
           backward.rms_px[g][m] > error_bound)
         continue;
       const bool joined = before[g] == Event::kJoin || after[g] == Event::kJoin;

@@ -11,6 +11,13 @@
 // - or are near: 12-24 mm apart and on nothing else, one is a merged blob's biased measurement
 //   (LBHD, 14.5 mm off backwards and 2.5 mm forwards where the forward pass found it again, had
 //   kept 9 groups of clean backward measurements out).
+// Where the two are near or disagree and the backward point was triangulated from at least
+// `outvote_views` more cameras than the forward one (both known), the backward point is the
+// better measurement: it replaces the forward one, if it passes the checks a fill does (below),
+// and counts as a join. (CMU walk, 0.2 px noise: forward points from 2 cameras 28-52 mm off
+// where the backward pass had the marker from 4 or 5 within 9 mm, e.g. LBHD of seed 121 at
+// frame 73, LMT5 of seed 231 at frame 193, each keeping the gap next to it unfilled; near ones
+// from fewer cameras, 1-24 mm apart, are noisier.)
 // A group where the forward pass has m missing takes the backward position when, in its
 // segment, the nearest join or disagreement before it or after it is a join and neither is a
 // disagreement (the backward track followed m from where both agree, and nothing says it left
@@ -41,9 +48,12 @@ struct BackwardFillOptions {
   double far_apart_m = 0.024;       // two of those: certainly not the same blobs
   double max_rms_ratio = 3;         // MarkerLabellerOptions::earlier_max_rms_ratio
   double min_rms_bound_px = 0.1;    // MarkerLabellerOptions::earlier_min_rms_px
+  int outvote_views = 1;            // 0: never replaces a forward point
 };
 
 using PassRows = std::vector<std::vector<Eigen::Vector3d>>;
+// Per group and marker: bit s set when camera slot s measured it; 0: unknown.
+using CameraMasks = std::vector<std::vector<uint64_t>>;
 
 // The backward pass: per group and marker, its position, reprojection error (px, 0: unknown)
 // and track segment (0: none, never taken).
@@ -51,6 +61,7 @@ struct BackwardPassRows {
   PassRows positions_m;
   std::vector<std::vector<float>> rms_px;
   std::vector<std::vector<uint32_t>> segment;
+  CameraMasks camera_mask;  // empty: unknown everywhere
 };
 
 // The reprojection error above which a measurement added to a take is not taken: `ratio` times
@@ -59,9 +70,11 @@ struct BackwardPassRows {
 double MedianErrorBoundPx(const PassRows& rows, const std::vector<std::vector<float>>& rms_px,
                           double ratio, double min_px);
 
-// Fills `forward` from `backward` (see above); `taken[group][marker]` marks what was taken
-// (sized like `forward`). Returns the samples taken.
-StatusOr<int> FillFromBackwardPass(PassRows* forward, const BackwardPassRows& backward,
+// Fills `forward` (measured by the cameras `forward_cameras`, empty: unknown) from `backward`
+// (see above); `taken[group][marker]` marks what was taken, filled or replaced (sized like
+// `forward`). Returns the samples taken.
+StatusOr<int> FillFromBackwardPass(PassRows* forward, const CameraMasks& forward_cameras,
+                                   const BackwardPassRows& backward,
                                    std::vector<std::vector<bool>>* taken,
                                    const BackwardFillOptions& options = {});
 

@@ -34,7 +34,7 @@
 
 #include "common/camera/camera.h"
 #include "common/util/status.h"
-#include "server/export/backward_fill.h"  // PassRows
+#include "server/export/backward_fill.h"  // PassRows, CameraMasks
 
 namespace mocap {
 
@@ -74,9 +74,8 @@ struct BridgeView {
   int slot = -1;               // the camera's slot (bit of camera_masks); -1: unknown
 };
 
-// Per group and marker: bit s set when camera slot s's view measured it; 0: unknown (slots of
-// 64 and up are never in a mask: such a marker counts as seen by all).
-using CameraMasks = std::vector<std::vector<uint64_t>>;
+// CameraMasks (backward_fill.h): slots of 64 and up are never in a mask; such a marker counts
+// as seen by all.
 
 // Where a gap's path puts marker `marker` in `group`.
 struct GapSample {

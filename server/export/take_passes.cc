@@ -77,9 +77,10 @@ StatusOr<BackwardPassRows> LabelBackwards(const uint8_t* base, size_t size,
     if (progress && k % 256 == 0) progress(1.0 - static_cast<double>(k) / records.size());
   }
   const size_t groups = backward.frames_.size();
-  BackwardPassRows rows{PassRows(groups), {}, {}};
+  BackwardPassRows rows{PassRows(groups), {}, {}, {}};
   rows.rms_px.resize(groups);
   rows.segment.resize(groups);
+  rows.camera_mask.resize(groups);
   for (size_t k = 0; k < groups; ++k) {
     TakeFrame& frame = backward.frames_[groups - 1 - k];
     rows.positions_m[k] = std::move(frame.positions_m);
@@ -88,6 +89,8 @@ StatusOr<BackwardPassRows> LabelBackwards(const uint8_t* base, size_t size,
     rows.rms_px[k].resize(markers, 0.0f);
     rows.segment[k] = std::move(frame.segment);
     rows.segment[k].resize(markers, 0);
+    rows.camera_mask[k] = std::move(frame.camera_mask);
+    rows.camera_mask[k].resize(markers, 0);
   }
   return rows;
 }
@@ -100,13 +103,26 @@ StatusOr<int> FillFromBackward(const uint8_t* base, size_t size, Retriangulator*
   auto backward = LabelBackwards(base, size, *forward, overrides, markers, progress);
   if (!backward.ok()) return Error{backward.error()};
   PassRows rows(forward->frames_.size());
+  CameraMasks cameras(rows.size());
   for (size_t k = 0; k < rows.size(); ++k) {
     rows[k] = std::move(forward->frames_[k].positions_m);
     rows[k].resize(markers, MarkerTake::Missing());
+    cameras[k] = forward->frames_[k].camera_mask;
   }
   std::vector<std::vector<bool>> taken;
-  auto count = FillFromBackwardPass(&rows, *backward, &taken);  // rows unchanged on an error
-  for (size_t k = 0; k < rows.size(); ++k) forward->frames_[k].positions_m = std::move(rows[k]);
+  // rows unchanged on an error
+  auto count = FillFromBackwardPass(&rows, cameras, *backward, &taken);
+  for (size_t k = 0; k < rows.size(); ++k) {
+    TakeFrame& frame = forward->frames_[k];
+    frame.positions_m = std::move(rows[k]);
+    if (!count.ok()) continue;
+    // A replaced point's error and cameras are the backward pass's (a filled one's unknown).
+    for (size_t m = 0; m < markers && m < frame.camera_mask.size(); ++m) {
+      if (!taken[k][m] || frame.camera_mask[m] == 0) continue;
+      frame.camera_mask[m] = backward->camera_mask[k][m];
+      if (m < frame.rms_px.size()) frame.rms_px[m] = backward->rms_px[k][m];
+    }
+  }
   return count;
 }
 

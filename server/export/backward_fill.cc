@@ -54,6 +54,77 @@ bool ClearOfOthers(const PassRows& forward, const Eigen::Vector3d& at, size_t g,
 // What an event says of the backward segment it is in: that it follows the marker, or not.
 Event Said(Event e) { return e == Event::kOutvoted ? Event::kJoin : e; }
 
+// The two passes compared, marker by marker.
+struct Comparison {
+  const CameraMasks& forward_cameras;
+  const BackwardPassRows& backward;
+  const BackwardFillOptions& options;
+  double error_bound_px;
+
+  // Whether backward's marker m in group g is a measurement that may be taken.
+  bool Usable(size_t g, size_t m) const {
+    return backward.segment[g][m] != 0 && Measured(backward.positions_m[g][m]) &&
+           backward.rms_px[g][m] <= error_bound_px;
+  }
+  // Whether backward's marker m in group g was seen by enough more cameras than a forward
+  // point seen by `forward_views` (0: unknown, never).
+  bool Outvotes(size_t g, size_t m, int forward_views) const {
+    return options.outvote_views > 0 && forward_views > 0 && Usable(g, m) &&
+           Views(backward.camera_mask, g, m) >= forward_views + options.outvote_views;
+  }
+  // Per group: what comparing the passes there says of marker m's backward segment.
+  std::vector<Event> Events(const PassRows& rows, size_t m) const {
+    std::vector<Event> events(rows.size(), Event::kNone);
+    for (size_t g = 0; g < rows.size(); ++g) {
+      const Eigen::Vector3d& b = backward.positions_m[g][m];
+      if (backward.segment[g][m] == 0 || !Measured(b) || !Measured(rows[g][m])) continue;
+      const double apart_m = (rows[g][m] - b).norm();
+      if (apart_m <= options.join_tolerance_m) {
+        events[g] = Event::kJoin;
+        continue;
+      }
+      const bool clear = ClearOfOthers(rows, b, g, m, options.min_separation_m);
+      const bool elsewhere =
+          apart_m > options.min_separation_m && (apart_m > options.far_apart_m || !clear);
+      events[g] = clear && Outvotes(g, m, Views(forward_cameras, g, m)) ? Event::kOutvoted
+                  : elsewhere                                           ? Event::kDisagree
+                                                                        : Event::kNear;
+    }
+    return events;
+  }
+};
+
+// Per group: whether marker m's backward segment there follows m: the nearest join or
+// disagreement before it or after it, within the segment, is a join and neither is a
+// disagreement (two near points say neither; an outvoted forward point, a join).
+std::vector<bool> Followed(const std::vector<Event>& events, const BackwardPassRows& backward,
+                           size_t m) {
+  const size_t groups = events.size();
+  std::vector<Event> before(groups, Event::kNone), after(groups, Event::kNone);
+  std::map<uint32_t, Event> last;
+  const auto says = [](Event e) { return e != Event::kNone && e != Event::kNear; };
+  for (size_t g = 0; g < groups; ++g) {
+    const uint32_t s = backward.segment[g][m];
+    if (s == 0) continue;
+    before[g] = last[s];
+    if (says(events[g])) last[s] = Said(events[g]);
+  }
+  last.clear();
+  for (size_t g = groups; g-- > 0;) {
+    const uint32_t s = backward.segment[g][m];
+    if (s == 0) continue;
+    after[g] = last[s];
+    if (says(events[g])) last[s] = Said(events[g]);
+  }
+  std::vector<bool> followed(groups, false);
+  for (size_t g = 0; g < groups; ++g) {
+    const bool joined = before[g] == Event::kJoin || after[g] == Event::kJoin;
+    const bool disagreed = before[g] == Event::kDisagree || after[g] == Event::kDisagree;
+    followed[g] = backward.segment[g][m] != 0 && joined && !disagreed;
+  }
+  return followed;
+}
+
 }  // namespace
 
 double MedianErrorBoundPx(const PassRows& rows, const std::vector<std::vector<float>>& rms_px,
@@ -67,73 +138,35 @@ double MedianErrorBoundPx(const PassRows& rows, const std::vector<std::vector<fl
   return std::max(min_px, ratio * errors[errors.size() / 2]);
 }
 
-StatusOr<int> FillFromBackwardPass(PassRows* forward, const CameraMasks& forward_cameras,
-                                   const BackwardPassRows& backward,
-                                   std::vector<std::vector<bool>>* taken,
-                                   const BackwardFillOptions& options) {
+StatusOr<BackwardFillCounts> FillFromBackwardPass(PassRows* forward,
+                                                  const CameraMasks& forward_cameras,
+                                                  const BackwardPassRows& backward,
+                                                  std::vector<std::vector<bool>>* changed,
+                                                  const BackwardFillOptions& options) {
   if (Status shapes = CheckShapes(*forward, backward); !shapes.ok()) return Error{shapes.error()};
   const size_t groups = forward->size();
-  const double error_bound = MedianErrorBoundPx(backward.positions_m, backward.rms_px,
-                                                options.max_rms_ratio, options.min_rms_bound_px);
-  PassRows& rows = *forward;  // column m changes only once m's events are known
-  taken->assign(groups, {});
-  for (size_t g = 0; g < groups; ++g) (*taken)[g].assign(rows[g].size(), false);
-  int count = 0;
+  const Comparison compare{forward_cameras, backward, options,
+                           MedianErrorBoundPx(backward.positions_m, backward.rms_px,
+                                              options.max_rms_ratio, options.min_rms_bound_px)};
+  PassRows& rows = *forward;
+  changed->assign(groups, {});
+  for (size_t g = 0; g < groups; ++g) (*changed)[g].assign(rows[g].size(), false);
+  BackwardFillCounts counts;
   const size_t markers = groups > 0 ? rows[0].size() : 0;
   for (size_t m = 0; m < markers; ++m) {
-    // Per group: what comparing the two passes there says of the backward segment of m.
-    std::vector<Event> events(groups, Event::kNone);
+    const std::vector<Event> events = compare.Events(rows, m);  // column m as it was
+    const std::vector<bool> followed = Followed(events, backward, m);
     for (size_t g = 0; g < groups; ++g) {
-      const Eigen::Vector3d& b = backward.positions_m[g][m];
-      if (backward.segment[g][m] == 0 || !Measured(b) || !Measured(rows[g][m])) continue;
-      const double apart_m = (rows[g][m] - b).norm();
-      const bool elsewhere = apart_m > options.min_separation_m &&
-                             (apart_m > options.far_apart_m ||
-                              !ClearOfOthers(rows, b, g, m, options.min_separation_m));
-      events[g] = apart_m <= options.join_tolerance_m ? Event::kJoin
-                  : elsewhere                         ? Event::kDisagree
-                                                      : Event::kNear;
-      const int forward_views = Views(forward_cameras, g, m);
-      const bool outvoted =
-          options.outvote_views > 0 && forward_views > 0 &&
-          Views(backward.camera_mask, g, m) >= forward_views + options.outvote_views &&
-          backward.rms_px[g][m] <= error_bound &&
-          ClearOfOthers(rows, b, g, m, options.min_separation_m);
-      if (outvoted && events[g] != Event::kJoin) events[g] = Event::kOutvoted;
-    }
-    // The nearest join or disagreement before and after each group, within its segment (two
-    // near points say neither; an outvoted forward point, a join).
-    std::vector<Event> before(groups, Event::kNone), after(groups, Event::kNone);
-    std::map<uint32_t, Event> last;
-    for (size_t g = 0; g < groups; ++g) {
-      const uint32_t s = backward.segment[g][m];
-      if (s == 0) continue;
-      before[g] = last[s];
-      if (events[g] != Event::kNone && events[g] != Event::kNear) last[s] = Said(events[g]);
-    }
-    last.clear();
-    for (size_t g = groups; g-- > 0;) {
-      const uint32_t s = backward.segment[g][m];
-      if (s == 0) continue;
-      after[g] = last[s];
-      if (events[g] != Event::kNone && events[g] != Event::kNear) last[s] = Said(events[g]);
-    }
-    for (size_t g = 0; g < groups; ++g) {
-      const Eigen::Vector3d& b = backward.positions_m[g][m];
       const bool replaces = events[g] == Event::kOutvoted;
-      if (backward.segment[g][m] == 0 || (Measured(rows[g][m]) && !replaces) || !Measured(b) ||
-          backward.rms_px[g][m] > error_bound)
+      if (!followed[g] || (Measured(rows[g][m]) && !replaces) || !compare.Usable(g, m)) continue;
+      if (!ClearOfOthers(rows, backward.positions_m[g][m], g, m, options.min_separation_m))
         continue;
-      const bool joined = before[g] == Event::kJoin || after[g] == Event::kJoin;
-      const bool disagreed = before[g] == Event::kDisagree || after[g] == Event::kDisagree;
-      if (!joined || disagreed) continue;
-      if (!ClearOfOthers(rows, b, g, m, options.min_separation_m)) continue;
-      (*forward)[g][m] = b;
-      (*taken)[g][m] = true;
-      ++count;
+      ++(Measured(rows[g][m]) ? counts.replaced : counts.filled);
+      rows[g][m] = backward.positions_m[g][m];
+      (*changed)[g][m] = true;
     }
   }
-  return count;
+  return counts;
 }
 
 }  // namespace mocap

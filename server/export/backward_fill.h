@@ -70,12 +70,18 @@ struct BackwardPassRows {
 double MedianErrorBoundPx(const PassRows& rows, const std::vector<std::vector<float>>& rms_px,
                           double ratio, double min_px);
 
+struct BackwardFillCounts {
+  int filled = 0;    // forward gaps filled
+  int replaced = 0;  // forward points replaced by backward ones seen by more cameras
+};
+
 // Fills `forward` (measured by the cameras `forward_cameras`, empty: unknown) from `backward`
-// (see above); `taken[group][marker]` marks what was taken, filled or replaced (sized like
-// `forward`). Returns the samples taken.
-StatusOr<int> FillFromBackwardPass(PassRows* forward, const CameraMasks& forward_cameras,
-                                   const BackwardPassRows& backward,
-                                   std::vector<std::vector<bool>>* taken,
-                                   const BackwardFillOptions& options = {});
+// (see above); `changed[group][marker]` marks the samples filled or replaced (sized like
+// `forward`).
+StatusOr<BackwardFillCounts> FillFromBackwardPass(PassRows* forward,
+                                                  const CameraMasks& forward_cameras,
+                                                  const BackwardPassRows& backward,
+                                                  std::vector<std::vector<bool>>* changed,
+                                                  const BackwardFillOptions& options = {});
 
 }  // namespace mocap

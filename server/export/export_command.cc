@@ -146,7 +146,8 @@ int RunExportCommand(int argc, char** argv) {
     std::cerr << kProgram << ": warning: no backward pass: " << loaded->backward_error << std::endl;
   } else if (options.two_pass && options.backward_pass) {
     std::cerr << kProgram << ": the backward pass measured " << loaded->backward_samples
-              << " samples missing forwards" << std::endl;
+              << " samples missing forwards and replaced " << loaded->backward_replaced
+              << " it saw from more cameras" << std::endl;
   }
   if (!loaded->bridge_error.empty()) {
     std::cerr << kProgram << ": warning: no gap bridge: " << loaded->bridge_error << std::endl;

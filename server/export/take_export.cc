@@ -125,12 +125,13 @@ StatusOr<LoadedTake> LoadTake(const std::string& take_dir, const ExportOptions& 
       loaded.marker_set.names.push_back("M" + std::to_string(i));
   }
   if (backward) {
-    auto taken = FillFromBackward(base, size, &visitor, *overrides, loaded.marker_set.names.size(),
-                                  progress_from(1 - backward_share, backward_share));
-    if (taken.ok()) {
-      loaded.backward_samples = *taken;
+    auto counts = FillFromBackward(base, size, &visitor, *overrides, loaded.marker_set.names.size(),
+                                   progress_from(1 - backward_share, backward_share));
+    if (counts.ok()) {
+      loaded.backward_samples = counts->filled;
+      loaded.backward_replaced = counts->replaced;
     } else {  // the forward result stands
-      loaded.backward_error = take::JournalPath(take_dir) + ": " + taken.error();
+      loaded.backward_error = take::JournalPath(take_dir) + ": " + counts.error();
     }
   }
   if (backward && options.bridge_gaps) {
@@ -216,6 +217,7 @@ Status WriteTakeState(const LoadedTake& loaded, const std::string& state) {
   json["cameras"] = loaded.camera_names;
   json["groups"] = loaded.scan.groups;
   json["backward_pass_samples"] = loaded.backward_samples;
+  json["backward_pass_replaced"] = loaded.backward_replaced;
   if (!loaded.backward_error.empty()) json["backward_pass_error"] = loaded.backward_error;
   json["bridged_samples"] = loaded.bridged_samples;
   if (!loaded.bridge_error.empty()) json["bridge_error"] = loaded.bridge_error;

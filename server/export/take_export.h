@@ -64,7 +64,8 @@ struct LoadedTake {
   MarkerTake take;                        // after the optional filters
   std::vector<std::vector<bool>> filled;  // [frame][marker]: filled by --max-gap
   int filled_samples = 0;
-  int backward_samples = 0;  // measurements the backward pass added (ExportOptions::backward_pass)
+  int backward_samples = 0;   // measurements the backward pass added (ExportOptions::backward_pass)
+  int backward_replaced = 0;  // forward points it replaced (seen by more cameras backwards)
   std::string backward_error;  // why the backward pass added nothing (the forward result stands)
   int bridged_samples = 0;     // measurements the gap bridge added (ExportOptions::bridge_gaps)
   std::string bridge_error;    // why the gap bridge added nothing

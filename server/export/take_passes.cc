@@ -97,9 +97,11 @@ StatusOr<BackwardPassRows> LabelBackwards(const uint8_t* base, size_t size,
 
 }  // namespace
 
-StatusOr<int> FillFromBackward(const uint8_t* base, size_t size, Retriangulator* forward,
-                               const std::map<std::string, Camera>& overrides, size_t markers,
-                               const std::function<void(double)>& progress) {
+StatusOr<BackwardFillCounts> FillFromBackward(const uint8_t* base, size_t size,
+                                              Retriangulator* forward,
+                                              const std::map<std::string, Camera>& overrides,
+                                              size_t markers,
+                                              const std::function<void(double)>& progress) {
   auto backward = LabelBackwards(base, size, *forward, overrides, markers, progress);
   if (!backward.ok()) return Error{backward.error()};
   PassRows rows(forward->frames_.size());
@@ -109,21 +111,21 @@ StatusOr<int> FillFromBackward(const uint8_t* base, size_t size, Retriangulator*
     rows[k].resize(markers, MarkerTake::Missing());
     cameras[k] = forward->frames_[k].camera_mask;
   }
-  std::vector<std::vector<bool>> taken;
+  std::vector<std::vector<bool>> changed;
   // rows unchanged on an error
-  auto count = FillFromBackwardPass(&rows, cameras, *backward, &taken);
+  auto counts = FillFromBackwardPass(&rows, cameras, *backward, &changed);
   for (size_t k = 0; k < rows.size(); ++k) {
     TakeFrame& frame = forward->frames_[k];
     frame.positions_m = std::move(rows[k]);
-    if (!count.ok()) continue;
+    if (!counts.ok()) continue;
     // A replaced point's error and cameras are the backward pass's (a filled one's unknown).
     for (size_t m = 0; m < markers && m < frame.camera_mask.size(); ++m) {
-      if (!taken[k][m] || frame.camera_mask[m] == 0) continue;
+      if (!changed[k][m] || frame.camera_mask[m] == 0) continue;
       frame.camera_mask[m] = backward->camera_mask[k][m];
       if (m < frame.rms_px.size()) frame.rms_px[m] = backward->rms_px[k][m];
     }
   }
-  return count;
+  return counts;
 }
 
 StatusOr<int> BridgeGaps(const uint8_t* base, size_t size, Retriangulator* forward,

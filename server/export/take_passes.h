@@ -21,6 +21,7 @@
 #include "common/formats/marker_take.h"
 #include "common/markers/marker_set.h"
 #include "common/util/status.h"
+#include "server/export/backward_fill.h"
 #include "server/export/take_export.h"
 #include "server/reconstruction/group_reconstructor.h"
 #include "server/take/journal_format.h"
@@ -166,11 +167,13 @@ class Retriangulator : public take::JournalVisitor {
 
 // Labels the take backwards (from `forward`'s end) and fills `forward`'s rows where the
 // backward tracks join its own (backward_fill.h). `base`/`size`: the journal the forward pass
-// read; rows of `markers` markers. Returns the samples taken; on an error `forward` is as it
-// was.
-StatusOr<int> FillFromBackward(const uint8_t* base, size_t size, Retriangulator* forward,
-                               const std::map<std::string, Camera>& overrides, size_t markers,
-                               const std::function<void(double)>& progress);
+// read; rows of `markers` markers. Returns the samples filled and replaced; on an error
+// `forward` is as it was.
+StatusOr<BackwardFillCounts> FillFromBackward(const uint8_t* base, size_t size,
+                                              Retriangulator* forward,
+                                              const std::map<std::string, Camera>& overrides,
+                                              size_t markers,
+                                              const std::function<void(double)>& progress);
 
 // Bridges `forward`'s short gaps from the groups' own 2D points (gap_bridge.h). Returns the
 // samples taken; on an error `forward` is as it was.

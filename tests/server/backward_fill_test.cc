@@ -11,6 +11,11 @@ namespace {
 
 const Eigen::Vector3d kMissing = MarkerTake::Missing();
 
+// The samples filled or replaced; -1 on an error.
+int Taken(const StatusOr<BackwardFillCounts>& counts) {
+  return counts.ok() ? counts->filled + counts->replaced : -1;
+}
+
 // Two markers, 8 groups: marker 0 moves 1 cm per group along x, marker 1 stays 0.5 m away.
 Eigen::Vector3d At(size_t m, size_t g) {
   return Eigen::Vector3d(0.01 * static_cast<double>(g), 0.5 * static_cast<double>(m), 1);
@@ -40,7 +45,8 @@ TEST(BackwardFill, AJoinedSegmentFillsTheGap) {
   std::vector<std::vector<bool>> taken;
   auto count = FillFromBackwardPass(&forward, {}, Backward(), &taken);
   ASSERT_TRUE(count.ok()) << count.error();
-  EXPECT_EQ(*count, 3);
+  EXPECT_EQ(count->filled, 3);
+  EXPECT_EQ(count->replaced, 0);
   for (size_t g = 0; g < 8; ++g) {
     EXPECT_EQ(taken[g][0], g >= 2 && g < 5) << g;
     EXPECT_FALSE(taken[g][1]);
@@ -51,14 +57,14 @@ TEST(BackwardFill, AJoinedSegmentFillsTheGap) {
 TEST(BackwardFill, TheTakesEndsAndCoastingAreFilledToo) {
   std::vector<std::vector<bool>> taken;
   PassRows start = WithGap(0, 4, 1);
-  EXPECT_EQ(*FillFromBackwardPass(&start, {}, Backward(), &taken), 4);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&start, {}, Backward(), &taken)), 4);
   PassRows end = WithGap(5, 8);
-  EXPECT_EQ(*FillFromBackwardPass(&end, {}, Backward(), &taken), 3);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&end, {}, Backward(), &taken)), 3);
   // The backward track coasted through group 3 (not measured there, the same segment).
   BackwardPassRows coasting = Backward();
   coasting.positions_m[3][0] = kMissing;
   PassRows forward = WithGap(0, 5);
-  EXPECT_EQ(*FillFromBackwardPass(&forward, {}, coasting, &taken), 4);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, {}, coasting, &taken)), 4);
   EXPECT_FALSE(taken[3][0]);
 }
 
@@ -68,46 +74,46 @@ TEST(BackwardFill, OnlyGapsNextToAJoinAndToNoDisagreementAreFilled) {
   BackwardPassRows restarted = Backward();
   for (size_t g = 0; g < 4; ++g) restarted.segment[g][0] = 7;
   PassRows forward = WithGap(0, 5);
-  EXPECT_EQ(*FillFromBackwardPass(&forward, {}, restarted, &taken), 1);  // group 4, segment 1
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, {}, restarted, &taken)), 1);  // group 4, segment 1
   EXPECT_TRUE(taken[4][0]);
   // Measured by both passes, but 2 mm apart everywhere: not the same points.
   BackwardPassRows shifted = Backward();
   for (size_t g = 0; g < 8; ++g) shifted.positions_m[g][0] += Eigen::Vector3d(0.002, 0, 0);
   forward = WithGap(2, 5);
-  EXPECT_EQ(*FillFromBackwardPass(&forward, {}, shifted, &taken), 0);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, {}, shifted, &taken)), 0);
   // Joined after the gap, but 5 cm apart just before it: one of the two was on another marker.
   BackwardPassRows jumped = Backward();
   jumped.positions_m[1][0] += Eigen::Vector3d(0, 0.05, 0);
   forward = WithGap(2, 5);
-  EXPECT_EQ(*FillFromBackwardPass(&forward, {}, jumped, &taken), 0);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, {}, jumped, &taken)), 0);
   // 5 mm apart just before it (near: neither joined nor apart), 5 cm in the group before that.
   jumped.positions_m[1][0] = At(0, 1) + Eigen::Vector3d(0, 0.005, 0);
   jumped.positions_m[0][0] = At(0, 0) + Eigen::Vector3d(0, 0.05, 0);
   forward = WithGap(2, 5);
-  EXPECT_EQ(*FillFromBackwardPass(&forward, {}, jumped, &taken), 0);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, {}, jumped, &taken)), 0);
   // 15 mm apart just before it, on no other marker: a biased measurement, neither; the
   // disagreement farther back is the nearest one.
   jumped.positions_m[1][0] = At(0, 1) + Eigen::Vector3d(0, 0.015, 0);
   forward = WithGap(2, 5);
-  EXPECT_EQ(*FillFromBackwardPass(&forward, {}, jumped, &taken), 0);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, {}, jumped, &taken)), 0);
   jumped.positions_m[0][0] = At(0, 0);  // a join there instead
   forward = WithGap(2, 5);
-  EXPECT_EQ(*FillFromBackwardPass(&forward, {}, jumped, &taken), 3);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, {}, jumped, &taken)), 3);
   // 15 mm from the forward point and within 12 mm of marker 1's: on marker 1, a disagreement.
   PassRows crowded = WithGap(2, 5);
   crowded[1][1] = At(0, 1) + Eigen::Vector3d(0.025, 0, 0);  // marker 1 next to marker 0 there
   jumped.positions_m[1][0] = At(0, 1) + Eigen::Vector3d(0.015, 0, 0);
-  EXPECT_EQ(*FillFromBackwardPass(&crowded, {}, jumped, &taken), 0);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&crowded, {}, jumped, &taken)), 0);
   // A join between the gap and a disagreement farther back: the track agreed since.
   jumped.positions_m[0][0] = At(0, 0) + Eigen::Vector3d(0, 0.05, 0);
   jumped.positions_m[1][0] = At(0, 1);
   forward = WithGap(2, 5);
-  EXPECT_EQ(*FillFromBackwardPass(&forward, {}, jumped, &taken), 3);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, {}, jumped, &taken)), 3);
   // Segment 0: not a track.
   BackwardPassRows untracked = Backward();
   for (size_t g = 0; g < 8; ++g) untracked.segment[g][0] = 0;
   forward = WithGap(2, 5);
-  EXPECT_EQ(*FillFromBackwardPass(&forward, {}, untracked, &taken), 0);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, {}, untracked, &taken)), 0);
   EXPECT_FALSE(std::isfinite(forward[3][0].x()));
 }
 
@@ -116,11 +122,11 @@ TEST(BackwardFill, ABackwardPointOnAnotherMarkerIsRefused) {
   backward.positions_m[3][0] = At(1, 3) + Eigen::Vector3d(0.011, 0, 0);  // 11 mm from marker 1
   std::vector<std::vector<bool>> taken;
   PassRows forward = WithGap(2, 5);
-  EXPECT_EQ(*FillFromBackwardPass(&forward, {}, backward, &taken), 2);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, {}, backward, &taken)), 2);
   EXPECT_FALSE(taken[3][0]);
   backward.positions_m[3][0] = At(1, 3) + Eigen::Vector3d(0.013, 0, 0);
   forward = WithGap(2, 5);
-  EXPECT_EQ(*FillFromBackwardPass(&forward, {}, backward, &taken), 3);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, {}, backward, &taken)), 3);
 }
 
 // Every marker seen by `cameras` cameras (slots 0 .. cameras-1) in every group.
@@ -142,7 +148,10 @@ TEST(BackwardFill, AForwardPointSeenByFewerCamerasIsReplacedAndNoLongerBlocksThe
   };
   std::vector<std::vector<bool>> taken;
   PassRows forward = wrong_at_5();
-  EXPECT_EQ(*FillFromBackwardPass(&forward, forward_cameras, backward, &taken), 4);
+  auto counts = FillFromBackwardPass(&forward, forward_cameras, backward, &taken);
+  ASSERT_TRUE(counts.ok()) << counts.error();
+  EXPECT_EQ(counts->filled, 3);
+  EXPECT_EQ(counts->replaced, 1);
   for (size_t g = 2; g <= 5; ++g) {
     EXPECT_TRUE(taken[g][0]) << g;
     EXPECT_EQ(forward[g][0], At(0, g)) << g;
@@ -150,15 +159,15 @@ TEST(BackwardFill, AForwardPointSeenByFewerCamerasIsReplacedAndNoLongerBlocksThe
   // As many cameras: nothing says which pass is right, the disagreement stands.
   forward_cameras[5][0] = 0b1111;
   forward = wrong_at_5();
-  EXPECT_EQ(*FillFromBackwardPass(&forward, forward_cameras, backward, &taken), 0);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, forward_cameras, backward, &taken)), 0);
   // Unknown cameras, or the rule off: the same.
   forward = wrong_at_5();
-  EXPECT_EQ(*FillFromBackwardPass(&forward, {}, backward, &taken), 0);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, {}, backward, &taken)), 0);
   forward_cameras[5][0] = 0b11;
   BackwardFillOptions off;
   off.outvote_views = 0;
   forward = wrong_at_5();
-  EXPECT_EQ(*FillFromBackwardPass(&forward, forward_cameras, backward, &taken, off), 0);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, forward_cameras, backward, &taken, off)), 0);
   EXPECT_EQ(forward[5][0], At(0, 5) + Eigen::Vector3d(0, 0.05, 0));
 }
 
@@ -171,18 +180,18 @@ TEST(BackwardFill, ANearForwardPointSeenByFewerCamerasIsReplaced) {
   PassRows forward = Full();
   forward[4][0] += Eigen::Vector3d(0.005, 0, 0);
   std::vector<std::vector<bool>> taken;
-  EXPECT_EQ(*FillFromBackwardPass(&forward, forward_cameras, backward, &taken), 1);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, forward_cameras, backward, &taken)), 1);
   EXPECT_TRUE(taken[4][0]);
   EXPECT_EQ(forward[4][0], At(0, 4));
   // Not a backward point within 12 mm of another marker, nor one with a large error.
   forward = Full();
   forward[4][0] += Eigen::Vector3d(0.005, 0, 0);
   forward[4][1] = At(0, 4) + Eigen::Vector3d(0, 0.011, 0);
-  EXPECT_EQ(*FillFromBackwardPass(&forward, forward_cameras, backward, &taken), 0);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, forward_cameras, backward, &taken)), 0);
   backward.rms_px[4][0] = 0.4f;
   forward = Full();
   forward[4][0] += Eigen::Vector3d(0.005, 0, 0);
-  EXPECT_EQ(*FillFromBackwardPass(&forward, forward_cameras, backward, &taken), 0);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, forward_cameras, backward, &taken)), 0);
 }
 
 // Above 3 times the median reprojection error: not taken.
@@ -191,11 +200,11 @@ TEST(BackwardFill, AMeasurementWithALargeErrorIsNotTaken) {
   backward.rms_px[3][0] = 0.4f;
   std::vector<std::vector<bool>> taken;
   PassRows forward = WithGap(2, 5);
-  EXPECT_EQ(*FillFromBackwardPass(&forward, {}, backward, &taken), 2);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, {}, backward, &taken)), 2);
   EXPECT_FALSE(taken[3][0]);
   backward.rms_px[3][0] = 0.29f;
   forward = WithGap(2, 5);
-  EXPECT_EQ(*FillFromBackwardPass(&forward, {}, backward, &taken), 3);
+  EXPECT_EQ(Taken(FillFromBackwardPass(&forward, {}, backward, &taken)), 3);
 }
 
 TEST(BackwardFill, RowsOfDifferentShapesAreAnError) {

@@ -229,6 +229,14 @@ struct MarkerLabellerOptions {
   // tracks and learnt distances too changed nothing. 0: off.
   double twin_swap_min_gain_m = 0.02;
   int twin_swap_groups = 3;
+  // A lost marker is not found again where its twin, lost too, would fit their shared live
+  // partner better, by this in all: the bones' lengths known (bone_min_frames groups, varying no
+  // more than bone_max_deviation_m). Seed 241 of the CMU walk (0.2 px noise, 10% dropout): in
+  // the export's first pass LMT5, lost in the recorded LTOE glitch, was found again on LTOE's
+  // blobs (LTOE lost too), 216 mm from LHEE where LMT5-LHEE was 197 mm (within its 19.8 mm
+  // tolerance) and LTOE-LHEE 223 mm, and stayed there: 9.59 mm RMS, 278 lost samples seen apart.
+  // With 10 mm: 3.38 mm and 4; no other of 82 recordings changed. 0: off.
+  double twin_reacquire_gain_m = 0.01;
   // Measured vs predicted, one group on (Validate). Real takes jitter: the CMU walk has markers
   // accelerating 10-30 mm per frame squared for a frame or two (and a 84 mm glitch of LTOE).
   double max_jump_m = 0.05;
@@ -506,6 +514,10 @@ class MarkerLabeller {
       const std::vector<bool>& searching, PairTriangulations* pairs) const;
   // nullopt: (m, n) not known to move rigidly; else whether `distance_m` fits their distance.
   std::optional<bool> PairFits(size_t m, size_t n, double distance_m) const;
+  // Whether x, where lost marker m is hypothesised, fits the bone of m's twin (not live) to a
+  // live shared partner better than m's own by twin_reacquire_gain_m.
+  bool NearerTwinsBones(size_t m, const Eigen::Vector3d& x,
+                        const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const;
   // nullopt: (m, n) not known to move rigidly; else how far from their mean distance a distance
   // fits (PairFits).
   std::optional<double> PairTolerance(size_t m, size_t n) const;

@@ -311,6 +311,7 @@ std::optional<int> MarkerLabeller::RigidSupport(
         (x - *live_positions[n]).norm() < options_.min_marker_separation_m)
       return std::nullopt;
   }
+  if (NearerTwinsBones(m, x, live_positions)) return std::nullopt;
   // At the distance it always had from the live markers it moves rigidly with (its limb).
   int support = 0;
   for (size_t n = 0; n < live_positions.size(); ++n) {
@@ -321,6 +322,35 @@ std::optional<int> MarkerLabeller::RigidSupport(
     ++support;
   }
   return support;
+}
+
+bool MarkerLabeller::NearerTwinsBones(
+    size_t m, const Eigen::Vector3d& x,
+    const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const {
+  if (options_.twin_reacquire_gain_m <= 0) return false;
+  const auto length = [&](size_t a, size_t b) -> std::optional<double> {
+    if (a >= pair_stride_ || b >= pair_stride_) return std::nullopt;
+    const PairDistance& pair = pair_distances_[PairIndex(a, b)];
+    if (!pair.bone || pair.frames < options_.bone_min_frames ||
+        pair.deviation_m > options_.bone_max_deviation_m)
+      return std::nullopt;
+    return pair.mean_m;
+  };
+  for (const TwinCheck& twins : twin_checks_) {
+    if (twins.a != static_cast<int>(m) && twins.b != static_cast<int>(m)) continue;
+    const size_t twin = static_cast<size_t>(twins.a == static_cast<int>(m) ? twins.b : twins.a);
+    if (twin < live_positions.size() && live_positions[twin]) continue;
+    for (const auto& [partner, image] : twins.partners) {
+      const size_t p = static_cast<size_t>(partner);
+      if (p >= live_positions.size() || !live_positions[p]) continue;
+      const auto own = length(m, p), twins_own = length(twin, p);
+      if (!own || !twins_own) continue;
+      const double d = (x - *live_positions[p]).norm();
+      if (std::abs(d - *twins_own) + options_.twin_reacquire_gain_m < std::abs(d - *own))
+        return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace mocap

@@ -680,6 +680,73 @@ TEST_F(FarBestFitTest, WithoutTheRuleTheWrongMarkerTakesThem) {
   EXPECT_LT((*frame.markers[2].position_m - Off(41)).norm(), 1e-6);
 }
 
+// Two feet, 1 m up, standing until group 25, then walking along +X at 2.4 m/s: the left one's
+// heel, toe 220 mm ahead, fifth metatarsal 190 mm ahead and 55 mm aside, ankle above the heel
+// (markers 0-3), the right one its mirror image (4-7). The left toe and fifth metatarsal are
+// twins: bones to the heel whose images are the right foot's. The toe is lost from group 20
+// (standing: its last velocity 0), the fifth metatarsal from group 30 (walking); at group 36
+// the toe's blob alone is back, unlabelled, in 3 cameras: 0.22 m from where the toe was lost,
+// 55 mm beside the fifth metatarsal's path, which fits it better. Bones are judged within 30 mm
+// (a noisy foot's tolerance: the blob is 22 mm off the fifth metatarsal's heel bone), rigid
+// distances within 0.3 m (not at all).
+class TwinReacquireTest : public LabellerTest {
+ protected:
+  static std::vector<Eigen::Vector3d> TwoFeet(int g) {
+    const Eigen::Vector3d heel(-0.5 + 0.02 * std::max(0, g - 25), 0.15, 1.0);
+    const std::vector<Eigen::Vector3d> left = {heel, heel + Eigen::Vector3d(0.22, 0, -0.02),
+                                               heel + Eigen::Vector3d(0.19, 0.055, -0.02),
+                                               heel + Eigen::Vector3d(0.02, 0, 0.08)};
+    std::vector<Eigen::Vector3d> feet = left;
+    for (Eigen::Vector3d x : left) feet.push_back({x.x(), -x.y(), x.z()});
+    return feet;
+  }
+  static Group Without(Group group, int marker) {
+    for (View& v : group.views) {
+      auto& points = v.frame.points;
+      points.erase(std::remove_if(points.begin(), points.end(),
+                                  [&](const auto& p) { return p.marker_index == marker; }),
+                   points.end());
+    }
+    return group;
+  }
+  Frame3D Back(double twin_reacquire_gain_m) {
+    MarkerLabellerOptions options;
+    options.bone_tolerance_m = 0.03;
+    options.rigid_tolerance_m = 0.3;
+    options.twin_reacquire_gain_m = twin_reacquire_gain_m;
+    labeller_ = MarkerLabeller(options);
+    std::vector<Bone> bones;
+    for (const int side : {0, 4})
+      for (const auto& [from, to] : {std::pair{0, 1}, {0, 2}, {1, 2}, {0, 3}})
+        bones.push_back({side + from, side + to});
+    labeller_.SetBones(bones);
+    labeller_.SetMirrors({4, 5, 6, 7, 0, 1, 2, 3});
+    for (int g = 0; g < 36; ++g) {
+      Group group = MakeGroup(g, TwoFeet(g));
+      if (g >= 20) group = Without(group, 1);
+      if (g >= 30) group = Without(group, 2);
+      Step(group, 8);
+    }
+    Group group = Without(Without(MakeGroup(36, TwoFeet(36)), 1), 2);
+    for (int slot : {0, 1, 2}) AddUnlabelled(&group, slot, TwoFeet(36)[1]);
+    return Step(group, 8);
+  }
+};
+
+TEST_F(TwinReacquireTest, ALostMarkerIsNotFoundWhereItsLostTwinsBoneFitsBetter) {
+  const Frame3D frame = Back(0.01);
+  EXPECT_FALSE(frame.markers[2].position_m);
+  ASSERT_TRUE(frame.markers[1].position_m);
+  EXPECT_LT((*frame.markers[1].position_m - TwoFeet(36)[1]).norm(), 1e-6);
+}
+
+TEST_F(TwinReacquireTest, WithoutTheRuleTheTwinTakesIt) {
+  const Frame3D frame = Back(0);
+  ASSERT_TRUE(frame.markers[2].position_m);
+  EXPECT_LT((*frame.markers[2].position_m - TwoFeet(36)[1]).norm(), 1e-6);
+  EXPECT_FALSE(frame.markers[1].position_m);
+}
+
 // Marker 3 hidden for 14 groups (search radius 0.63 m), then back on its path in cameras 0 and
 // 1, with a decoy 20 mm off it in cameras 1, 2 and 3 (a neighbour's blobs; the rigid tolerance
 // made wide enough for it): fits 0 and 0.03, within 0.05 of each other, where more views win.

@@ -422,8 +422,7 @@ std::optional<double> MarkerLabeller::PairTolerance(size_t m, size_t n) const {
   if (m >= pair_stride_ || n >= pair_stride_) return std::nullopt;
   const PairDistance& pair = pair_distances_[PairIndex(m, n)];
   double tolerance_m = options_.rigid_tolerance_m;
-  if (pair.bone && pair.frames >= options_.bone_min_frames &&
-      pair.deviation_m <= options_.bone_max_deviation_m) {
+  if (KnownBone(pair)) {
     tolerance_m = options_.bone_tolerance_m;
   } else if (pair.frames < options_.rigid_min_frames ||
              pair.deviation_m > options_.rigid_max_deviation_m) {

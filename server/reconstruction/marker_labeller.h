@@ -527,6 +527,13 @@ class MarkerLabeller {
     return pair.frames >= options_.rigid_min_frames &&
            pair.deviation_m <= options_.bone_max_deviation_m;
   }
+  // A bone of the marker set whose length is known well enough to check a distance by (within
+  // bone_tolerance_m): measured in bone_min_frames groups, varying no more than
+  // bone_max_deviation_m.
+  bool KnownBone(const PairDistance& pair) const {
+    return pair.bone && pair.frames >= options_.bone_min_frames &&
+           pair.deviation_m <= options_.bone_max_deviation_m;
+  }
   struct SwapCost {  // of one marker's measurement against its rigid partners' (ExchangeSwapped)
     int partners = 0;
     double as_is_m = 0, exchanged_m = 0;  // sum of |distance - mean|

@@ -331,17 +331,15 @@ bool MarkerLabeller::NearerTwinsBones(
   const auto length = [&](size_t a, size_t b) -> std::optional<double> {
     if (a >= pair_stride_ || b >= pair_stride_) return std::nullopt;
     const PairDistance& pair = pair_distances_[PairIndex(a, b)];
-    if (!pair.bone || pair.frames < options_.bone_min_frames ||
-        pair.deviation_m > options_.bone_max_deviation_m)
-      return std::nullopt;
+    if (!KnownBone(pair)) return std::nullopt;
     return pair.mean_m;
   };
   for (const TwinCheck& twins : twin_checks_) {
     if (twins.a != static_cast<int>(m) && twins.b != static_cast<int>(m)) continue;
     const size_t twin = static_cast<size_t>(twins.a == static_cast<int>(m) ? twins.b : twins.a);
     if (twin < live_positions.size() && live_positions[twin]) continue;
-    for (const auto& [partner, image] : twins.partners) {
-      const size_t p = static_cast<size_t>(partner);
+    for (const auto& shared : twins.partners) {
+      const size_t p = static_cast<size_t>(shared.first);
       if (p >= live_positions.size() || !live_positions[p]) continue;
       const auto own = length(m, p), twins_own = length(twin, p);
       if (!own || !twins_own) continue;

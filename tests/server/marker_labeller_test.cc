@@ -83,6 +83,17 @@ class LabellerTest : public ::testing::Test {
     group->views[slot].frame.points.push_back({protocol::kUnlabeled, pixel->x(), pixel->y(), 6});
   }
 
+  // `group` with marker `marker`'s labelled points taken out (hidden from every camera).
+  static Group WithoutMarker(Group group, int marker) {
+    for (View& v : group.views) {
+      auto& points = v.frame.points;
+      points.erase(std::remove_if(points.begin(), points.end(),
+                                  [&](const auto& p) { return p.marker_index == marker; }),
+                   points.end());
+    }
+    return group;
+  }
+
   static int LabelOfPointNear(const View& view, const Eigen::Vector2d& pixel) {
     for (const auto& p : view.frame.points)
       if ((Eigen::Vector2d(p.x, p.y) - pixel).norm() < 1e-6) return p.marker_index;
@@ -646,19 +657,10 @@ class FarBestFitTest : public FarPairTest {
       }
       return group;
     };
-    const auto without = [](Group group, int marker) {
-      for (View& v : group.views) {
-        auto& points = v.frame.points;
-        points.erase(std::remove_if(points.begin(), points.end(),
-                                    [&](const auto& p) { return p.marker_index == marker; }),
-                     points.end());
-      }
-      return group;
-    };
     for (int g = 0; g < 32; ++g) Step(sized(MakeGroup(g, Markers(g))), 4);
-    for (int g = 32; g < 40; ++g) Step(without(sized(MakeGroup(g, Markers(g))), 2), 4);
-    Step(without(without(MakeGroup(40, Markers(40)), 2), 3), 4);
-    Group group = without(without(MakeGroup(41, Markers(41)), 2), 3);
+    for (int g = 32; g < 40; ++g) Step(WithoutMarker(sized(MakeGroup(g, Markers(g))), 2), 4);
+    Step(WithoutMarker(WithoutMarker(MakeGroup(40, Markers(40)), 2), 3), 4);
+    Group group = WithoutMarker(WithoutMarker(MakeGroup(41, Markers(41)), 2), 3);
     for (int slot : {0, 1, 2}) {
       const auto pixel = pointers_[slot]->ProjectToPixel(Off(41));
       group.views[slot].frame.points.push_back(
@@ -700,15 +702,6 @@ class TwinReacquireTest : public LabellerTest {
     for (Eigen::Vector3d x : left) feet.push_back({x.x(), -x.y(), x.z()});
     return feet;
   }
-  static Group Without(Group group, int marker) {
-    for (View& v : group.views) {
-      auto& points = v.frame.points;
-      points.erase(std::remove_if(points.begin(), points.end(),
-                                  [&](const auto& p) { return p.marker_index == marker; }),
-                   points.end());
-    }
-    return group;
-  }
   Frame3D Back(double twin_reacquire_gain_m) {
     MarkerLabellerOptions options;
     options.bone_tolerance_m = 0.03;
@@ -723,11 +716,11 @@ class TwinReacquireTest : public LabellerTest {
     labeller_.SetMirrors({4, 5, 6, 7, 0, 1, 2, 3});
     for (int g = 0; g < 36; ++g) {
       Group group = MakeGroup(g, TwoFeet(g));
-      if (g >= 20) group = Without(group, 1);
-      if (g >= 30) group = Without(group, 2);
+      if (g >= 20) group = WithoutMarker(group, 1);
+      if (g >= 30) group = WithoutMarker(group, 2);
       Step(group, 8);
     }
-    Group group = Without(Without(MakeGroup(36, TwoFeet(36)), 1), 2);
+    Group group = WithoutMarker(WithoutMarker(MakeGroup(36, TwoFeet(36)), 1), 2);
     for (int slot : {0, 1, 2}) AddUnlabelled(&group, slot, TwoFeet(36)[1]);
     return Step(group, 8);
   }

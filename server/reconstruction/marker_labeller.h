@@ -341,6 +341,21 @@ struct MarkerLabellerOptions {
   // 131 and 169 mm), so a mirrored length is no measure of one marker on its own; between twins
   // it only has to say which fits better (the feet's bones differ by 3-18 mm).
   bool name_by_mirror = true;
+  // Two markers costed by their mean distances to different partners are no measure of each
+  // other: where both are nearest the same orphan, the one nearer its own partners would take
+  // it. In the CMU walk (auto-labelled, 0.2 px, 20% dropout, seed 261) LANK (off LSHN) and LHEE
+  // (off LTOE and LMT5) were both unnamed: the ankle is nearer the toe markers than the heel
+  // is, so LHEE took the ankle's orphan, LANK by elimination the heel's, exchanged for the whole
+  // take (19.1 mm RMS). Such contested markers are costed by their mirrored bones instead (known
+  // from bone_min_frames groups, varying no more than bone_max_deviation_m: the right foot's
+  // from the take's first groups) where each then fits an orphan within mirror_contest_fit_m,
+  // and not the same one. Within that fit the CMU set's asymmetric placements (the thighs' 150
+  // mm) cannot pass for a fit. Where a mirrored length is not known yet (the right foot not
+  // named either), such markers name nothing for up to mirror_contest_wait_groups groups, then
+  // fall back to their distances, as markers with no mirror image (C7, STRN) do at once.
+  // Over 82 recordings only seed 261's changed (19.05 -> 3.71 mm). 0: off.
+  double mirror_contest_fit_m = 0.025;
+  int mirror_contest_wait_groups = 30;
 };
 
 class MarkerLabeller {
@@ -668,7 +683,8 @@ class MarkerLabeller {
     Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
     uint64_t sequence = 0;
     int groups = 0;
-    bool clean = false;  // the last orphan may be given as an earlier measurement
+    int contested_groups = 0;  // waited for mirrored lengths (mirror_contest_wait_groups)
+    bool clean = false;        // the last orphan may be given as an earlier measurement
     std::vector<EarlierMeasurement> chain;  // the clean orphans of those groups but the last
   };
   void NameByBones(std::vector<ViewLabels>* views, uint64_t sequence, int marker_count);
@@ -697,8 +713,9 @@ class MarkerLabeller {
   // when one is not known.
   std::vector<double> PoseBoneLengths(size_t m, const std::vector<int>& partners) const;
   // The lengths of the bones mirroring those from marker m to `partners` (name_by_mirror), or
-  // empty when one is not known.
-  std::vector<double> MirroredBoneLengths(size_t m, const std::vector<int>& partners) const;
+  // empty when one is not known: by SteadyLength, or where `known_bones_suffice` by KnownBone.
+  std::vector<double> MirroredBoneLengths(size_t m, const std::vector<int>& partners,
+                                          bool known_bones_suffice = false) const;
   // Per view, the unclaimed unlabelled points within max_bone_length_m of a partner (nearest
   // first, a few).
   std::vector<std::vector<int>> OrphanCandidates(

@@ -45,6 +45,14 @@ double BoneCost(const Unnamed& u, const Eigen::Vector3d& x, double max_bone_leng
   return sum / static_cast<double>(u.partners_m.size());
 }
 
+// The orphan a row of costs has least, or nullopt when none is finite.
+std::optional<size_t> Nearest(const std::vector<double>& row) {
+  if (row.empty()) return std::nullopt;
+  const size_t best = std::min_element(row.begin(), row.end()) - row.begin();
+  if (!std::isfinite(row[best])) return std::nullopt;
+  return best;
+}
+
 // Unnamed marker i's orphan when it is the mutual nearest: nearer to i's partners than any
 // other orphan is, and nearer to them than to any other unnamed marker's costed the same way
 // (`comparable`), both by `margin_m`.
@@ -52,9 +60,9 @@ std::optional<size_t> ClearestOrphan(const std::vector<std::vector<double>>& cos
                                      double margin_m,
                                      const std::function<bool(size_t, size_t)>& comparable) {
   const std::vector<double>& row = cost[i];
-  if (row.empty()) return std::nullopt;
-  const size_t best = std::min_element(row.begin(), row.end()) - row.begin();
-  if (!std::isfinite(row[best])) return std::nullopt;
+  const auto nearest = Nearest(row);
+  if (!nearest) return std::nullopt;
+  const size_t best = *nearest;
   for (size_t o = 0; o < row.size(); ++o)
     if (o != best && row[o] - row[best] < margin_m) return std::nullopt;
   for (size_t j = 0; j < cost.size(); ++j)
@@ -95,6 +103,51 @@ std::vector<std::optional<size_t>> PickOrphans(
     }
   }
   return picks;
+}
+
+// Unnamed markers costed by distance to different partners that are nearest the same orphan
+// (see MarkerLabellerOptions::mirror_contest_fit_m) take their mirrored lengths
+// (`mirrored(u, rival)`: empty when not known yet, nullopt when they never can be while u and
+// its rival are unnamed) where each then fits a different orphan within fit_m. Returns, per
+// unnamed marker, whether it is in such a contest with a mirrored length not known yet.
+std::vector<bool> CostContestsByMirror(
+    const std::vector<Eigen::Vector3d>& orphans_m,
+    const std::function<std::optional<std::vector<double>>(const Unnamed&, const Unnamed&)>&
+        mirrored,
+    double max_bone_length_m, double fit_m, std::vector<Unnamed>* unnamed,
+    std::vector<std::vector<double>>* cost) {
+  std::vector<bool> unknown(unnamed->size(), false);
+  for (size_t i = 0; i < unnamed->size(); ++i) {
+    for (size_t j = i + 1; j < unnamed->size(); ++j) {
+      Unnamed &a = (*unnamed)[i], &b = (*unnamed)[j];
+      if (a.by_length() || b.by_length() || a.partners == b.partners) continue;
+      const auto nearest = Nearest((*cost)[i]);
+      if (!nearest || nearest != Nearest((*cost)[j])) continue;
+      const auto lengths_a = mirrored(a, b), lengths_b = mirrored(b, a);
+      if (!lengths_a || !lengths_b) continue;
+      if (lengths_a->empty() || lengths_b->empty()) {
+        unknown[i] = unknown[j] = true;
+        continue;
+      }
+      Unnamed by_mirror_a = a, by_mirror_b = b;
+      by_mirror_a.lengths_m = *lengths_a;
+      by_mirror_b.lengths_m = *lengths_b;
+      by_mirror_a.cost = by_mirror_b.cost = Unnamed::Cost::kMirror;
+      std::vector<double> row_a, row_b;
+      for (const Eigen::Vector3d& x : orphans_m) {
+        row_a.push_back(BoneCost(by_mirror_a, x, max_bone_length_m));
+        row_b.push_back(BoneCost(by_mirror_b, x, max_bone_length_m));
+      }
+      const auto fit_a = Nearest(row_a), fit_b = Nearest(row_b);
+      if (!fit_a || !fit_b || fit_a == fit_b || row_a[*fit_a] > fit_m || row_b[*fit_b] > fit_m)
+        continue;
+      a = std::move(by_mirror_a);
+      b = std::move(by_mirror_b);
+      (*cost)[i] = std::move(row_a);
+      (*cost)[j] = std::move(row_b);
+    }
+  }
+  return unknown;
 }
 
 }  // namespace
@@ -153,6 +206,33 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
   for (size_t i = 0; i < unnamed.size(); ++i)
     for (size_t o = 0; o < orphans.size(); ++o)
       cost[i][o] = BoneCost(unnamed[i], orphans[o].position_m, options_.max_bone_length_m);
+  if (options_.name_by_mirror && options_.mirror_contest_fit_m > 0) {
+    std::vector<Eigen::Vector3d> orphans_m;
+    for (const Orphan& orphan : orphans) orphans_m.push_back(orphan.position_m);
+    // nullopt where a length cannot be known while both are unnamed: u has no mirror image,
+    // or a mirrored bone is the rival's (LBHD and RBHD, each other's images) or u's own
+    // (LFHD-RFHD).
+    const auto mirrored = [&](const Unnamed& u,
+                              const Unnamed& rival) -> std::optional<std::vector<double>> {
+      const size_t m = static_cast<size_t>(u.marker);
+      if (m >= mirror_.size() || mirror_[m] < 0 || mirror_[m] == u.marker) return std::nullopt;
+      const auto image = [&](int p) {
+        return static_cast<size_t>(p) < mirror_.size() && mirror_[p] >= 0 ? mirror_[p] : p;
+      };
+      if (mirror_[m] == rival.marker) return std::nullopt;
+      for (const int p : u.partners)
+        if (image(p) == u.marker || image(p) == rival.marker) return std::nullopt;
+      return MirroredBoneLengths(m, u.partners, /*known_bones_suffice=*/true);
+    };
+    const std::vector<bool> unknown =
+        CostContestsByMirror(orphans_m, mirrored, options_.max_bone_length_m,
+                             options_.mirror_contest_fit_m, &unnamed, &cost);
+    for (size_t i = 0; i < unnamed.size(); ++i) {
+      PendingName& pending = pending_names_[unnamed[i].marker];
+      if (unknown[i] && pending.contested_groups++ < options_.mirror_contest_wait_groups)
+        std::fill(cost[i].begin(), cost[i].end(), std::numeric_limits<double>::infinity());
+    }
+  }
   const auto comparable = [&](size_t i, size_t j) {
     return unnamed[i].by_length() == unnamed[j].by_length();
   };
@@ -269,8 +349,8 @@ std::vector<double> MarkerLabeller::PoseBoneLengths(size_t m,
   return lengths_m;
 }
 
-std::vector<double> MarkerLabeller::MirroredBoneLengths(size_t m,
-                                                        const std::vector<int>& partners) const {
+std::vector<double> MarkerLabeller::MirroredBoneLengths(size_t m, const std::vector<int>& partners,
+                                                        bool known_bones_suffice) const {
   if (m >= mirror_.size() || mirror_[m] < 0) return {};
   const size_t m_mirror = static_cast<size_t>(mirror_[m]);
   std::vector<double> lengths_m;
@@ -279,7 +359,7 @@ std::vector<double> MarkerLabeller::MirroredBoneLengths(size_t m,
         static_cast<size_t>(p) < mirror_.size() && mirror_[p] >= 0 ? mirror_[p] : p;
     if (m_mirror >= pair_stride_ || static_cast<size_t>(p_mirror) >= pair_stride_) return {};
     const PairDistance& pair = pair_distances_[PairIndex(m_mirror, p_mirror)];
-    if (!SteadyLength(pair)) return {};
+    if (!(known_bones_suffice ? KnownBone(pair) : SteadyLength(pair))) return {};
     lengths_m.push_back(pair.mean_m);
   }
   return lengths_m;

@@ -1401,6 +1401,112 @@ TEST_F(MirrorNamingTest, WithoutMirrorsTheTwinsAreNeverNamed) {
   }
 }
 
+// An ankle (4) off a shin (1) and a heel (5) off a toe and metatarsal (6, 7), as the CMU
+// walk's left foot at frame 13; the right leg the same (8-12: shin, ankle, heel, toe,
+// metatarsal), 0.4 m to the side. Bones shin-ankle, ankle-heel, heel-toe, heel-metatarsal. The
+// ankle is nearer the shin than the heel is, and nearer the toe and metatarsal too: by their
+// mean distances both want the ankle's orphan.
+class ContestedNamingTest : public BoneNamingTest {
+ protected:
+  void Reset(const MarkerLabellerOptions& options) {
+    labeller_ = MarkerLabeller(options);
+    labeller_.SetBones({{1, 4}, {4, 5}, {5, 6}, {5, 7}, {8, 9}, {9, 10}, {10, 11}, {10, 12}});
+    labeller_.SetMirrors({-1, 8, -1, -1, 9, 10, 11, 12, 1, 4, 5, 6, 7});
+  }
+  static std::vector<Eigen::Vector3d> Legs(int g) {
+    const Eigen::Vector3d ankle(-0.174, -0.073, -0.135), heel(-0.200, -0.142, -0.100),
+        toe(-0.134, -0.074, -0.304), mt5(-0.168, -0.047, -0.271), side(-0.4, 0, 0);
+    return WithUnnamed(g, {{1, ankle},
+                           {1, heel},
+                           {1, toe},
+                           {1, mt5},
+                           {1, side},
+                           {1, side + ankle},
+                           {1, side + heel},
+                           {1, side + toe},
+                           {1, side + mt5}});
+  }
+  // Groups 0 .. groups - 1 with the left ankle and heel unlabelled everywhere and the right
+  // leg hidden before group `right_from`; whether 4 and 5 ended on their own markers or on
+  // each other's, and the first group both were measured (-1: never).
+  struct Named {
+    bool own = false, exchanged = false;
+    int at = -1;
+  };
+  Named Run(int groups, int right_from = 0) {
+    Named named;
+    for (int g = 0; g < groups; ++g) {
+      const auto markers = Legs(g);
+      Group group = MakeGroup(g, markers);
+      for (View& v : group.views) {
+        auto& points = v.frame.points;
+        for (auto& p : points)
+          if (p.marker_index == 4 || p.marker_index == 5) p.marker_index = protocol::kUnlabeled;
+        if (g < right_from)
+          points.erase(std::remove_if(points.begin(), points.end(),
+                                      [](const auto& p) { return p.marker_index >= 8; }),
+                       points.end());
+      }
+      const Frame3D frame = Step(group, static_cast<int>(markers.size()));
+      const auto at = [&](int m, int on) {
+        return frame.markers[m].position_m &&
+               (*frame.markers[m].position_m - markers[on]).norm() < 1e-6;
+      };
+      if (named.at < 0 && frame.markers[4].position_m && frame.markers[5].position_m) named.at = g;
+      named.own = at(4, 4) && at(5, 5);
+      named.exchanged = at(4, 5) && at(5, 4);
+    }
+    return named;
+  }
+};
+
+TEST_F(ContestedNamingTest, MarkersBothNearestOneOrphanAreNamedByTheirMirroredBones) {
+  Reset({});
+  EXPECT_TRUE(Run(40).own);
+}
+
+TEST_F(ContestedNamingTest, WithoutTheRuleTheHeelTakesTheAnklesOrphan) {
+  MarkerLabellerOptions options;
+  options.mirror_contest_fit_m = 0;
+  Reset(options);
+  EXPECT_TRUE(Run(40).exchanged);
+}
+
+TEST_F(ContestedNamingTest, TheyWaitForTheMirroredBones) {
+  Reset({});
+  const Named named = Run(60, 20);
+  EXPECT_TRUE(named.own);
+  EXPECT_GT(named.at, 20);
+}
+
+TEST_F(ContestedNamingTest, ButNotForeverThenTheirDistancesDecide) {
+  MarkerLabellerOptions options;
+  Reset(options);
+  const Named named = Run(options.mirror_contest_wait_groups + 20, 1000);
+  EXPECT_GT(named.at, options.mirror_contest_wait_groups);
+  EXPECT_TRUE(named.exchanged);  // the exchange the rule is for
+}
+
+TEST_F(ContestedNamingTest, MarkersWithNoMirrorImageDoNotWait) {
+  MarkerLabellerOptions options;
+  Reset(options);
+  labeller_.SetMirrors({});
+  const Named named = Run(40);
+  EXPECT_LT(named.at, options.mirror_contest_wait_groups);
+  EXPECT_TRUE(named.exchanged);
+}
+
+TEST_F(ContestedNamingTest, NorMarkersWithABoneToTheirOwnMirrorImage) {
+  // As LFHD-RFHD: the ankle's bone to the shin would be its own mirror image, known only once
+  // the ankle is named.
+  MarkerLabellerOptions options;
+  Reset(options);
+  labeller_.SetMirrors({-1, 4, -1, -1, 1, 10, 11, 12, -1, -1, 5, 6, 7});
+  const Named named = Run(40, 1000);
+  EXPECT_LT(named.at, options.mirror_contest_wait_groups);
+  EXPECT_TRUE(named.exchanged);
+}
+
 // The marker set's pose (MarkerSet::pose_m) gives the left foot's bone lengths from the start.
 class PoseNamingTest : public MirrorNamingTest {
  protected:

@@ -280,6 +280,14 @@ struct MarkerLabellerOptions {
   // runs of the CMU walk: 10 groups lost 145-237 samples seen apart, 6 groups 121-201, 4
   // groups 101-178 (noise-free RMS 0.52-0.57 mm against 0.50-0.52), and 3 groups swapped LTOE
   // and LMT5 for 60 frames (costed by their mirrored bones, the weakest test). 6 keeps a margin.
+  // A marker lost for longer than max_extrapolation_groups (Unplaced: Reacquire's search
+  // radius no longer follows it) is named again the same way, by the lengths it learnt of its
+  // bones (KnownBone) to the live partners it learnt one to, where the orphan fits them within
+  // bone_tolerance_m; having learnt none, as a new marker. In the CMU walk's auto-labelled live
+  // runs (0.2 px, 20% dropout) LTOE, lost in the take's glitch with one partner known (seed
+  // 261), and LBHD, measured in 2 groups (seed 221), were lost for the rest of the take: over
+  // 32 draws, single pass, lost samples seen apart 4816 -> 4138, nothing else worse. By mean
+  // distances instead of learnt lengths seed 161 named LTOE on LMT5's blobs (6 swaps).
   bool name_by_bones = true;
   // Where a first pass learnt the rigid distances (a primed pass, or the backward one): a marker
   // nothing places (Unplaced: not measured yet, or lost for longer than
@@ -712,6 +720,8 @@ class MarkerLabeller {
   // The lengths of the bones from marker m to `partners` in the pose (name_by_pose), or empty
   // when one is not known.
   std::vector<double> PoseBoneLengths(size_t m, const std::vector<int>& partners) const;
+  // The learnt length of marker m's bone to p (KnownBone), or nullopt.
+  std::optional<double> LearntBoneLength(size_t m, int p) const;
   // The lengths of the bones mirroring those from marker m to `partners` (name_by_mirror), or
   // empty when one is not known: by SteadyLength, or where `known_bones_suffice` by KnownBone.
   std::vector<double> MirroredBoneLengths(size_t m, const std::vector<int>& partners,

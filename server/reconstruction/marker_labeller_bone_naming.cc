@@ -19,8 +19,9 @@ constexpr size_t kMaxOrphanCandidatesPerView = 8;
 
 struct Unnamed {
   // How orphans are costed: by their mean distance to the live partners, or by how far those
-  // distances are from known bone lengths (the pose's, or the mirrored bones').
-  enum class Cost { kDistance, kMirror, kPose };
+  // distances are from known bone lengths (the pose's, the mirrored bones', or for a marker lost
+  // long its own).
+  enum class Cost { kDistance, kMirror, kPose, kOwn };
   int marker;
   std::vector<int> partners;                // its live bone partners
   std::vector<Eigen::Vector3d> partners_m;  // and their predicted positions
@@ -105,6 +106,20 @@ std::vector<std::optional<size_t>> PickOrphans(
   return picks;
 }
 
+// A marker lost long (Unplaced) is costed by the lengths it learnt of its bones, to the live
+// partners it learnt one to (`learnt_length`, nullopt where not); with none, as a new one.
+void KeepLearntBones(const std::function<std::optional<double>(int)>& learnt_length, Unnamed* u) {
+  Unnamed kept{u->marker, {}, {}, Unnamed::Cost::kOwn, {}};
+  for (size_t p = 0; p < u->partners.size(); ++p) {
+    const auto length_m = learnt_length(u->partners[p]);
+    if (!length_m) continue;
+    kept.partners.push_back(u->partners[p]);
+    kept.partners_m.push_back(u->partners_m[p]);
+    kept.lengths_m.push_back(*length_m);
+  }
+  if (!kept.partners.empty()) *u = std::move(kept);
+}
+
 // Unnamed markers costed by distance to different partners that are nearest the same orphan
 // (see MarkerLabellerOptions::mirror_contest_fit_m) take their mirrored lengths
 // (`mirrored(u, rival)`: empty when not known yet, nullopt when they never can be while u and
@@ -162,7 +177,8 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
   // The markers no camera named this group, with at least one live bone partner.
   std::vector<Unnamed> unnamed;
   for (int m = 0; m < marker_count; ++m) {
-    if (tracks_[m].ever_measured) continue;
+    const bool lost_long = tracks_[m].ever_measured;
+    if (lost_long && !Unplaced(tracks_[m], sequence)) continue;
     if (std::any_of(views->begin(), views->end(),
                     [&](const ViewLabels& v) { return v.marker_taken[m]; }))
       continue;
@@ -172,8 +188,11 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
       pending_names_[m].groups = 0;
       continue;
     }
-    u.lengths_m = PoseBoneLengths(m, u.partners);
-    if (!u.lengths_m.empty()) u.cost = Unnamed::Cost::kPose;
+    if (lost_long) KeepLearntBones([&](int p) { return LearntBoneLength(m, p); }, &u);
+    if (u.cost != Unnamed::Cost::kOwn) {
+      u.lengths_m = PoseBoneLengths(m, u.partners);
+      if (!u.lengths_m.empty()) u.cost = Unnamed::Cost::kPose;
+    }
     unnamed.push_back(std::move(u));
   }
   // Twins (the same live partners) are costed by their mirrored bones when both have them.
@@ -240,7 +259,10 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
       cost, unnamed, comparable, options_.name_by_bones_margin_m, options_.name_by_length_margin_m);
   for (size_t i = 0; i < unnamed.size(); ++i) {
     PendingName& pending = pending_names_[unnamed[i].marker];
-    const auto best = picks[i];
+    auto best = picks[i];
+    if (best && unnamed[i].cost == Unnamed::Cost::kOwn &&
+        cost[i][*best] > options_.bone_tolerance_m)
+      best.reset();       // not where its bones say
     if (!best) continue;  // undecided: neither for nor against
     const Orphan& orphan = orphans[*best];
     const double gap = static_cast<double>(sequence - pending.sequence);
@@ -347,6 +369,13 @@ std::vector<double> MarkerLabeller::PoseBoneLengths(size_t m,
     lengths_m.push_back(*length_m);
   }
   return lengths_m;
+}
+
+std::optional<double> MarkerLabeller::LearntBoneLength(size_t m, int p) const {
+  if (m >= pair_stride_ || p < 0 || static_cast<size_t>(p) >= pair_stride_) return std::nullopt;
+  const PairDistance& pair = pair_distances_[PairIndex(m, static_cast<size_t>(p))];
+  if (!KnownBone(pair)) return std::nullopt;
+  return pair.mean_m;
 }
 
 std::vector<double> MarkerLabeller::MirroredBoneLengths(size_t m, const std::vector<int>& partners,

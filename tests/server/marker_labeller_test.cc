@@ -1301,6 +1301,66 @@ TEST_F(BoneNamingTest, AGhostOnTheBlobsOfTwoOrphansIsNoRivalToThem) {
   EXPECT_EQ(named_at, GroupsToName());
 }
 
+// Marker 4 hangs off marker 1, named by every client for 40 groups; then hidden from every
+// camera for longer than it is extrapolated; then back, unlabelled everywhere, on the other side
+// of marker 1 at the same distance (the rigid distances to 0, 2 and 3 broken, so no search for
+// a lost marker finds it), with `decoys` unlabelled too.
+class LostLongNamingTest : public BoneNamingTest {
+ protected:
+  static constexpr int kBackAt = 41 + MarkerLabellerOptions{}.max_extrapolation_groups;
+  // The first group marker 4 is measured at its place from kBackAt on (-1: never), and whether
+  // anything else was measured as 4 then.
+  std::pair<int, bool> Back(const std::vector<Eigen::Vector3d>& decoys) {
+    labeller_.SetBones({{1, 4}});
+    const Eigen::Vector3d before(0.02, 0.12, 0.06), after(0.02, -0.12, 0.06);
+    for (int g = 0; g < kBackAt; ++g) {
+      Group group = MakeGroup(g, WithUnnamed(g, {{1, before}}));
+      Step(g < 40 ? group : WithoutMarker(group, 4), 5 + static_cast<int>(decoys.size()));
+    }
+    for (int g = kBackAt; g < kBackAt + 20; ++g) {
+      std::vector<std::pair<int, Eigen::Vector3d>> extra = {{1, after}};
+      for (const Eigen::Vector3d& decoy : decoys) extra.push_back({1, decoy});
+      const auto markers = WithUnnamed(g, extra);
+      const Frame3D frame = StepUnnamed(g, markers);
+      if (!frame.markers[4].position_m) continue;
+      if ((*frame.markers[4].position_m - markers[4]).norm() > 1e-6) return {g, true};
+      return {g, false};
+    }
+    return {-1, false};
+  }
+};
+
+TEST_F(LostLongNamingTest, AMarkerLostLongIsNamedAgainFromItsBones) {
+  const auto [named_at, elsewhere] = Back({});
+  EXPECT_FALSE(elsewhere);
+  EXPECT_GE(named_at, kBackAt);
+  EXPECT_LT(named_at, kBackAt + GroupsToName() + 1);
+}
+
+TEST_F(LostLongNamingTest, ByTheLengthItLearntNotByNearness) {
+  // A blob 58 mm from marker 1, nearer than 4's 136 mm: by mean distance it would be 4's.
+  const auto [named_at, elsewhere] = Back({{0.0, -0.05, 0.03}});
+  EXPECT_FALSE(elsewhere);
+  EXPECT_GE(named_at, kBackAt);
+}
+
+TEST_F(LostLongNamingTest, NotWhereNoBlobFitsThatLength) {
+  // As Back({}), but 4 back 40 mm farther from marker 1 than it ever was.
+  labeller_.SetBones({{1, 4}});
+  const Eigen::Vector3d before(0.02, 0.12, 0.06), after(0.02, -0.155, 0.08);
+  for (int g = 0; g < kBackAt + 20; ++g) {
+    const bool back = g >= kBackAt;
+    Group group = back ? UnnamedGroup(g, WithUnnamed(g, {{1, after}}))
+                       : MakeGroup(g, WithUnnamed(g, {{1, before}}));
+    const Frame3D frame = Step(g < 40 || back ? group : WithoutMarker(group, 4), 5);
+    if (!back) continue;
+    EXPECT_FALSE(frame.markers[4].position_m) << "group " << g;
+    // Nor its blobs before given as earlier measurements (Validate drops a point named there,
+    // not those).
+    EXPECT_TRUE(labeller_.earlier().empty()) << "group " << g;
+  }
+}
+
 TEST_F(BoneNamingTest, TwoMarkersWithTheSameBonePartnersAreNeverNamed) {
   // 4 and 5 both hang off marker 1 only, as LTOE and LMT5 off LHEE: the bones cannot tell
   // them apart, so neither gets a name (a wrong one would be worse than none).

@@ -178,7 +178,12 @@ bool MarkerLabeller::Reacquisition::Better(const Reacquisition& other,
   // Nearest to where the marker should be first: two lost neighbours then each take their own
   // blob (a greedy approximation of the assignment with the smallest total distance). Nearly
   // as near (relatively, and in metres): the one more cameras confirm.
+  // Before all that, one live rigid partners confirm beats one that none could check: in the
+  // CMU walk (auto-labelled live, 0.2 px, 20% dropout, seed 161) LTOE, its partners lost too,
+  // took lost LHEE's blobs at frame 43 (fit 0.31 against LHEE's 0.35 with 3 partners), and LHEE
+  // was named nowhere for the rest of the take (34.3 mm RMS; 8.2 mm now).
   constexpr double kSameFit = 0.05;
+  if ((rigid_support > 0) != (other.rigid_support > 0)) return rigid_support > 0;
   if (std::abs(fit - other.fit) > kSameFit ||
       std::abs(distance_m - other.distance_m) > same_distance_m)
     return fit < other.fit;

@@ -531,6 +531,48 @@ TEST_F(FastStartTest, SoDoTheyKnowingTheRigidDistancesOfAFirstPass) {
   ExpectEveryMarkerFollowed();
 }
 
+// Markers 0-3 and 4 (off marker 1) move as one body along +X, then back along -X from group
+// 40; marker 5 stands still 30 mm above where 4 will be at group 44. 4 and 5 are hidden from
+// every camera in groups 40-43; at group 44 only 4's blob is back, unlabelled. 5 fits it better
+// by distance (30 mm from where it stood, 4 is 75 mm behind where it was), but no live marker
+// moves rigidly with 5 to check that; 4's four partners confirm it.
+class SupportedFirstTest : public LabellerTest {
+ protected:
+  static constexpr int kBack = 44;
+  static std::vector<Eigen::Vector3d> Body(int g) {
+    const double x = g < 40 ? 0.01 * g : 0.39 - 0.015 * (g - 39);
+    std::vector<Eigen::Vector3d> markers = LabellerTestMarkers(0);
+    markers.push_back(markers[1] + Eigen::Vector3d(0.02, 0.12, 0.06));
+    for (Eigen::Vector3d& m : markers) m.x() += x;
+    return markers;
+  }
+  // Who measured 4's blob at group kBack: 4, 5, or -1 (nobody).
+  int WhoTookIt(const MarkerLabellerOptions& options = {}) {
+    labeller_ = MarkerLabeller(options);
+    const Eigen::Vector3d still = Body(kBack)[4] + Eigen::Vector3d(0, 0, 0.03);
+    for (int g = 0; g <= kBack; ++g) {
+      std::vector<Eigen::Vector3d> markers = Body(g);
+      markers.push_back(still);
+      Group group = MakeGroup(g, markers);
+      if (g >= 40) group = WithoutMarker(WithoutMarker(group, 4), 5);
+      if (g == kBack)
+        for (int slot = 0; slot < static_cast<int>(pointers_.size()); ++slot)
+          AddUnlabelled(&group, slot, markers[4]);
+      const Frame3D frame = Step(group, 6);
+      if (g < kBack) continue;
+      for (int m : {4, 5})
+        if (frame.markers[m].position_m &&
+            (*frame.markers[m].position_m - markers[4]).norm() < 1e-6)
+          return m;
+    }
+    return -1;
+  }
+};
+
+TEST_F(SupportedFirstTest, ALostMarkerItsRigidPartnersConfirmIsFoundBeforeOneNoneCanCheck) {
+  EXPECT_EQ(WhoTookIt(), 4);
+}
+
 TEST_F(LabellerTest, TwoViewsWithoutRigidPartnersDoNotReacquire) {
   for (int g = 0; g < 5; ++g) Step(MakeGroup(g, Markers(g)), 4);  // too short to learn rigidity
   for (int g = 5; g < 12; ++g) {

@@ -722,6 +722,14 @@ class MarkerLabeller {
   std::vector<double> PoseBoneLengths(size_t m, const std::vector<int>& partners) const;
   // The learnt length of marker m's bone to p (KnownBone), or nullopt.
   std::optional<double> LearntBoneLength(size_t m, int p) const;
+  // Marker m's mirror image (SetMirrors), or m itself when it has none.
+  int MirrorImage(int m) const;
+  // For a contest of unnamed m and `rival` (mirror_contest_fit_m): the mirrored lengths of m's
+  // bones to `partners` (known bones), empty when not known yet, nullopt when they cannot be
+  // known while both are unnamed: m has no mirror image, or a mirrored bone is the rival's
+  // (LBHD and RBHD, each other's images) or m's own (LFHD-RFHD).
+  std::optional<std::vector<double>> ContestMirroredLengths(int m, const std::vector<int>& partners,
+                                                            int rival) const;
   // The lengths of the bones mirroring those from marker m to `partners` (name_by_mirror), or
   // empty when one is not known: by SteadyLength, or where `known_bones_suffice` by KnownBone.
   std::vector<double> MirroredBoneLengths(size_t m, const std::vector<int>& partners,

@@ -228,20 +228,8 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
   if (options_.name_by_mirror && options_.mirror_contest_fit_m > 0) {
     std::vector<Eigen::Vector3d> orphans_m;
     for (const Orphan& orphan : orphans) orphans_m.push_back(orphan.position_m);
-    // nullopt where a length cannot be known while both are unnamed: u has no mirror image,
-    // or a mirrored bone is the rival's (LBHD and RBHD, each other's images) or u's own
-    // (LFHD-RFHD).
-    const auto mirrored = [&](const Unnamed& u,
-                              const Unnamed& rival) -> std::optional<std::vector<double>> {
-      const size_t m = static_cast<size_t>(u.marker);
-      if (m >= mirror_.size() || mirror_[m] < 0 || mirror_[m] == u.marker) return std::nullopt;
-      const auto image = [&](int p) {
-        return static_cast<size_t>(p) < mirror_.size() && mirror_[p] >= 0 ? mirror_[p] : p;
-      };
-      if (mirror_[m] == rival.marker) return std::nullopt;
-      for (const int p : u.partners)
-        if (image(p) == u.marker || image(p) == rival.marker) return std::nullopt;
-      return MirroredBoneLengths(m, u.partners, /*known_bones_suffice=*/true);
+    const auto mirrored = [&](const Unnamed& u, const Unnamed& rival) {
+      return ContestMirroredLengths(u.marker, u.partners, rival.marker);
     };
     const std::vector<bool> unknown =
         CostContestsByMirror(orphans_m, mirrored, options_.max_bone_length_m,
@@ -378,14 +366,26 @@ std::optional<double> MarkerLabeller::LearntBoneLength(size_t m, int p) const {
   return pair.mean_m;
 }
 
+int MarkerLabeller::MirrorImage(int m) const {
+  return m >= 0 && static_cast<size_t>(m) < mirror_.size() && mirror_[m] >= 0 ? mirror_[m] : m;
+}
+
+std::optional<std::vector<double>> MarkerLabeller::ContestMirroredLengths(
+    int m, const std::vector<int>& partners, int rival) const {
+  const int image = MirrorImage(m);
+  if (image == m || image == rival) return std::nullopt;
+  for (const int p : partners)
+    if (MirrorImage(p) == m || MirrorImage(p) == rival) return std::nullopt;
+  return MirroredBoneLengths(static_cast<size_t>(m), partners, /*known_bones_suffice=*/true);
+}
+
 std::vector<double> MarkerLabeller::MirroredBoneLengths(size_t m, const std::vector<int>& partners,
                                                         bool known_bones_suffice) const {
   if (m >= mirror_.size() || mirror_[m] < 0) return {};
   const size_t m_mirror = static_cast<size_t>(mirror_[m]);
   std::vector<double> lengths_m;
   for (const int p : partners) {
-    const int p_mirror =
-        static_cast<size_t>(p) < mirror_.size() && mirror_[p] >= 0 ? mirror_[p] : p;
+    const int p_mirror = MirrorImage(p);
     if (m_mirror >= pair_stride_ || static_cast<size_t>(p_mirror) >= pair_stride_) return {};
     const PairDistance& pair = pair_distances_[PairIndex(m_mirror, p_mirror)];
     if (!(known_bones_suffice ? KnownBone(pair) : SteadyLength(pair))) return {};

@@ -133,11 +133,11 @@ std::vector<bool> CostContestsByMirror(
     std::vector<std::vector<double>>* cost) {
   std::vector<bool> unknown(unnamed->size(), false);
   for (size_t i = 0; i < unnamed->size(); ++i) {
-    for (size_t j = i + 1; j < unnamed->size(); ++j) {
+    const auto nearest = Nearest((*cost)[i]);  // a's row changes only as it stops competing
+    for (size_t j = i + 1; j < unnamed->size() && nearest; ++j) {
       Unnamed &a = (*unnamed)[i], &b = (*unnamed)[j];
       if (a.by_length() || b.by_length() || a.partners == b.partners) continue;
-      const auto nearest = Nearest((*cost)[i]);
-      if (!nearest || nearest != Nearest((*cost)[j])) continue;
+      if (nearest != Nearest((*cost)[j])) continue;
       const auto lengths_a = mirrored(a, b), lengths_b = mirrored(b, a);
       if (!lengths_a || !lengths_b) continue;
       if (lengths_a->empty() || lengths_b->empty()) {

@@ -333,20 +333,14 @@ bool MarkerLabeller::NearerTwinsBones(
     size_t m, const Eigen::Vector3d& x,
     const std::vector<std::optional<Eigen::Vector3d>>& live_positions) const {
   if (options_.twin_reacquire_gain_m <= 0) return false;
-  const auto length = [&](size_t a, size_t b) -> std::optional<double> {
-    if (a >= pair_stride_ || b >= pair_stride_) return std::nullopt;
-    const PairDistance& pair = pair_distances_[PairIndex(a, b)];
-    if (!KnownBone(pair)) return std::nullopt;
-    return pair.mean_m;
-  };
   for (const TwinCheck& twins : twin_checks_) {
     if (twins.a != static_cast<int>(m) && twins.b != static_cast<int>(m)) continue;
     const size_t twin = static_cast<size_t>(twins.a == static_cast<int>(m) ? twins.b : twins.a);
     if (twin < live_positions.size() && live_positions[twin]) continue;
     for (const auto& shared : twins.partners) {
-      const size_t p = static_cast<size_t>(shared.first);
-      if (p >= live_positions.size() || !live_positions[p]) continue;
-      const auto own = length(m, p), twins_own = length(twin, p);
+      const int p = shared.first;
+      if (static_cast<size_t>(p) >= live_positions.size() || !live_positions[p]) continue;
+      const auto own = LearntBoneLength(m, p), twins_own = LearntBoneLength(twin, p);
       if (!own || !twins_own) continue;
       const double d = (x - *live_positions[p]).norm();
       if (std::abs(d - *twins_own) + options_.twin_reacquire_gain_m < std::abs(d - *own))

@@ -67,7 +67,6 @@ void MarkerLabeller::FindTwins() {
   const auto is_bone = [&](int m, int n) {
     return std::find(partners[m].begin(), partners[m].end(), n) != partners[m].end();
   };
-  const auto image = [&](int m) { return mirror_[m] >= 0 ? mirror_[m] : m; };
   for (int a = 0; a < count; ++a) {
     for (int b = a + 1; b < count; ++b) {
       const int mirror_a = mirror_[a], mirror_b = mirror_[b];
@@ -77,7 +76,7 @@ void MarkerLabeller::FindTwins() {
       TwinCheck twins{a, b, mirror_a, mirror_b, {}, 0};
       for (const int p : partners[a]) {
         if (p == b || !is_bone(b, p)) continue;
-        const int mirror_p = image(p);
+        const int mirror_p = MirrorImage(p);
         if (is_bone(mirror_a, mirror_p) && is_bone(mirror_b, mirror_p))
           twins.partners.push_back({p, mirror_p});
       }

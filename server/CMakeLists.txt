@@ -4,6 +4,7 @@ add_subdirectory(render)
 add_library(mocap_server
   server_command.cc
   frame_synchronizer.cc
+  reconstruction/centroid_noise.cc
   reconstruction/group_reconstructor.cc
   reconstruction/group_triangulation.cc
   reconstruction/marker_labeller.cc

@@ -5,6 +5,7 @@
 #include <tuple>
 
 #include "server/reconstruction/blob_size.h"
+#include "server/reconstruction/centroid_noise.h"
 
 namespace mocap {
 namespace {
@@ -457,6 +458,9 @@ int MarkerLabeller::RigidViolations(const Frame3D& frame, size_t m, int* checked
 }
 
 int MarkerLabeller::Validate(Frame3D* frame) const {
+  // Two views fit 4 coordinates with 3 unknowns: their error says little (and a wrong pair
+  // along the epipolar line fits as well as the right one).
+  constexpr size_t kFirstNoiseViews = 3;
   int rejected = 0;
   auto reject = [&](size_t m) {
     frame->markers[m].position_m.reset();
@@ -470,6 +474,18 @@ int MarkerLabeller::Validate(Frame3D* frame) const {
     const double bound = options_.max_jump_m + options_.reacquire_growth_m_per_group * (since - 1);
     if ((*frame->markers[m].position_m - Predict(tracks_[m], frame->sequence)).norm() > bound)
       reject(m);
+  }
+  // A first measurement noisier than the group's markers: blobs of others that met by chance.
+  if (options_.first_max_noise_ratio > 0) {
+    const double typical_px = TypicalCentroidNoisePx(*frame, 0);
+    const double bound_px =
+        std::max(options_.first_max_noise_ratio * typical_px, options_.first_min_noise_px);
+    for (size_t m = 0; m < frame->markers.size(); ++m) {
+      const bool first = m >= tracks_.size() || !tracks_[m].ever_measured;
+      if (first && frame->markers[m].camera_slots.size() >= kFirstNoiseViews &&
+          CentroidNoisePx(frame->markers[m]) > bound_px)
+        reject(m);
+    }
   }
   // Rigid partners: the marker that breaks most of its distances (and more than half) goes
   // first, then the others are checked again without it.

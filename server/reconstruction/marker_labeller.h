@@ -240,6 +240,20 @@ struct MarkerLabellerOptions {
   // Measured vs predicted, one group on (Validate). Real takes jitter: the CMU walk has markers
   // accelerating 10-30 mm per frame squared for a frame or two (and a 84 mm glitch of LTOE).
   double max_jump_m = 0.05;
+  // A marker's first measurement (never measured before) from 3 or more cameras whose
+  // reprojection error says more noise than first_max_noise_ratio times the group's typical
+  // marker (both as a centroid's noise: TypicalCentroidNoisePx), and more than
+  // first_min_noise_px, is refused (Validate): three cameras' blobs of different markers can
+  // meet within the inlier bound by chance, most of all in the first group, where every marker
+  // is new and no track tells them apart. In the CMU walk (auto-labelled, 0.2 px, 20% dropout)
+  // labelled live, frame 0 named LWRB 681 mm off (seed 291), CLAV 245 mm off (seed 31) and RFHD
+  // 223 mm off (seed 201), each from three views at 2.5-2.9 times the group's typical noise
+  // (0.25-0.34 px). Of 1719 first measurements within 25 mm of their marker in those 32 takes,
+  // 38 were above 2.5 times, all but one 5-17 mm off (merged blobs). Noise-free (typical
+  // 0.03-0.04 px), merged blobs put first measurements at 0.3-0.5 px (2-5 mm off; the floor
+  // keeps them), CLAV and LSHO at frame 0 at 0.8-0.9 px (7.9 mm off). 0: off.
+  double first_max_noise_ratio = 2.5;
+  double first_min_noise_px = 0.5;
   // The weight of the newest velocity measurement (Update): with noise (the running median
   // reprojection error of markers seen by 3+ cameras above noisy_rms_px), less of it. Noise-free
   // takes measure that median at 0.01-0.03 px, 0.2 px noise at 0.19-0.21 px. With 0.7 for both,
@@ -398,9 +412,10 @@ class MarkerLabeller {
   // Per marker, where it is in the marker set's pose (MarkerSet::pose_m; empty: no pose).
   void SetPose(const std::vector<std::optional<Eigen::Vector3d>>& pose_m) { pose_m_ = pose_m; }
   // Drops (makes missing) the triangulated markers that cannot be right: a live track's marker
-  // far from its prediction, or a marker at the wrong distance from the markers it moves
-  // rigidly with (or whose distance to one changed by more than max_pair_step_m since the
-  // last groups). Returns how many were dropped. Call between triangulation and Update().
+  // far from its prediction, a first measurement too noisy (first_max_noise_ratio), or a
+  // marker at the wrong distance from the markers it moves rigidly with (or whose distance to
+  // one changed by more than max_pair_step_m since the last groups). Returns how many were dropped.
+  // Call between triangulation and Update().
   int Validate(Frame3D* frame) const;
   // Exchanges the measurements of two markers at most swap_max_distance_m apart that each fit
   // the other's rigid partners better, by swap_min_gain_m in all, and break none of them: they

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "server/reconstruction/centroid_noise.h"
+
 namespace mocap {
 namespace {
 
@@ -246,21 +248,6 @@ bool Determined(const Eigen::MatrixXd& normal, size_t members, double max_std_m_
   return true;
 }
 
-// A clean centroid's noise in this group, from the triangulated markers' reprojection errors:
-// with n views the fit absorbs 3 of the 2n coordinates' noise, so the RMS error is the noise
-// x root((2n - 3) / 2n). The median over the markers, at least `min_noise_px`.
-double CentroidNoisePx(const Frame3D& frame, const MergedBlobOptions& options) {
-  std::vector<double> noise;
-  for (const Marker3D& m : frame.markers) {
-    const double n = static_cast<double>(m.camera_slots.size());
-    if (m.position_m && n >= 2)
-      noise.push_back(m.rms_reprojection_px / std::sqrt((2 * n - 3) / (2 * n)));
-  }
-  if (noise.empty()) return options.min_noise_px;
-  std::nth_element(noise.begin(), noise.begin() + noise.size() / 2, noise.end());
-  return std::max(noise[noise.size() / 2], options.min_noise_px);
-}
-
 // The cluster's members' positions (stacked), or nullopt. A blob farther from the solution than
 // 3 sigma (its noise and the model's) does not hold what it was thought to (a member hidden in
 // that camera, a third marker in it): the worst goes first, and the rest is solved again.
@@ -340,7 +327,7 @@ int RefineWithMergedBlobs(const Group& labelled, const std::vector<const Camera*
     if (needed[m]) clean[m] = CleanViews(labelled, cameras_by_slot, frame->markers[m], m);
 
   int gained = 0;
-  const double noise_px = CentroidNoisePx(*frame, options);
+  const double noise_px = TypicalCentroidNoisePx(*frame, options.min_noise_px);
   for (Cluster& cluster : FindClusters(usable, marker_count)) {
     const auto x = SolveCluster(&cluster, clean, start, cameras_by_slot, options, noise_px);
     if (!x) continue;

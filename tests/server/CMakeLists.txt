@@ -20,6 +20,7 @@ add_dependencies(test_server_export_cli mocap-export)
 mocap_add_test(server take_control SOURCES take_control_test.cc LIBS mocap_server)
 mocap_add_test(server marker_labeller SOURCES marker_labeller_test.cc LIBS mocap_server)
 mocap_add_test(server marker_labeller_swaps SOURCES marker_labeller_swaps_test.cc LIBS mocap_server)
+mocap_add_test(server marker_labeller_first SOURCES marker_labeller_first_test.cc LIBS mocap_server)
 mocap_add_test(server pair_triangulations SOURCES pair_triangulations_test.cc LIBS mocap_server)
 # Under ASan, Mesa's GLX driver (dlopen'ed by GLFW, dlclose'd at glfwTerminate) leaves two blocks
 # whose allocation stacks point into the unloaded driver, so LSan can neither name nor suppress

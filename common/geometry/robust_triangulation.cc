@@ -44,24 +44,34 @@ bool Residuals(const std::vector<Observation>& observations, const Eigen::Vector
   return true;
 }
 
-// `dlt_of_inliers`: the DLT of exactly these inliers when already computed.
+// The point of `inliers` (refined), all within the threshold: where the fit leaves a view
+// beyond it (the least-squares point spreads the error), that view goes and the rest is solved
+// again, down to two views. `dlt_of_inliers`: the DLT of exactly these inliers when known.
 std::optional<RobustTriangulatedPoint> Finish(
     const std::vector<Observation>& observations, std::vector<int> inliers,
     const RobustTriangulationOptions& options,
     std::optional<TriangulatedPoint> dlt_of_inliers = {}) {
-  const std::vector<Observation> subset = Subset(observations, inliers);
-  auto point = dlt_of_inliers ? std::move(dlt_of_inliers) : TriangulateDlt(subset, options.dlt);
-  if (!point) return std::nullopt;
-  if (options.refine) {
-    point->point_in_world = RefineReprojection(subset, point->point_in_world);
-    point->reprojection_error_px = Errors(subset, point->point_in_world);
-    double sum_sq = 0;
-    for (double e : point->reprojection_error_px) sum_sq += e * e;
-    point->rms_reprojection_error_px = std::sqrt(sum_sq / subset.size());
+  while (true) {
+    const std::vector<Observation> subset = Subset(observations, inliers);
+    auto point = dlt_of_inliers ? std::move(dlt_of_inliers) : TriangulateDlt(subset, options.dlt);
+    dlt_of_inliers.reset();
+    if (!point) return std::nullopt;
+    if (options.refine) {
+      point->point_in_world = RefineReprojection(subset, point->point_in_world);
+      point->reprojection_error_px = Errors(subset, point->point_in_world);
+      double sum_sq = 0;
+      for (double e : point->reprojection_error_px) sum_sq += e * e;
+      point->rms_reprojection_error_px = std::sqrt(sum_sq / subset.size());
+    }
+    const std::vector<double>& errors = point->reprojection_error_px;
+    size_t worst = 0;
+    for (size_t i = 0; i < errors.size(); ++i)
+      if (!(errors[i] <= errors[worst])) worst = i;  // NaN counts as the worst
+    if (errors[worst] <= options.inlier_threshold_px)
+      return RobustTriangulatedPoint{std::move(*point), std::move(inliers)};
+    if (inliers.size() <= 2) return std::nullopt;
+    inliers.erase(inliers.begin() + static_cast<std::ptrdiff_t>(worst));
   }
-  for (double e : point->reprojection_error_px)
-    if (!(e <= options.inlier_threshold_px)) return std::nullopt;
-  return RobustTriangulatedPoint{std::move(*point), std::move(inliers)};
 }
 
 }  // namespace

@@ -8,10 +8,14 @@
 //    summed error) wins; the point is re-triangulated on its inliers and the inliers recomputed.
 // 3. Refinement (optional, on by default): Gauss-Newton on the inliers' pixel reprojection error,
 //    the maximum-likelihood point under isotropic pixel noise, better than the linear DLT.
+//    Where the refined point leaves an inlier beyond the threshold (the fit spreads the error
+//    of a biased view, a merged blob, over the others), the worst view goes and the rest is
+//    solved again, down to two views.
 //
 // Input pixels are distorted, as measured; cameras in one common unit. Output in that unit.
 // Failure (std::nullopt): fewer than 2 inliers, or 2 views that disagree beyond the threshold —
-// a marker is then missing, never a garbage point.
+// a marker is then missing, never a garbage point. Every view returned as an inlier reprojects
+// within the threshold.
 #pragma once
 
 #include <optional>

@@ -49,6 +49,24 @@ TEST(TriangulateRobust, RejectsOneWrongView) {
   EXPECT_LT((result->point.point_in_world - p).norm(), 1e-9);
 }
 
+// Four views 0.3-1.6 px off (merged and noisy blobs): the inliers' least-squares point leaves one
+// beyond the 1 px bound. That view goes, not the marker (which came out missing before: the
+// CMU walk's C7 at frame 0 of an auto-labelled take, then named on RBHD's blobs for 38 frames).
+TEST(TriangulateRobust, AViewTheFitLeavesBeyondTheBoundGoesNotTheMarker) {
+  const auto cams = Ring(4);
+  const Eigen::Vector3d p(0.3, -0.2, 1.2);
+  auto obs = Observe(cams, p);
+  const Eigen::Vector2d off_px[] = {{-0.5, -0.3}, {1.2, 1.1}, {0.6, 0.4}, {0.3, 0.1}};
+  for (int i = 0; i < 4; ++i) obs[i].pixel += off_px[i];
+  RobustTriangulationOptions options;
+  options.inlier_threshold_px = 1.0;
+  const auto result = TriangulateRobust(obs, options);
+  ASSERT_TRUE(result);
+  EXPECT_EQ(result->inliers, (std::vector<int>{0, 2, 3}));
+  for (double e : result->point.reprojection_error_px) EXPECT_LE(e, 1.0);
+  EXPECT_LT((result->point.point_in_world - p).norm(), 0.01);
+}
+
 TEST(TriangulateRobust, TwoDisagreeingViewsAreMissingNotGarbage) {
   const auto cams = Ring(2);
   auto obs = Observe(cams, {0, 0, 1});
@@ -77,7 +95,8 @@ TEST(TriangulateRobust, RefinementBeatsLinearDltUnderNoise) {
 TEST(RefineReprojection, ConvergesFromAnOffsetStart) {
   const auto cams = Ring(4);
   const Eigen::Vector3d p(0.1, 0.2, 0.9);
-  const Eigen::Vector3d refined = RefineReprojection(Observe(cams, p), p + Eigen::Vector3d(0.02, -0.01, 0.03));
+  const Eigen::Vector3d refined =
+      RefineReprojection(Observe(cams, p), p + Eigen::Vector3d(0.02, -0.01, 0.03));
   EXPECT_LT((refined - p).norm(), 1e-7);
 }
 

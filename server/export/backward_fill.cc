@@ -51,6 +51,38 @@ bool ClearOfOthers(const PassRows& forward, const Eigen::Vector3d& at, size_t g,
   return true;
 }
 
+// The one marker of the forward pass within min_separation_m of `at` in group g, other than m,
+// or -1 (none, or more than one).
+int OnlyOtherNear(const PassRows& forward, const Eigen::Vector3d& at, size_t g, size_t m,
+                  double min_separation_m) {
+  int only = -1;
+  for (size_t n = 0; n < forward[g].size(); ++n) {
+    if (n == m || !Measured(forward[g][n]) || (forward[g][n] - at).norm() >= min_separation_m)
+      continue;
+    if (only >= 0) return -1;
+    only = static_cast<int>(n);
+  }
+  return only;
+}
+
+// Whether the forward pass's marker disagreed with the backward one (`events`, its
+// comparison) in the groups nearest g where the two were compared, and agreed in none of them.
+bool DisputedNear(const std::vector<Event>& events, size_t g) {
+  const size_t groups = events.size();
+  for (size_t d = 1; d < groups; ++d) {
+    bool agreed = false, disputed = false, compared = false;
+    for (const size_t k : {g - d, g + d}) {  // g - d wraps past 0 to a huge index
+      if (k >= groups || events[k] == Event::kNone) continue;
+      compared = true;
+      agreed = agreed || events[k] == Event::kJoin;
+      disputed = disputed || events[k] == Event::kDisagree || events[k] == Event::kOutvoted;
+    }
+    if (compared) return disputed && !agreed;
+    if (d > g && g + d >= groups) break;
+  }
+  return false;
+}
+
 // What an event says of the backward segment it is in: that it follows the marker, or not.
 Event Said(Event e) { return e == Event::kOutvoted ? Event::kJoin : e; }
 
@@ -65,6 +97,15 @@ struct Comparison {
   bool Usable(size_t g, size_t m) const {
     return backward.segment[g][m] != 0 && Measured(backward.positions_m[g][m]) &&
            backward.rms_px[g][m] <= error_bound_px;
+  }
+  // Whether backward's marker m in group g, where the forward pass has n instead, outvotes
+  // that forward point: seen by enough more cameras, with the backward pass's n not there.
+  bool OutvotesOther(const PassRows& rows, size_t g, size_t m, size_t n) const {
+    const Eigen::Vector3d& b_n = backward.positions_m[g][n];
+    const bool n_there =
+        Measured(b_n) && (b_n - backward.positions_m[g][m]).norm() < options.min_separation_m;
+    return !n_there && Outvotes(g, m, Views(forward_cameras, g, n)) &&
+           DisputedNear(Events(rows, n), g);
   }
   // Whether backward's marker m in group g was seen by enough more cameras than a forward
   // point seen by `forward_views` (0: unknown, never).
@@ -159,8 +200,16 @@ StatusOr<BackwardFillCounts> FillFromBackwardPass(PassRows* forward,
     for (size_t g = 0; g < groups; ++g) {
       const bool replaces = events[g] == Event::kOutvoted;
       if (!followed[g] || (Measured(rows[g][m]) && !replaces) || !compare.Usable(g, m)) continue;
-      if (!ClearOfOthers(rows, backward.positions_m[g][m], g, m, options.min_separation_m))
-        continue;
+      if (!ClearOfOthers(rows, backward.positions_m[g][m], g, m, options.min_separation_m)) {
+        // Another marker's forward point on m's backward one, from fewer cameras: the forward
+        // pass measured it on m's blobs.
+        const int n =
+            OnlyOtherNear(rows, backward.positions_m[g][m], g, m, options.min_separation_m);
+        if (Measured(rows[g][m]) || n < 0 || !compare.OutvotesOther(rows, g, m, n)) continue;
+        rows[g][n] = Eigen::Vector3d::Constant(NAN);
+        (*changed)[g][n] = true;
+        ++counts.taken_back;
+      }
       ++(Measured(rows[g][m]) ? counts.replaced : counts.filled);
       rows[g][m] = backward.positions_m[g][m];
       (*changed)[g][m] = true;

@@ -25,8 +25,14 @@
 // reprojection error exceeds max_rms_ratio times the backward pass's median (and
 // min_rms_bound_px): two cameras alone cannot vote out a blob that is not the marker's, and its
 // error shows (CMU walk, 0.2 px noise: 0.69-0.71 px for the two fills 20-33 mm off, against a
-// median of 0.12 px). Every position taken is a triangulation of that group's own 2D points;
-// nothing is interpolated.
+// median of 0.12 px). Where the other marker within min_separation_m is one forward point n
+// seen by outvote_views fewer cameras than the backward point, the backward pass has n
+// elsewhere or nowhere there, and the groups nearest it where both passes measured n disagree
+// on it (apart, or outvoted) and none joins, n was measured on m's blobs: n's point goes
+// (BackwardFillCounts::taken_back) and m's is filled (CMU walk, seed 231: LMT5 on LTOE's blobs
+// from 2 cameras, LTOE from 3 backwards; seed 141, where the nearest groups joined, is why the
+// disagreement must be there). Every position taken is a triangulation of that group's own 2D
+// points; nothing is interpolated.
 //
 // Rows: [group][marker], positions in metres, NaN x: missing; both passes have the same groups
 // in the same (forward) order. Threading: pure. Failure: rows of different shapes are an error.
@@ -73,6 +79,9 @@ double MedianErrorBoundPx(const PassRows& rows, const std::vector<std::vector<fl
 struct BackwardFillCounts {
   int filled = 0;    // forward gaps filled
   int replaced = 0;  // forward points replaced by backward ones seen by more cameras
+  // Forward points of another marker on a filled backward point, seen by fewer cameras than
+  // it, made missing (the forward pass measured that marker on the filled one's blobs).
+  int taken_back = 0;
 };
 
 // Fills `forward` (measured by the cameras `forward_cameras`, empty: unknown) from `backward`

@@ -147,7 +147,8 @@ int RunExportCommand(int argc, char** argv) {
   } else if (options.two_pass && options.backward_pass) {
     std::cerr << kProgram << ": the backward pass measured " << loaded->backward_samples
               << " samples missing forwards and replaced " << loaded->backward_replaced
-              << " it saw from more cameras" << std::endl;
+              << " it saw from more cameras (removing " << loaded->backward_taken_back
+              << " of another marker on them)" << std::endl;
   }
   if (!loaded->bridge_error.empty()) {
     std::cerr << kProgram << ": warning: no gap bridge: " << loaded->bridge_error << std::endl;

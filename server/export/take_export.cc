@@ -130,6 +130,7 @@ StatusOr<LoadedTake> LoadTake(const std::string& take_dir, const ExportOptions& 
     if (counts.ok()) {
       loaded.backward_samples = counts->filled;
       loaded.backward_replaced = counts->replaced;
+      loaded.backward_taken_back = counts->taken_back;
     } else {  // the forward result stands
       loaded.backward_error = take::JournalPath(take_dir) + ": " + counts.error();
     }
@@ -218,6 +219,7 @@ Status WriteTakeState(const LoadedTake& loaded, const std::string& state) {
   json["groups"] = loaded.scan.groups;
   json["backward_pass_samples"] = loaded.backward_samples;
   json["backward_pass_replaced"] = loaded.backward_replaced;
+  json["backward_pass_taken_back"] = loaded.backward_taken_back;
   if (!loaded.backward_error.empty()) json["backward_pass_error"] = loaded.backward_error;
   json["bridged_samples"] = loaded.bridged_samples;
   if (!loaded.bridge_error.empty()) json["bridge_error"] = loaded.bridge_error;

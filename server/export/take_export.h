@@ -66,6 +66,8 @@ struct LoadedTake {
   int filled_samples = 0;
   int backward_samples = 0;   // measurements the backward pass added (ExportOptions::backward_pass)
   int backward_replaced = 0;  // forward points it replaced (seen by more cameras backwards)
+  // forward points of another marker on a point it filled, seen by fewer cameras, removed
+  int backward_taken_back = 0;
   std::string backward_error;  // why the backward pass added nothing (the forward result stands)
   int bridged_samples = 0;     // measurements the gap bridge added (ExportOptions::bridge_gaps)
   std::string bridge_error;    // why the gap bridge added nothing

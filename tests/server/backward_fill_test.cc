@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "common/formats/marker_take.h"
 
 namespace mocap {
@@ -192,6 +194,57 @@ TEST(BackwardFill, ANearForwardPointSeenByFewerCamerasIsReplaced) {
   forward = Full();
   forward[4][0] += Eigen::Vector3d(0.005, 0, 0);
   EXPECT_EQ(Taken(FillFromBackwardPass(&forward, forward_cameras, backward, &taken)), 0);
+}
+
+// Marker 0 is missing forwards at groups 2-4. At group 3 the forward pass has marker 1 on marker
+// 0's place from 2 cameras, and at group 4 4 cm off from 2 cameras; the backward pass has marker
+// 0 there from 4 cameras, and marker 1 nowhere at groups 2-3 (as the CMU walk's LMT5 on LTOE's
+// blobs at frame 32 of seed 231, just after the take's LTOE glitch).
+struct OnAnothersBlobs {
+  PassRows forward = WithGap(2, 5);
+  CameraMasks forward_cameras = Seen(4);
+  BackwardPassRows backward = Backward();
+  OnAnothersBlobs() {
+    forward[3][1] = At(0, 3) + Eigen::Vector3d(0.004, 0, 0);
+    forward[4][1] = At(1, 4) + Eigen::Vector3d(0, 0.04, 0);
+    forward_cameras[3][1] = forward_cameras[4][1] = 0b11;
+    backward.camera_mask = Seen(4);
+    backward.positions_m[2][1] = backward.positions_m[3][1] = kMissing;
+  }
+};
+
+TEST(BackwardFill, AnotherMarkersForwardPointOnTheFilledOneFromFewerCamerasGoes) {
+  OnAnothersBlobs take;
+  std::vector<std::vector<bool>> taken;
+  auto counts = FillFromBackwardPass(&take.forward, take.forward_cameras, take.backward, &taken);
+  ASSERT_TRUE(counts.ok()) << counts.error();
+  EXPECT_EQ(counts->filled, 3);
+  EXPECT_EQ(counts->taken_back, 1);
+  EXPECT_EQ(take.forward[3][0], At(0, 3));
+  EXPECT_FALSE(std::isfinite(take.forward[3][1].x()));
+  EXPECT_TRUE(taken[3][1]);
+}
+
+TEST(BackwardFill, AnotherMarkersForwardPointTheBackwardPassConfirmsNextToItStays) {
+  OnAnothersBlobs take;
+  take.forward[4][1] = At(1, 4);  // joins the backward pass's marker 1 at group 4
+  std::vector<std::vector<bool>> taken;
+  auto counts = FillFromBackwardPass(&take.forward, take.forward_cameras, take.backward, &taken);
+  ASSERT_TRUE(counts.ok()) << counts.error();
+  EXPECT_EQ(counts->taken_back, 0);
+  EXPECT_EQ(counts->filled, 2);
+  EXPECT_FALSE(std::isfinite(take.forward[3][0].x()));
+  EXPECT_EQ(take.forward[3][1], At(0, 3) + Eigen::Vector3d(0.004, 0, 0));
+}
+
+TEST(BackwardFill, AnotherMarkersForwardPointFromAsManyCamerasStays) {
+  OnAnothersBlobs take;
+  take.forward_cameras[3][1] = 0b1111;
+  std::vector<std::vector<bool>> taken;
+  auto counts = FillFromBackwardPass(&take.forward, take.forward_cameras, take.backward, &taken);
+  ASSERT_TRUE(counts.ok()) << counts.error();
+  EXPECT_EQ(counts->taken_back, 0);
+  EXPECT_FALSE(std::isfinite(take.forward[3][0].x()));
 }
 
 // Above 3 times the median reprojection error: not taken.

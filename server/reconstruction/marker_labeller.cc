@@ -477,14 +477,14 @@ int MarkerLabeller::Validate(Frame3D* frame) const {
   }
   // A first measurement noisier than the group's markers: blobs of others that met by chance.
   if (options_.first_max_noise_ratio > 0) {
-    const double typical_px = TypicalCentroidNoisePx(*frame, 0);
-    const double bound_px =
-        std::max(options_.first_max_noise_ratio * typical_px, options_.first_min_noise_px);
+    std::optional<double> bound_px;  // worked out for the group's first first measurement
     for (size_t m = 0; m < frame->markers.size(); ++m) {
       const bool first = m >= tracks_.size() || !tracks_[m].ever_measured;
-      if (first && frame->markers[m].camera_slots.size() >= kFirstNoiseViews &&
-          CentroidNoisePx(frame->markers[m]) > bound_px)
-        reject(m);
+      if (!first || frame->markers[m].camera_slots.size() < kFirstNoiseViews) continue;
+      if (!bound_px)
+        bound_px = std::max(options_.first_max_noise_ratio * TypicalCentroidNoisePx(*frame, 0),
+                            options_.first_min_noise_px);
+      if (CentroidNoisePx(frame->markers[m]) > *bound_px) reject(m);
     }
   }
   // Rigid partners: the marker that breaks most of its distances (and more than half) goes

@@ -177,8 +177,8 @@ void MarkerLabeller::NameByBones(std::vector<ViewLabels>* views, uint64_t sequen
   // The markers no camera named this group, with at least one live bone partner.
   std::vector<Unnamed> unnamed;
   for (int m = 0; m < marker_count; ++m) {
+    if (!Unplaced(tracks_[m], sequence)) continue;
     const bool lost_long = tracks_[m].ever_measured;
-    if (lost_long && !Unplaced(tracks_[m], sequence)) continue;
     if (std::any_of(views->begin(), views->end(),
                     [&](const ViewLabels& v) { return v.marker_taken[m]; }))
       continue;
